@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(pendular VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "DEM engine for wet granular matter in the pendular regime")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PENDULAR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PENDULAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(PENDULAR_WERROR "Treat warnings as errors" ON)
+
+# All dependencies are Debian packages (scripts/install-deps.sh).
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(pendular_warnings INTERFACE)
+target_compile_options(pendular_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  $<$<BOOL:${PENDULAR_WERROR}>:-Werror>)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(PENDULAR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(PENDULAR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,26 @@
+#pragma once
+// The sub-commands of the `pendular` program. Each registers its options on the CLI11 app and
+// returns the function that runs it; errors escape as pendular::InputError / RuntimeFailure and
+// are turned into messages and exit codes in main().
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pendular/io/config.hpp"
+
+namespace pendular::cli {
+
+using Command = std::function<int()>;
+
+Command add_collide(CLI::App& app);
+Command add_check(CLI::App& app);
+Command add_models(CLI::App& app);
+
+/// Loads CONFIG (or the built-in default), applies --set overrides, validates.
+Config load_config(const std::optional<std::string>& file,
+                   const std::vector<std::string>& overrides);
+
+}  // namespace pendular::cli

@@ -1,0 +1,51 @@
+// Google Benchmark: the cost of one engine step of a two-sphere contact and of a full collision.
+#include <benchmark/benchmark.h>
+
+#include "pendular/engine/simulation.hpp"
+#include "pendular/experiments/collision.hpp"
+
+namespace pendular {
+namespace {
+
+CollisionSpec stainless_pair() {
+  CollisionSpec s;
+  s.striker.radius = 0.0127;
+  s.striker.material = {7960.0, 2e11, 0.35};
+  s.target = s.striker;
+  s.impact_speed = 0.18;
+  return s;
+}
+
+void BM_CollisionStepInContact(benchmark::State& state) {
+  const Material mat{7960.0, 2e11, 0.35};
+  ParticleStore p;
+  p.add({.position = {0, 0, 0},
+         .velocity = {1e-9, 0, 0},
+         .angular_velocity = {},
+         .radius = 0.0127,
+         .material = 0,
+         .density = 7960,
+         .liquid_volume = 0});
+  p.add({.position = {0.0254 - 1e-6, 0, 0},
+         .velocity = {},
+         .angular_velocity = {},
+         .radius = 0.0127,
+         .material = 0,
+         .density = 7960,
+         .liquid_volume = 0});
+  Simulation sim(std::move(p), MaterialPairTable({mat}, {{1.0}}), HertzContact{}, DryModel{}, 1e-7);
+  for (auto _ : state) {
+    sim.step();
+    benchmark::DoNotOptimize(sim.particles().velocity.data());
+  }
+}
+BENCHMARK(BM_CollisionStepInContact);
+
+void BM_FullDryCollision(benchmark::State& state) {
+  const CollisionSpec spec = stainless_pair();
+  for (auto _ : state) benchmark::DoNotOptimize(run_collision(spec).restitution);
+}
+BENCHMARK(BM_FullDryCollision)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace pendular

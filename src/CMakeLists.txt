@@ -1,0 +1,21 @@
+configure_file(pendular/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pendular/version.hpp @ONLY)
+
+add_library(pendular_core
+  pendular/core/particle_store.cpp
+  pendular/contact/material.cpp
+  pendular/contact/contact_law.cpp
+  pendular/liquid/pair_model.cpp
+  pendular/engine/simulation.cpp
+  pendular/io/options.cpp
+  pendular/io/config.cpp
+  pendular/io/atomic_file.cpp
+  pendular/io/collision_output.cpp
+  pendular/experiments/collision_spec.cpp
+  pendular/experiments/collision.cpp
+)
+target_include_directories(pendular_core PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(pendular_core
+  PUBLIC fmt::fmt nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus pendular_warnings)

@@ -1,0 +1,44 @@
+#pragma once
+// Solid material properties and the pair quantities mixed from them once, at set-up.
+#include <cstddef>
+#include <vector>
+
+#include "pendular/core/particle_store.hpp"
+
+namespace pendular {
+
+struct Material {
+  double density = 0.0;         ///< kg/m^3
+  double youngs_modulus = 0.0;  ///< Pa
+  double poisson_ratio = 0.0;   ///< -
+};
+
+/// E* = [(1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j]^-1 (PHYSICS.md §2).
+double effective_modulus(const Material& a, const Material& b) noexcept;
+
+/// Everything a dry contact law needs about the two materials of a pair.
+struct PairMaterial {
+  double effective_modulus = 0.0;  ///< E*, Pa
+  double restitution = 1.0;        ///< dry coefficient of restitution e_d of the pair
+  double damping_beta = 0.0;       ///< beta = ln e / sqrt(ln^2 e + pi^2) <= 0
+};
+
+/// Symmetric table of PairMaterial for every pair of material indices.
+class MaterialPairTable {
+ public:
+  MaterialPairTable() = default;
+  /// `restitution[i][j]` is the dry restitution of materials i and j (must be symmetric).
+  MaterialPairTable(const std::vector<Material>& materials,
+                    const std::vector<std::vector<double>>& restitution);
+
+  [[nodiscard]] const PairMaterial& of(MaterialIndex a, MaterialIndex b) const noexcept {
+    return table_[a * count_ + b];
+  }
+  [[nodiscard]] std::size_t material_count() const noexcept { return count_; }
+
+ private:
+  std::size_t count_ = 0;
+  std::vector<PairMaterial> table_;
+};
+
+}  // namespace pendular

@@ -1,0 +1,61 @@
+#pragma once
+// History that belongs to a pair of particles (solid contact, later liquid bridges and tangential
+// springs), keyed by the two stable ids so it survives re-sorting of the particle store.
+#include <cstddef>
+#include <cstdint>
+#include <unordered_map>
+#include <utility>
+
+#include "pendular/core/particle_store.hpp"
+
+namespace pendular {
+
+/// Unordered pair of particle ids; (a, b) and (b, a) name the same pair.
+struct PairKey {
+  ParticleId low;
+  ParticleId high;
+
+  static constexpr PairKey of(ParticleId a, ParticleId b) noexcept {
+    return a < b ? PairKey{a, b} : PairKey{b, a};
+  }
+  friend constexpr bool operator==(const PairKey&, const PairKey&) = default;
+};
+
+struct PairKeyHash {
+  std::size_t operator()(const PairKey& k) const noexcept {
+    // splitmix-style mixing: ids are small consecutive integers, so spread them.
+    std::uint64_t h = k.low * 0x9E3779B97F4A7C15ULL ^ (k.high + 0x632BE59BD9B4E019ULL);
+    h ^= h >> 31;
+    return static_cast<std::size_t>(h * 0xBF58476D1CE4E5B9ULL);
+  }
+};
+
+/// Per-pair history. Plain data; each contact or liquid model reads and writes its own fields.
+struct PairState {
+  bool in_contact = false;        ///< solids overlapped at the last evaluation
+  bool ever_touched = false;      ///< solids have overlapped at some time (Easo bridge formation)
+  bool bridge_formed = false;     ///< a liquid bridge joins the pair
+  double bridge_volume = 0.0;     ///< m^3 of liquid in the bridge
+  double liquid_from_low = 0.0;   ///< m^3 given to the bridge by the lower-id particle
+  double liquid_from_high = 0.0;  ///< m^3 given by the higher-id particle
+  bool rebounded = false;         ///< a hard-sphere rebound fired during the current encounter
+};
+
+class PairStateStore {
+ public:
+  /// The state of the pair, created empty on first use.
+  PairState& at(ParticleId a, ParticleId b) { return states_[PairKey::of(a, b)]; }
+  [[nodiscard]] const PairState* find(ParticleId a, ParticleId b) const {
+    const auto it = states_.find(PairKey::of(a, b));
+    return it == states_.end() ? nullptr : &it->second;
+  }
+  void erase(ParticleId a, ParticleId b) { states_.erase(PairKey::of(a, b)); }
+  [[nodiscard]] std::size_t size() const noexcept { return states_.size(); }
+  [[nodiscard]] auto begin() const { return states_.begin(); }
+  [[nodiscard]] auto end() const { return states_.end(); }
+
+ private:
+  std::unordered_map<PairKey, PairState, PairKeyHash> states_;
+};
+
+}  // namespace pendular

@@ -1,0 +1,230 @@
+#include "pendular/experiments/collision.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "pendular/core/error.hpp"
+#include "pendular/engine/simulation.hpp"
+#include "pendular/liquid/film.hpp"
+
+namespace pendular {
+
+namespace {
+
+// The start gap lies this far outside the model's force range, so that the striker arrives with
+// its nominal speed and the film-touch instant is resolved.
+constexpr double start_margin = 1e-5;  // m
+// The time step must resolve the solid contact with at least this many steps.
+constexpr double min_steps_per_contact = 20.0;
+
+struct Setup {
+  MaterialPairTable materials;
+  AnyContactLaw law;
+  AnyPairModel model;
+  double effective_mass;
+  double effective_radius;
+  double film_touch_gap;
+};
+
+Setup make_setup(const CollisionSpec& spec) {
+  Setup s{MaterialPairTable(
+              {spec.striker.material, spec.target.material},
+              {{spec.restitution, spec.restitution}, {spec.restitution, spec.restitution}}),
+          {},
+          {},
+          0.0,
+          0.0,
+          0.0};
+  if (!make_contact_law(spec.contact_law, s.law)) {
+    throw InputError(fmt::format("unknown contact law '{}'; valid: {}", spec.contact_law,
+                                 fmt::join(contact_law_names(), ", ")));
+  }
+  if (auto* hooke = std::get_if<HookeContact>(&s.law)) {
+    hooke->characteristic_velocity = spec.characteristic_velocity;
+  }
+  if (!make_pair_model(spec.pair_model, s.model)) {
+    throw InputError(fmt::format("unknown model '{}'; valid: {}", spec.pair_model,
+                                 fmt::join(pair_model_names(), ", ")));
+  }
+  const double r1 = spec.striker.radius;
+  const double r2 = spec.target.radius;
+  const double m1 = sphere_volume(r1) * spec.striker.material.density;
+  const double m2 = sphere_volume(r2) * spec.target.material.density;
+  s.effective_mass = m1 * m2 / (m1 + m2);
+  s.effective_radius = r1 * r2 / (r1 + r2);
+  s.film_touch_gap = spec.striker.film_thickness + spec.target.film_thickness;
+  return s;
+}
+
+/// Duration of an undamped contact at the impact speed, for the time-step check.
+double contact_duration(const CollisionSpec& spec, const Setup& s) {
+  const PairMaterial& m = s.materials.of(0, 1);
+  if (const auto* hooke = std::get_if<HookeContact>(&s.law)) {
+    PairGeometry g;
+    g.effective_mass = s.effective_mass;
+    g.effective_radius = s.effective_radius;
+    return pi * std::sqrt(s.effective_mass / hooke->stiffness(g, m));
+  }
+  return hertz_contact_time(s.effective_mass, s.effective_radius, m.effective_modulus,
+                            spec.impact_speed);
+}
+
+/// Time at which a linearly interpolated quantity crossed `level` between two steps.
+double crossing_time(double t_before, double dt, double before, double after, double level) {
+  const double denom = before - after;
+  return denom == 0.0 ? t_before + dt : t_before + dt * (before - level) / denom;
+}
+
+}  // namespace
+
+std::string_view to_string(CollisionOutcome o) {
+  switch (o) {
+    case CollisionOutcome::rebound:
+      return "rebound";
+    case CollisionOutcome::agglomerate:
+      return "agglomerate";
+    case CollisionOutcome::undecided:
+      return "undecided";
+  }
+  return "?";
+}
+
+double hertz_contact_time(double effective_mass, double effective_radius, double effective_modulus,
+                          double impact_speed) noexcept {
+  return 2.868 *
+         std::pow(effective_mass * effective_mass /
+                      (effective_radius * effective_modulus * effective_modulus * impact_speed),
+                  0.2);
+}
+
+std::optional<std::string> time_step_problem(const CollisionSpec& spec) {
+  const Setup s = make_setup(spec);
+  const double limit = contact_duration(spec, s) / min_steps_per_contact;
+  if (spec.time_step <= limit) return std::nullopt;
+  return fmt::format(
+      "time step {} s is too large: the solid contact lasts {:.3g} s and needs at least {} steps; "
+      "use run.time_step <= {:.3g} s",
+      spec.time_step, contact_duration(spec, s), min_steps_per_contact, limit);
+}
+
+CollisionResult run_collision(const CollisionSpec& spec,
+                              std::vector<TrajectorySample>* trajectory) {
+  if (const auto problem = time_step_problem(spec)) throw InputError("run.time_step: " + *problem);
+  Setup s = make_setup(spec);
+
+  const double range = std::visit(
+      [&](const auto& model) {
+        PairGeometry g;
+        g.radius_i = spec.striker.radius;
+        g.radius_j = spec.target.radius;
+        g.effective_radius = s.effective_radius;
+        g.effective_mass = s.effective_mass;
+        return model.interaction_range(g);
+      },
+      s.model);
+  const double initial_gap =
+      spec.initial_gap.value_or(std::max(range, s.film_touch_gap) + start_margin);
+
+  ParticleStore particles;
+  const double r1 = spec.striker.radius;
+  const double r2 = spec.target.radius;
+  particles.add({.position = {0.0, 0.0, 0.0},
+                 .velocity = {spec.impact_speed, 0.0, 0.0},
+                 .angular_velocity = {},
+                 .radius = r1,
+                 .material = 0,
+                 .density = spec.striker.material.density,
+                 .liquid_volume = film_volume(r1, spec.striker.film_thickness)});
+  particles.add({.position = {r1 + r2 + initial_gap, 0.0, 0.0},
+                 .velocity = {},
+                 .angular_velocity = {},
+                 .radius = r2,
+                 .material = 1,
+                 .density = spec.target.material.density,
+                 .liquid_volume = film_volume(r2, spec.target.film_thickness)});
+
+  Simulation sim(std::move(particles), std::move(s.materials), s.law, s.model, spec.time_step);
+
+  CollisionResult result;
+  result.model = fmt::format("{}/{}", spec.pair_model, spec.contact_law);
+  result.v1_initial = spec.impact_speed;
+  result.effective_mass = s.effective_mass;
+  result.effective_radius = s.effective_radius;
+  result.initial_gap = initial_gap;
+  result.min_gap = initial_gap;
+  result.film_touch_time = std::numeric_limits<double>::quiet_NaN();
+
+  PairLog log;
+  bool ever_interacted = false;
+  double gap = initial_gap;
+  double contact_start = 0.0;
+  const double dt = spec.time_step;
+  const auto max_steps = static_cast<std::uint64_t>(std::ceil(spec.max_time / dt));
+  if (trajectory != nullptr) trajectory->clear();
+
+  while (sim.step_count() < max_steps) {
+    const double t_before = sim.time();
+    const double gap_before = gap;
+    sim.step(&log);
+    const ParticleStore& p = sim.particles();
+    if (!is_finite(p.position[0]) || !is_finite(p.position[1]) || !is_finite(p.velocity[0]) ||
+        !is_finite(p.velocity[1])) {
+      throw RuntimeFailure(fmt::format("non-finite particle state at step {} (t = {} s)",
+                                       sim.step_count(), sim.time()));
+    }
+    gap = p.position[1].x - p.position[0].x - r1 - r2;
+    result.min_gap = std::min(result.min_gap, gap);
+    if (std::isnan(result.film_touch_time) && gap <= s.film_touch_gap) {
+      result.film_touch_time = crossing_time(t_before, dt, gap_before, gap, s.film_touch_gap);
+    }
+    if (gap_before >= 0.0 && gap < 0.0)
+      contact_start = crossing_time(t_before, dt, gap_before, gap, 0.0);
+    if (gap_before < 0.0 && gap >= 0.0) {
+      result.contact_time += crossing_time(t_before, dt, gap_before, gap, 0.0) - contact_start;
+    }
+
+    if (trajectory != nullptr) {
+      TrajectorySample row{sim.time(),
+                           p.position[0].x,
+                           p.position[1].x,
+                           p.velocity[0].x,
+                           p.velocity[1].x,
+                           gap,
+                           0.0,
+                           0.0,
+                           0.0};
+      for (const PairRecord& rec : log) {
+        row.viscous += rec.response.viscous;
+        row.capillary += rec.response.capillary;
+        row.contact += rec.response.contact;
+      }
+      trajectory->push_back(row);
+    }
+
+    const bool interacting = sim.pair_states().size() > 0;
+    ever_interacted = ever_interacted || interacting;
+    const double approach = p.velocity[0].x - p.velocity[1].x;
+    if (ever_interacted && !interacting && approach < 0.0) {
+      result.outcome = CollisionOutcome::rebound;
+      break;
+    }
+  }
+
+  const ParticleStore& p = sim.particles();
+  result.v1_final = p.velocity[0].x;
+  result.v2_final = p.velocity[1].x;
+  result.restitution = (result.v2_final - result.v1_final) / result.v1_initial;
+  result.steps = sim.step_count();
+  result.simulated_time = sim.time();
+  if (gap < 0.0) result.contact_time += sim.time() - contact_start;
+  if (std::isnan(result.film_touch_time)) result.film_touch_time = 0.0;
+  if (trajectory != nullptr) {
+    for (TrajectorySample& row : *trajectory) row.time -= result.film_touch_time;
+  }
+  return result;
+}
+
+}  // namespace pendular

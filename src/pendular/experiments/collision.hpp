@@ -1,0 +1,59 @@
+#pragma once
+// The head-on binary collision as an experiment on the engine: two particles in a Simulation,
+// run until the outcome is decided, measured as the paper measures it (PHYSICS.md §4).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pendular/experiments/collision_spec.hpp"
+
+namespace pendular {
+
+enum class CollisionOutcome { rebound, agglomerate, undecided };
+std::string_view to_string(CollisionOutcome o);
+
+/// One row of the trajectory (`--trajectory`). Forces are normal, repulsive positive (N).
+struct TrajectorySample {
+  double time = 0.0;  ///< s since the films first touched (gap = h_f)
+  double x1 = 0.0;    ///< m, centre of sphere 1 along the collision axis
+  double x2 = 0.0;
+  double v1 = 0.0;  ///< m/s
+  double v2 = 0.0;
+  double gap = 0.0;  ///< m, surface separation
+  double viscous = 0.0;
+  double capillary = 0.0;
+  double contact = 0.0;
+};
+
+struct CollisionResult {
+  std::string model;             ///< "dry/hertz", ...
+  std::optional<double> stokes;  ///< St = m_eff u0 / (6 pi mu r_eff^2); none while dry
+  double restitution = 0.0;      ///< e = (v2f - v1f) / v1i
+  CollisionOutcome outcome = CollisionOutcome::undecided;
+  double v1_initial = 0.0;
+  double v1_final = 0.0;
+  double v2_final = 0.0;
+  double min_gap = 0.0;       ///< m, most negative = largest overlap
+  double contact_time = 0.0;  ///< s of solid contact (gap < 0), crossings interpolated
+  std::uint64_t steps = 0;
+  double simulated_time = 0.0;    ///< s
+  double film_touch_time = 0.0;   ///< s after the start at which gap first fell to h_f
+  double effective_mass = 0.0;    ///< kg
+  double effective_radius = 0.0;  ///< m
+  double initial_gap = 0.0;       ///< m
+};
+
+/// Runs the collision; fills `trajectory` with one sample per step if given.
+/// Throws InputError for specs the engine cannot run faithfully (e.g. time step too large).
+CollisionResult run_collision(const CollisionSpec& spec,
+                              std::vector<TrajectorySample>* trajectory = nullptr);
+
+/// Why a spec's time step is too large to resolve the contact, or nullopt if it is fine.
+std::optional<std::string> time_step_problem(const CollisionSpec& spec);
+
+/// Undamped Hertz contact time 2.868 (m_eff^2 / (r_eff E*^2 u0))^(1/5) (PHYSICS.md §2).
+double hertz_contact_time(double effective_mass, double effective_radius, double effective_modulus,
+                          double impact_speed) noexcept;
+
+}  // namespace pendular

@@ -1,0 +1,35 @@
+#pragma once
+// The head-on two-sphere collision ("Stokes' cradle") in physical terms, read from a Config.
+#include <optional>
+#include <string>
+
+#include "pendular/contact/material.hpp"
+
+namespace pendular {
+
+class Config;
+
+struct SphereSpec {
+  double radius = 0.0;          ///< m
+  Material material;            ///< density, E, nu
+  double film_thickness = 0.0;  ///< m (derived from liquid_content when that was given)
+};
+
+struct CollisionSpec {
+  std::string case_name;
+  SphereSpec striker;                 ///< sphere 1, moving
+  SphereSpec target;                  ///< sphere 2, at rest
+  double impact_speed = 0.0;          ///< m/s, striker toward target
+  std::string contact_law = "hertz";  ///< contact.model
+  double restitution = 0.9;           ///< dry restitution of the pair
+  double characteristic_velocity = 1.0;
+  std::string pair_model = "dry";     ///< model.name
+  double time_step = 1e-7;            ///< s
+  double max_time = 1.0;              ///< s
+  std::optional<double> initial_gap;  ///< m; default just outside the model's force range
+};
+
+/// Reads the spec from a validated config (throws InputError for inconsistent combinations).
+CollisionSpec collision_spec_from(const Config& config);
+
+}  // namespace pendular

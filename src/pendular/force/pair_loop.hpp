@@ -1,0 +1,42 @@
+#pragma once
+// The one pair loop: a template over the pair model and the contact law, so every force law is
+// inlined and nothing is dispatched per pair. Forces are accumulated into the particle store.
+// `velocity` is the integrator's estimate of the velocities at the time of the positions.
+#include <vector>
+
+#include "pendular/contact/contact_law.hpp"
+#include "pendular/contact/material.hpp"
+#include "pendular/core/pair_state_store.hpp"
+#include "pendular/core/particle_store.hpp"
+#include "pendular/force/pair_response.hpp"
+#include "pendular/neighbor/all_pairs.hpp"
+
+namespace pendular {
+
+template <class Model, ContactLaw Law>
+void accumulate_pair_forces(const Model& model, const Law& law, ParticleStore& p,
+                            const std::vector<Vec3>& velocity,
+                            const std::vector<CandidatePair>& pairs, PairStateStore& states,
+                            const MaterialPairTable& materials, PairLog* log) {
+  for (const CandidatePair& c : pairs) {
+    const std::size_t i = c.i;
+    const std::size_t j = c.j;
+    const PairGeometry g =
+        make_pair_geometry(p.position[i], p.position[j], velocity[i], velocity[j], p.radius[i],
+                           p.radius[j], p.mass[i], p.mass[j]);
+    const bool has_history = states.find(p.id[i], p.id[j]) != nullptr;
+    if (!has_history && g.gap >= model.interaction_range(g)) continue;
+
+    PairState& state = states.at(p.id[i], p.id[j]);
+    const PairResponse r =
+        model.evaluate(law, g, materials.of(p.material[i], p.material[j]), state);
+    // Repulsive positive: pushes i against n and j along n.
+    const Vec3 f = g.normal * r.normal_total();
+    p.force[i] -= f;
+    p.force[j] += f;
+    if (log != nullptr) log->push_back({i, j, g, r});
+    if (r.finished) states.erase(p.id[i], p.id[j]);
+  }
+}
+
+}  // namespace pendular

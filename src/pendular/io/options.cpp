@@ -1,0 +1,251 @@
+#include "pendular/io/options.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "pendular/contact/contact_law.hpp"
+
+namespace pendular {
+
+namespace {
+
+
+Range open_closed(double lo, double hi) {
+  return {lo, hi, false, true};
+}
+Range closed(double lo, double hi) {
+  return {lo, hi, true, true};
+}
+Range closed_open(double lo, double hi) {
+  return {lo, hi, true, false};
+}
+
+template <class Names>
+std::vector<std::string> to_strings(const Names& names) {
+  return {names.begin(), names.end()};
+}
+
+void add_sphere(std::vector<OptionSpec>& t, const std::string& s, bool striker) {
+  const std::string who = striker ? "striker" : "target";
+  t.push_back({s + ".radius",
+               OptionType::real,
+               0.0127,
+               "m",
+               open_closed(0, 1),
+               {},
+               "radius of the " + who + " sphere"});
+  t.push_back({s + ".density",
+               OptionType::real,
+               7960.0,
+               "kg/m^3",
+               open_closed(0, 1e5),
+               {},
+               "solid density of the " + who});
+  t.push_back({s + ".youngs_modulus",
+               OptionType::real,
+               2e11,
+               "Pa",
+               open_closed(0, 1e13),
+               {},
+               "Young's modulus of the " + who});
+  t.push_back({s + ".poisson_ratio",
+               OptionType::real,
+               0.35,
+               "-",
+               closed_open(0, 0.5),
+               {},
+               "Poisson's ratio of the " + who});
+  t.push_back({s + ".film_thickness",
+               OptionType::real,
+               0.0,
+               "m",
+               closed_open(0, 1),
+               {},
+               "thickness of the liquid film on the " + who +
+                   " (must be below its radius; excludes liquid_content)"});
+  t.push_back({s + ".liquid_content",
+               OptionType::real,
+               std::monostate{},
+               "-",
+               closed(0, 10),
+               {},
+               "liquid volume / solid volume of the " + who + " (alternative to film_thickness)"});
+  if (striker) {
+    t.push_back({s + ".speed",
+                 OptionType::real,
+                 0.18,
+                 "m/s",
+                 open_closed(0, 100),
+                 {},
+                 "initial speed of the striker toward the target (the target starts at rest)"});
+  }
+}
+
+std::vector<OptionSpec> build_table() {
+  std::vector<OptionSpec> t;
+  t.push_back({"name",
+               OptionType::text,
+               std::string{},
+               "",
+               {},
+               {},
+               "case name used in tables and plots (default: the config file's stem)"});
+  add_sphere(t, "sphere1", true);
+  add_sphere(t, "sphere2", false);
+  t.push_back({"contact.model",
+               OptionType::text,
+               std::string{"hertz"},
+               "",
+               {},
+               to_strings(contact_law_names()),
+               "dry solid contact law: hertz (LIGGGHTS model hertz) or hooke (linear)"});
+  t.push_back({"contact.restitution",
+               OptionType::real,
+               0.9,
+               "-",
+               open_closed(0, 1),
+               {},
+               "dry coefficient of restitution of the pair"});
+  t.push_back({"contact.characteristic_velocity",
+               OptionType::real,
+               1.0,
+               "m/s",
+               open_closed(0, 100),
+               {},
+               "impact speed that sets the hooke stiffness (as LIGGGHTS characteristicVelocity)"});
+  t.push_back({"run.time_step",
+               OptionType::real,
+               1e-7,
+               "s",
+               open_closed(0, 1e-3),
+               {},
+               "integration time step"});
+  t.push_back({"run.max_time",
+               OptionType::real,
+               1.0,
+               "s",
+               open_closed(0, 1e3),
+               {},
+               "simulated-time limit; a run stops earlier once its outcome is decided"});
+  t.push_back({"run.initial_gap",
+               OptionType::real,
+               std::monostate{},
+               "m",
+               closed(0, 1),
+               {},
+               "surface gap at the start (default: just outside the model's force range)"});
+  return t;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0U : 1U)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string format_bound(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{}", v);
+}
+
+}  // namespace
+
+bool Range::contains(double v) const noexcept {
+  const bool above = min_inclusive ? v >= min : v > min;
+  const bool below = max_inclusive ? v <= max : v < max;
+  return above && below;
+}
+
+std::string Range::describe() const {
+  return fmt::format("{}{}, {}{}", min_inclusive && !std::isinf(min) ? '[' : '(', format_bound(min),
+                     format_bound(max), max_inclusive && !std::isinf(max) ? ']' : ')');
+}
+
+std::span<const OptionSpec> option_table() {
+  static const std::vector<OptionSpec> table = build_table();
+  return table;
+}
+
+const OptionSpec* find_option(std::string_view key) {
+  const auto table = option_table();
+  const auto it =
+      std::find_if(table.begin(), table.end(), [&](const OptionSpec& s) { return s.key == key; });
+  return it == table.end() ? nullptr : &*it;
+}
+
+std::optional<std::string> closest_option(std::string_view key) {
+  std::optional<std::string> best;
+  std::size_t best_distance = 4;  // farther than this is no useful hint
+  for (const OptionSpec& s : option_table()) {
+    const std::size_t d = edit_distance(key, s.key);
+    if (d < best_distance) {
+      best_distance = d;
+      best = s.key;
+    }
+  }
+  return best;
+}
+
+std::string_view type_name(OptionType t) {
+  switch (t) {
+    case OptionType::real:
+      return "real";
+    case OptionType::integer:
+      return "integer";
+    case OptionType::boolean:
+      return "boolean";
+    case OptionType::text:
+      return "string";
+  }
+  return "?";
+}
+
+std::string format_value(const OptionValue& v) {
+  struct Visitor {
+    std::string operator()(std::monostate) const { return "(unset)"; }
+    std::string operator()(double d) const { return fmt::format("{}", d); }
+    std::string operator()(std::int64_t i) const { return fmt::format("{}", i); }
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(const std::string& s) const { return fmt::format("\"{}\"", s); }
+  };
+  return std::visit(Visitor{}, v);
+}
+
+std::string describe_valid(const OptionSpec& spec) {
+  if (!spec.choices.empty()) return "one of " + fmt::format("{}", fmt::join(spec.choices, ", "));
+  switch (spec.type) {
+    case OptionType::real:
+    case OptionType::integer: {
+      std::string s = spec.range.describe();
+      if (!spec.unit.empty() && spec.unit != "-") s += " " + spec.unit;
+      return s;
+    }
+    case OptionType::boolean:
+      return "true or false";
+    case OptionType::text:
+      return "any string";
+  }
+  return {};
+}
+
+std::string options_help() {
+  std::string out = "Configuration keys (TOML tables [sphere1], [sphere2], [contact], [run]):\n";
+  for (const OptionSpec& s : option_table()) {
+    out += fmt::format("  {:<34} {:<7} default {:<10} valid {}\n      {}\n", s.key,
+                       type_name(s.type), format_value(s.default_value), describe_valid(s), s.help);
+  }
+  return out;
+}
+
+}  // namespace pendular

@@ -1,0 +1,14 @@
+include(GoogleTest)
+
+add_executable(pendular_tests
+  test_dry_collision.cpp
+  test_engine_symmetry.cpp
+  test_config.cpp
+  test_cli.cpp
+)
+target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)
+target_compile_definitions(pendular_tests PRIVATE
+  PENDULAR_BINARY="$<TARGET_FILE:pendular>"
+  PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(pendular_tests pendular)
+gtest_discover_tests(pendular_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,51 @@
+#pragma once
+// Helpers shared by tests: temporary files and running the pendular binary.
+#include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace pendular::testing {
+
+/// A file in a fresh temporary directory, removed with the directory at destruction.
+class TempFile {
+ public:
+  TempFile(const std::string& name, const std::string& contents) {
+    char tmpl[] = "/tmp/pendular-test-XXXXXX";
+    dir_ = ::mkdtemp(tmpl);
+    path_ = dir_ / name;
+    std::ofstream(path_) << contents;
+  }
+  ~TempFile() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] std::filesystem::path dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  std::filesystem::path path_;
+};
+
+struct CommandResult {
+  int exit_code;
+  std::string output;  ///< stdout and stderr together
+};
+
+/// Runs `pendular ARGS` through the shell, capturing output and exit status.
+inline CommandResult run_pendular(const std::string& args) {
+  const std::string cmd = std::string{PENDULAR_BINARY} + " " + args + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), static_cast<int>(buf.size()), pipe) != nullptr) out += buf.data();
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+}  // namespace pendular::testing
