@@ -18,6 +18,7 @@ using Command = std::function<int()>;
 Command add_collide(CLI::App& app);
 Command add_check(CLI::App& app);
 Command add_models(CLI::App& app);
+Command add_sweep(CLI::App& app);
 
 /// Loads CONFIG (or the built-in default), applies --set overrides, validates.
 Config load_config(const std::optional<std::string>& file,

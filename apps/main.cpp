@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
       {"collide", pendular::cli::add_collide(app)},
       {"check", pendular::cli::add_check(app)},
       {"models", pendular::cli::add_models(app)},
+      {"sweep", pendular::cli::add_sweep(app)},
   };
   try {
     app.parse(argc, argv);

@@ -10,12 +10,15 @@ add_library(pendular_core
   pendular/io/config.cpp
   pendular/io/atomic_file.cpp
   pendular/io/collision_output.cpp
+  pendular/io/sweep_output.cpp
+  pendular/io/plot.cpp
   pendular/experiments/collision_spec.cpp
   pendular/experiments/collision.cpp
+  pendular/experiments/sweep.cpp
 )
 target_include_directories(pendular_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(pendular_core
-  PUBLIC fmt::fmt nlohmann_json::nlohmann_json
+  PUBLIC fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus pendular_warnings)

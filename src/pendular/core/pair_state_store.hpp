@@ -39,6 +39,8 @@ struct PairState {
   double liquid_from_low = 0.0;   ///< m^3 given to the bridge by the lower-id particle
   double liquid_from_high = 0.0;  ///< m^3 given by the higher-id particle
   bool rebounded = false;         ///< a hard-sphere rebound fired during the current encounter
+  bool has_previous_margin = false;
+  double previous_margin = 0.0;  ///< gap - rebound gap at the last evaluation (Davis models)
 };
 
 class PairStateStore {

@@ -25,7 +25,7 @@ void Simulation::compute_forces(PairLog* log) {
   std::visit(
       [&](const auto& model, const auto& law) {
         accumulate_pair_forces(model, law, particles_, velocity_estimate_, search_.pairs(),
-                               pair_states_, materials_, log);
+                               pair_states_, materials_, time_step_, log);
       },
       model_, law_);
 }

@@ -29,6 +29,24 @@ struct Setup {
   double film_touch_gap;
 };
 
+/// Gives the chosen pair model the spec's parameters.
+void configure(AnyPairModel& model, const CollisionSpec& spec) {
+  std::visit(
+      [&](auto& m) {
+        using M = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<M, EasoModel> || std::is_same_v<M, WashinoModel>) {
+          m.params = spec.nase;
+        } else if constexpr (std::is_same_v<M, DavisOgModel>) {
+          m.liquid = spec.nase.liquid;
+          m.rebound_gap = spec.fixed_gap;
+        } else if constexpr (std::is_same_v<M, DavisPgtModel>) {
+          m.liquid = spec.nase.liquid;
+          m.rebound_gap = spec.glass_transition;
+        }
+      },
+      model);
+}
+
 Setup make_setup(const CollisionSpec& spec) {
   Setup s{MaterialPairTable(
               {spec.striker.material, spec.target.material},
@@ -49,6 +67,7 @@ Setup make_setup(const CollisionSpec& spec) {
     throw InputError(fmt::format("unknown model '{}'; valid: {}", spec.pair_model,
                                  fmt::join(pair_model_names(), ", ")));
   }
+  configure(s.model, spec);
   const double r1 = spec.striker.radius;
   const double r2 = spec.target.radius;
   const double m1 = sphere_volume(r1) * spec.striker.material.density;
@@ -92,6 +111,12 @@ std::string_view to_string(CollisionOutcome o) {
   return "?";
 }
 
+double stokes_number(double effective_mass, double impact_speed, double viscosity,
+                     double effective_radius) noexcept {
+  return effective_mass * impact_speed /
+         (6.0 * pi * viscosity * effective_radius * effective_radius);
+}
+
 double hertz_contact_time(double effective_mass, double effective_radius, double effective_modulus,
                           double impact_speed) noexcept {
   return 2.868 *
@@ -115,15 +140,16 @@ CollisionResult run_collision(const CollisionSpec& spec,
   if (const auto problem = time_step_problem(spec)) throw InputError("run.time_step: " + *problem);
   Setup s = make_setup(spec);
 
+  double film1 = film_volume(spec.striker.radius, spec.striker.film_thickness);
+  double film2 = film_volume(spec.target.radius, spec.target.film_thickness);
+  PairGeometry start_geometry;
+  start_geometry.radius_i = spec.striker.radius;
+  start_geometry.radius_j = spec.target.radius;
+  start_geometry.effective_radius = s.effective_radius;
+  start_geometry.effective_mass = s.effective_mass;
+  const PairLiquid start_liquid{film1, film2};
   const double range = std::visit(
-      [&](const auto& model) {
-        PairGeometry g;
-        g.radius_i = spec.striker.radius;
-        g.radius_j = spec.target.radius;
-        g.effective_radius = s.effective_radius;
-        g.effective_mass = s.effective_mass;
-        return model.interaction_range(g);
-      },
+      [&](const auto& model) { return model.interaction_range(start_geometry, start_liquid); },
       s.model);
   const double initial_gap =
       spec.initial_gap.value_or(std::max(range, s.film_touch_gap) + start_margin);
@@ -137,16 +163,16 @@ CollisionResult run_collision(const CollisionSpec& spec,
                  .radius = r1,
                  .material = 0,
                  .density = spec.striker.material.density,
-                 .liquid_volume = film_volume(r1, spec.striker.film_thickness)});
+                 .liquid_volume = film1});
   particles.add({.position = {r1 + r2 + initial_gap, 0.0, 0.0},
                  .velocity = {},
                  .angular_velocity = {},
                  .radius = r2,
                  .material = 1,
                  .density = spec.target.material.density,
-                 .liquid_volume = film_volume(r2, spec.target.film_thickness)});
+                 .liquid_volume = film2});
 
-  Simulation sim(std::move(particles), std::move(s.materials), s.law, s.model, spec.time_step);
+  Simulation sim(std::move(particles), s.materials, s.law, s.model, spec.time_step);
 
   CollisionResult result;
   result.model = fmt::format("{}/{}", spec.pair_model, spec.contact_law);
@@ -157,8 +183,32 @@ CollisionResult run_collision(const CollisionSpec& spec,
   result.min_gap = initial_gap;
   result.film_touch_time = std::numeric_limits<double>::quiet_NaN();
 
+  // Asks the model whether the pair can provably never separate (PHYSICS.md §4: agglomerate).
+  const auto is_bound = [&](const Simulation& engine) {
+    const ParticleStore& q = engine.particles();
+    const PairState* state = engine.pair_states().find(q.id[0], q.id[1]);
+    if (state == nullptr) return false;
+    const PairGeometry g =
+        make_pair_geometry(q.position[0], q.position[1], q.velocity[0], q.velocity[1], q.radius[0],
+                           q.radius[1], q.mass[0], q.mass[1]);
+    double l1 = q.liquid_volume[0];
+    double l2 = q.liquid_volume[1];
+    const PairLiquid liquid{l1, l2};
+    return std::visit([&](const auto& model) { return model.provably_bound(g, *state, liquid); },
+                      s.model);
+  };
+
+  const auto total_liquid = [](const Simulation& engine) {
+    double total = 0.0;
+    for (double v : engine.particles().liquid_volume) total += v;
+    for (const auto& entry : engine.pair_states()) total += entry.second.bridge_volume;
+    return total;
+  };
+  result.liquid_initial = total_liquid(sim);
+
   PairLog log;
   bool ever_interacted = false;
+  double approach_before = spec.impact_speed;
   double gap = initial_gap;
   double contact_start = 0.0;
   const double dt = spec.time_step;
@@ -207,8 +257,16 @@ CollisionResult run_collision(const CollisionSpec& spec,
     const bool interacting = sim.pair_states().size() > 0;
     ever_interacted = ever_interacted || interacting;
     const double approach = p.velocity[0].x - p.velocity[1].x;
+    if (!result.rebound_time && approach_before > 0.0 && approach <= 0.0) {
+      result.rebound_time = crossing_time(t_before, dt, approach_before, approach, 0.0);
+    }
+    approach_before = approach;
     if (ever_interacted && !interacting && approach < 0.0) {
       result.outcome = CollisionOutcome::rebound;
+      break;
+    }
+    if (interacting && is_bound(sim)) {
+      result.outcome = CollisionOutcome::agglomerate;
       break;
     }
   }
@@ -216,11 +274,30 @@ CollisionResult run_collision(const CollisionSpec& spec,
   const ParticleStore& p = sim.particles();
   result.v1_final = p.velocity[0].x;
   result.v2_final = p.velocity[1].x;
+  if (result.outcome == CollisionOutcome::agglomerate) {
+    // The pair stays bound: both end with the centre-of-mass velocity, e = 0.
+    const double cm =
+        (p.mass[0] * p.velocity[0].x + p.mass[1] * p.velocity[1].x) / (p.mass[0] + p.mass[1]);
+    result.v1_final = cm;
+    result.v2_final = cm;
+  }
   result.restitution = (result.v2_final - result.v1_final) / result.v1_initial;
+  if (spec.pair_model != "dry") {
+    const LiquidProperties& liquid = spec.nase.liquid;
+    result.stokes =
+        stokes_number(s.effective_mass, spec.impact_speed, liquid.viscosity, s.effective_radius);
+    if (s.film_touch_gap > 0.0 && liquid.surface_tension > 0.0) {
+      result.capillary_number = 3.0 * liquid.viscosity * spec.impact_speed * s.effective_radius /
+                                (liquid.surface_tension * s.film_touch_gap);
+    }
+  }
   result.steps = sim.step_count();
+  result.liquid_final = total_liquid(sim);
+  result.liquid_final = total_liquid(sim);
   result.simulated_time = sim.time();
   if (gap < 0.0) result.contact_time += sim.time() - contact_start;
   if (std::isnan(result.film_touch_time)) result.film_touch_time = 0.0;
+  if (result.rebound_time) *result.rebound_time -= result.film_touch_time;
   if (trajectory != nullptr) {
     for (TrajectorySample& row : *trajectory) row.time -= result.film_touch_time;
   }

@@ -27,9 +27,11 @@ struct TrajectorySample {
 };
 
 struct CollisionResult {
-  std::string model;             ///< "dry/hertz", ...
-  std::optional<double> stokes;  ///< St = m_eff u0 / (6 pi mu r_eff^2); none while dry
-  double restitution = 0.0;      ///< e = (v2f - v1f) / v1i
+  std::string model;                       ///< "dry/hertz", ...
+  std::optional<double> stokes;            ///< St = m_eff u0 / (6 pi mu r_eff^2); none while dry
+  std::optional<double> capillary_number;  ///< Ca = 3 mu u0 r_eff / (gamma h_f); none while dry
+  std::optional<double> rebound_time;      ///< s from film touch to the reversal of the approach
+  double restitution = 0.0;                ///< e = (v2f - v1f) / v1i
   CollisionOutcome outcome = CollisionOutcome::undecided;
   double v1_initial = 0.0;
   double v1_final = 0.0;
@@ -42,7 +44,13 @@ struct CollisionResult {
   double effective_mass = 0.0;    ///< kg
   double effective_radius = 0.0;  ///< m
   double initial_gap = 0.0;       ///< m
+  double liquid_initial = 0.0;    ///< m^3 in films and bridges at the start
+  double liquid_final = 0.0;      ///< m^3 in films and bridges at the end
 };
+
+/// St = m_eff u0 / (6 pi mu r_eff^2) (PHYSICS.md §4).
+double stokes_number(double effective_mass, double impact_speed, double viscosity,
+                     double effective_radius) noexcept;
 
 /// Runs the collision; fills `trajectory` with one sample per step if given.
 /// Throws InputError for specs the engine cannot run faithfully (e.g. time step too large).

@@ -1,5 +1,7 @@
 #include "pendular/experiments/collision_spec.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "pendular/io/config.hpp"
@@ -34,6 +36,32 @@ CollisionSpec collision_spec_from(const Config& c) {
   spec.contact_law = c.text("contact.model");
   spec.restitution = c.real("contact.restitution");
   spec.characteristic_velocity = c.real("contact.characteristic_velocity");
+  spec.pair_model = c.text("model.name");
+  LiquidProperties& liquid = spec.nase.liquid;
+  liquid.viscosity = c.real("liquid.viscosity");
+  liquid.surface_tension = c.real("liquid.surface_tension");
+  liquid.contact_angle = c.real("liquid.contact_angle") * pi / 180.0;
+  spec.nase.min_separation_ratio = c.real("model.min_separation_ratio");
+  spec.nase.max_separation_ratio = c.real("model.max_separation_ratio");
+  spec.nase.bridge_volume_fraction = c.real("model.bridge_volume_fraction");
+  spec.nase.capillary = c.boolean("model.capillary");
+  spec.fixed_gap.min_gap_ratio = c.real("model.min_gap_ratio");
+  if (c.has_value("model.min_gap")) spec.fixed_gap.min_gap = c.real("model.min_gap");
+  spec.glass_transition.glass_transition_pressure = c.real("model.glass_transition_pressure");
+
+  const double film_gap = spec.striker.film_thickness + spec.target.film_thickness;
+  const bool davis = spec.pair_model.starts_with("davis");
+  if (davis && film_gap <= 0.0) {
+    c.fail("sphere2.film_thickness",
+           fmt::format("model {} acts only through the liquid films and has no solid contact; "
+                       "give sphere1 and/or sphere2 a film",
+                       spec.pair_model));
+  }
+  if (spec.pair_model == "davis-og" && spec.fixed_gap.min_gap >= film_gap) {
+    c.fail("model.min_gap",
+           fmt::format("min_gap {} m must be below the film-touch gap h_max = {} m",
+                       spec.fixed_gap.min_gap, film_gap));
+  }
   spec.time_step = c.real("run.time_step");
   spec.max_time = c.real("run.max_time");
   if (c.has_value("run.initial_gap")) spec.initial_gap = c.real("run.initial_gap");

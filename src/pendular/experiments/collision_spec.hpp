@@ -4,6 +4,9 @@
 #include <string>
 
 #include "pendular/contact/material.hpp"
+#include "pendular/liquid/davis_models.hpp"
+#include "pendular/liquid/liquid_properties.hpp"
+#include "pendular/liquid/nase_models.hpp"
 
 namespace pendular {
 
@@ -23,10 +26,13 @@ struct CollisionSpec {
   std::string contact_law = "hertz";  ///< contact.model
   double restitution = 0.9;           ///< dry restitution of the pair
   double characteristic_velocity = 1.0;
-  std::string pair_model = "dry";     ///< model.name
-  double time_step = 1e-7;            ///< s
-  double max_time = 1.0;              ///< s
-  std::optional<double> initial_gap;  ///< m; default just outside the model's force range
+  std::string pair_model = "dry";              ///< model.name
+  NaseParameters nase;                         ///< easo / washino parameters, with the liquid
+  FixedReboundGap fixed_gap;                   ///< davis-og
+  GlassTransitionReboundGap glass_transition;  ///< davis-pgt
+  double time_step = 1e-7;                     ///< s
+  double max_time = 1.0;                       ///< s
+  std::optional<double> initial_gap;           ///< m; default just outside the model's force range
 };
 
 /// Reads the spec from a validated config (throws InputError for inconsistent combinations).

@@ -9,6 +9,7 @@
 #include "pendular/core/pair_state_store.hpp"
 #include "pendular/core/particle_store.hpp"
 #include "pendular/force/pair_response.hpp"
+#include "pendular/liquid/pair_liquid.hpp"
 #include "pendular/neighbor/all_pairs.hpp"
 
 namespace pendular {
@@ -17,23 +18,34 @@ template <class Model, ContactLaw Law>
 void accumulate_pair_forces(const Model& model, const Law& law, ParticleStore& p,
                             const std::vector<Vec3>& velocity,
                             const std::vector<CandidatePair>& pairs, PairStateStore& states,
-                            const MaterialPairTable& materials, PairLog* log) {
+                            const MaterialPairTable& materials, double dt, PairLog* log) {
   for (const CandidatePair& c : pairs) {
     const std::size_t i = c.i;
     const std::size_t j = c.j;
     const PairGeometry g =
         make_pair_geometry(p.position[i], p.position[j], velocity[i], velocity[j], p.radius[i],
                            p.radius[j], p.mass[i], p.mass[j]);
+    PairLiquid liquid{p.liquid_volume[i], p.liquid_volume[j]};
     const bool has_history = states.find(p.id[i], p.id[j]) != nullptr;
-    if (!has_history && g.gap >= model.interaction_range(g)) continue;
+    if (!has_history && g.gap >= model.interaction_range(g, liquid)) continue;
 
     PairState& state = states.at(p.id[i], p.id[j]);
     const PairResponse r =
-        model.evaluate(law, g, materials.of(p.material[i], p.material[j]), state);
+        model.evaluate(law, g, materials.of(p.material[i], p.material[j]), state, liquid, dt);
     // Repulsive positive: pushes i against n and j along n.
     const Vec3 f = g.normal * r.normal_total();
     p.force[i] -= f;
     p.force[j] += f;
+    if (r.impulse != 0.0) {
+      // An instantaneous rebound inside the step: change the velocities, and move the particles
+      // as if they had had the new velocities since the impulse.
+      const Vec3 dv_i = g.normal * (-r.impulse * p.inverse_mass[i]);
+      const Vec3 dv_j = g.normal * (r.impulse * p.inverse_mass[j]);
+      p.velocity[i] += dv_i;
+      p.velocity[j] += dv_j;
+      p.position[i] += dv_i * r.impulse_lead_time;
+      p.position[j] += dv_j * r.impulse_lead_time;
+    }
     if (log != nullptr) log->push_back({i, j, g, r});
     if (r.finished) states.erase(p.id[i], p.id[j]);
   }

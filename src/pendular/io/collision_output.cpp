@@ -16,6 +16,11 @@ nlohmann::json collision_json(const CollisionResult& r, const Config& config) {
   j["case"] = config.case_name();
   j["model"] = r.model;
   j["stokes"] = r.stokes ? nlohmann::json(*r.stokes) : nlohmann::json(nullptr);
+  const auto optional = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  j["capillary_number"] = optional(r.capillary_number);
+  j["rebound_time"] = optional(r.rebound_time);
   j["restitution"] = r.restitution;
   j["outcome"] = std::string{to_string(r.outcome)};
   j["v1_initial"] = r.v1_initial;
@@ -39,6 +44,10 @@ std::string collision_summary(const CollisionResult& r, const Config& config) {
   s += fmt::format("  outcome         {}\n", to_string(r.outcome));
   s += fmt::format("  restitution e   {:.6f}   (v2f - v1f)/v1i\n", r.restitution);
   if (r.stokes) s += fmt::format("  Stokes number   {:.4g}\n", *r.stokes);
+  if (r.capillary_number) s += fmt::format("  capillary no.   {:.4g}\n", *r.capillary_number);
+  if (r.rebound_time) {
+    s += fmt::format("  rebound time    {:.6g} s after the films touched\n", *r.rebound_time);
+  }
   s += fmt::format("  v1 initial      {:.6g} m/s\n", r.v1_initial);
   s += fmt::format("  v1, v2 final    {:.6g}, {:.6g} m/s\n", r.v1_final, r.v2_final);
   s += fmt::format("  min gap         {:.4g} m   (negative: largest overlap)\n", r.min_gap);

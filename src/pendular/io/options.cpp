@@ -6,11 +6,11 @@
 #include <cmath>
 
 #include "pendular/contact/contact_law.hpp"
+#include "pendular/liquid/pair_model.hpp"
 
 namespace pendular {
 
 namespace {
-
 
 Range open_closed(double lo, double hi) {
   return {lo, hi, false, true};
@@ -115,6 +115,83 @@ std::vector<OptionSpec> build_table() {
                open_closed(0, 100),
                {},
                "impact speed that sets the hooke stiffness (as LIGGGHTS characteristicVelocity)"});
+  t.push_back({"model.name",
+               OptionType::text,
+               std::string{"dry"},
+               "",
+               {},
+               to_strings(pair_model_names()),
+               "pair model: dry, easo, washino, davis-og or davis-pgt (see `pendular models`)"});
+  t.push_back({"model.min_separation_ratio",
+               OptionType::real,
+               1.01,
+               "-",
+               open_closed(0, 10),
+               {},
+               "easo/washino: S_min; the viscous force uses max(h, S_min r_eff)"});
+  t.push_back({"model.max_separation_ratio",
+               OptionType::real,
+               1.1,
+               "-",
+               open_closed(1, 10),
+               {},
+               "easo/washino: S_max; bridges rupture beyond (S_max - 1)(r_i + r_j)"});
+  t.push_back({"model.bridge_volume_fraction",
+               OptionType::real,
+               0.05,
+               "-",
+               open_closed(0, 1),
+               {},
+               "washino: fraction f of each film that enters a bridge"});
+  t.push_back({"model.capillary",
+               OptionType::boolean,
+               true,
+               "",
+               {},
+               {},
+               "easo/washino: include the capillary force"});
+  t.push_back({"model.min_gap_ratio",
+               OptionType::real,
+               0.2,
+               "-",
+               {0, 1, false, false},
+               {},
+               "davis-og: rebound gap h_min as a fraction of the film-touch gap h_max"});
+  t.push_back({"model.min_gap",
+               OptionType::real,
+               std::monostate{},
+               "m",
+               {0, 1, false, true},
+               {},
+               "davis-og: absolute rebound gap (overrides min_gap_ratio)"});
+  t.push_back({"model.glass_transition_pressure",
+               OptionType::real,
+               5e6,
+               "Pa",
+               open_closed(0, 1e12),
+               {},
+               "davis-pgt: P_GT; rebound at h_g = sqrt(3 mu r_eff u / P_GT)"});
+  t.push_back({"liquid.viscosity",
+               OptionType::real,
+               3.0,
+               "Pa s",
+               open_closed(0, 1e6),
+               {},
+               "dynamic viscosity of the liquid (3000 cP = 3 Pa s)"});
+  t.push_back({"liquid.surface_tension",
+               OptionType::real,
+               0.021,
+               "N/m",
+               closed(0, 10),
+               {},
+               "surface tension of the liquid"});
+  t.push_back({"liquid.contact_angle",
+               OptionType::real,
+               0.0,
+               "degree",
+               closed_open(0, 180),
+               {},
+               "contact angle of the liquid on the solids"});
   t.push_back({"run.time_step",
                OptionType::real,
                1e-7,
@@ -240,7 +317,9 @@ std::string describe_valid(const OptionSpec& spec) {
 }
 
 std::string options_help() {
-  std::string out = "Configuration keys (TOML tables [sphere1], [sphere2], [contact], [run]):\n";
+  std::string out =
+      "Configuration keys (TOML tables [sphere1], [sphere2], [contact], [model], [liquid], "
+      "[run]):\n";
   for (const OptionSpec& s : option_table()) {
     out += fmt::format("  {:<34} {:<7} default {:<10} valid {}\n      {}\n", s.key,
                        type_name(s.type), format_value(s.default_value), describe_valid(s), s.help);

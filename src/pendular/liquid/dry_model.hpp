@@ -5,6 +5,7 @@
 #include "pendular/contact/contact_law.hpp"
 #include "pendular/core/pair_state_store.hpp"
 #include "pendular/force/pair_response.hpp"
+#include "pendular/liquid/pair_liquid.hpp"
 
 namespace pendular {
 
@@ -13,11 +14,20 @@ struct DryModel {
   static constexpr std::string_view summary = "solid contact only (the contact.model law)";
 
   /// Largest gap at which a pair without history starts to interact (m).
-  [[nodiscard]] double interaction_range(const PairGeometry&) const noexcept { return 0.0; }
+  [[nodiscard]] double interaction_range(const PairGeometry&, const PairLiquid&) const noexcept {
+    return 0.0;
+  }
+
+  /// A dry pair is never bound: the elastic contact always gives the momentum back.
+  [[nodiscard]] bool provably_bound(const PairGeometry&, const PairState&,
+                                    const PairLiquid&) const noexcept {
+    return false;
+  }
 
   template <ContactLaw Law>
   [[nodiscard]] PairResponse evaluate(const Law& law, const PairGeometry& g, const PairMaterial& m,
-                                      PairState& state) const noexcept {
+                                      PairState& state, PairLiquid& /*liquid*/,
+                                      double /*dt*/) const noexcept {
     PairResponse r;
     if (g.gap < 0.0) {
       state.in_contact = true;

@@ -5,6 +5,10 @@
 namespace pendular {
 
 static_assert(PairModel<DryModel>);
+static_assert(PairModel<EasoModel>);
+static_assert(PairModel<WashinoModel>);
+static_assert(PairModel<DavisOgModel>);
+static_assert(PairModel<DavisPgtModel>);
 
 namespace {
 template <std::size_t... I>

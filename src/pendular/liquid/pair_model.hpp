@@ -6,22 +6,26 @@
 #include <variant>
 #include <vector>
 
+#include "pendular/liquid/davis_models.hpp"
 #include "pendular/liquid/dry_model.hpp"
+#include "pendular/liquid/nase_models.hpp"
 
 namespace pendular {
 
 template <class M>
 concept PairModel = requires(const M model, const HertzContact& law, const PairGeometry& g,
-                             const PairMaterial& m, PairState& s) {
+                             const PairMaterial& m, PairState& s, PairLiquid& l) {
   { M::name } -> std::convertible_to<std::string_view>;
   { M::summary } -> std::convertible_to<std::string_view>;
-  { model.interaction_range(g) }
+  { model.interaction_range(g, l) }
   noexcept->std::same_as<double>;
-  { model.evaluate(law, g, m, s) }
+  { model.evaluate(law, g, m, s, l, 1e-7) }
   noexcept->std::same_as<PairResponse>;
+  { model.provably_bound(g, s, l) }
+  noexcept->std::same_as<bool>;
 };
 
-using AnyPairModel = std::variant<DryModel>;
+using AnyPairModel = std::variant<DryModel, EasoModel, WashinoModel, DavisOgModel, DavisPgtModel>;
 
 std::vector<std::string_view> pair_model_names();
 bool make_pair_model(std::string_view name, AnyPairModel& out);

@@ -1,0 +1,265 @@
+// `pendular sweep`: the e–St sweep (the paper's Fig. 4) over cases × models × points, in
+// parallel, writing DIR/sweep.csv and the figure DIR/fig4.{png,svg} (with its gnuplot script).
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <thread>
+
+#include "commands.hpp"
+#include "pendular/core/error.hpp"
+#include "pendular/experiments/sweep.hpp"
+#include "pendular/io/atomic_file.hpp"
+#include "pendular/io/options.hpp"
+#include "pendular/io/plot.hpp"
+#include "pendular/io/sweep_output.hpp"
+
+namespace pendular::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct SweepArgs {
+  std::vector<std::string> configs;
+  std::vector<std::string> models;
+  std::string stokes;
+  std::vector<double> speeds;
+  std::string out = "out/sweep";
+  std::vector<std::string> overrides;
+  unsigned threads = 0;
+  bool no_plot = false;
+};
+
+/// An argument as a POSIX shell would need it.
+std::string shell_word(std::string_view w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-+=.,:/@%") == std::string_view::npos)
+    return std::string{w};
+  std::string out = "'";
+  for (const char ch : w) out += ch == '\'' ? std::string{"'\\''"} : std::string(1, ch);
+  return out + "'";
+}
+
+/// The command line, reconstructed from what was parsed (for the record in sweep.csv).
+std::string command_line(const SweepArgs& a) {
+  std::string s = "pendular sweep";
+  for (const std::string& c : a.configs) s += " " + shell_word(c);
+  if (!a.models.empty())
+    s += " --models " + shell_word(fmt::format("{}", fmt::join(a.models, ",")));
+  if (!a.stokes.empty()) s += " --stokes " + shell_word(a.stokes);
+  if (!a.speeds.empty())
+    s += " --speeds " + shell_word(fmt::format("{}", fmt::join(a.speeds, ",")));
+  for (const std::string& o : a.overrides) s += " --set " + shell_word(o);
+  s += " --out " + shell_word(a.out);
+  if (a.threads != 0) s += fmt::format(" --threads {}", a.threads);
+  if (a.no_plot) s += " --no-plot";
+  return s;
+}
+
+std::string clock_text(double seconds) {
+  const auto s = static_cast<long long>(std::max(0.0, seconds) + 0.5);
+  return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+                   : fmt::format("{}:{:02}", s / 60, s % 60);
+}
+
+/// A one-line progress bar with ETA on stderr, redrawn at most 10 times a second.
+class ProgressBar {
+ public:
+  explicit ProgressBar(Clock::time_point start) : start_(start) {}
+  void operator()(std::size_t done, std::size_t total) {
+    const auto now = Clock::now();
+    if (done != total && done != 0 && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    constexpr std::size_t width = 30;
+    const double fraction =
+        total == 0 ? 1.0 : static_cast<double>(done) / static_cast<double>(total);
+    const auto filled = static_cast<std::size_t>(fraction * static_cast<double>(width));
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const std::string eta =
+        done == 0
+            ? std::string{"--:--"}
+            : clock_text(elapsed * static_cast<double>(total - done) / static_cast<double>(done));
+    std::cerr << fmt::format("\rsweep [{}{}] {}/{} {:3.0f}%  elapsed {}  ETA {}   ",
+                             std::string(filled, '#'), std::string(width - filled, '.'), done,
+                             total, 100.0 * fraction, clock_text(elapsed), eta)
+              << std::flush;
+    if (done == total) std::cerr << '\n';
+  }
+
+ private:
+  Clock::time_point start_;
+  Clock::time_point last_{};
+};
+
+/// Per (case, model): outcomes, the range of e and the lowest St (or speed) that rebounded.
+std::string summary(const std::vector<SweepPoint>& points) {
+  std::vector<std::pair<std::string, std::string>> groups;
+  for (const SweepPoint& p : points) {
+    const std::pair key{p.case_name, p.model};
+    if (std::find(groups.begin(), groups.end(), key) == groups.end()) groups.push_back(key);
+  }
+  std::string s;
+  for (const auto& [case_name, model] : groups) {
+    std::size_t rebound = 0;
+    std::size_t agglomerate = 0;
+    std::size_t undecided = 0;
+    double e_min = std::numeric_limits<double>::infinity();
+    double e_max = -e_min;
+    const SweepPoint* first_rebound = nullptr;
+    for (const SweepPoint& p : points) {
+      if (p.case_name != case_name || p.model != model) continue;
+      if (p.outcome == CollisionOutcome::undecided) {
+        ++undecided;
+        continue;
+      }
+      ++(p.outcome == CollisionOutcome::rebound ? rebound : agglomerate);
+      e_min = std::min(e_min, p.restitution);
+      e_max = std::max(e_max, p.restitution);
+      if (p.outcome == CollisionOutcome::rebound &&
+          (first_rebound == nullptr || p.speed < first_rebound->speed))
+        first_rebound = &p;
+    }
+    s += fmt::format("  {:<24} {:<12} rebound {:>3}  agglomerate {:>3}", "'" + case_name + "'",
+                     model, rebound, agglomerate);
+    if (undecided > 0) s += fmt::format("  undecided {}", undecided);
+    if (rebound + agglomerate > 0) s += fmt::format("  e {:.3f}..{:.3f}", e_min, e_max);
+    if (first_rebound != nullptr) {
+      s += std::isfinite(first_rebound->stokes)
+               ? fmt::format("  lowest rebound St {:.3g}", first_rebound->stokes)
+               : fmt::format("  lowest rebound {:.3g} m/s", first_rebound->speed);
+    }
+    s += '\n';
+  }
+  return s;
+}
+
+int run_sweep_command(const SweepArgs& a) {
+  // What to run: the given cases (each its own model and speed unless told otherwise), or the
+  // built-in defaults.
+  std::vector<SweepCase> cases;
+  if (a.configs.empty()) {
+    cases = default_sweep_cases();
+    for (SweepCase& c : cases) {
+      for (const std::string& o : a.overrides) c.config.apply_override(o);
+      c.config.validate();
+    }
+  } else {
+    for (const std::string& file : a.configs) {
+      Config config = load_config(file, a.overrides);
+      std::string name = config.case_name();
+      cases.push_back({std::move(name), std::move(config)});
+    }
+  }
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (cases[i].name == cases[j].name) {
+        throw InputError(fmt::format(
+            "error: two cases are named '{}' ({} and {}); give them distinct `name` keys",
+            cases[i].name, cases[j].config.source_name(), cases[i].config.source_name()));
+      }
+    }
+  }
+  const std::vector<std::string> models =
+      a.models.empty() && a.configs.empty() ? default_sweep_models() : a.models;
+  SweepPoints points;
+  if (!a.stokes.empty()) {
+    points.stokes = stokes_values(parse_stokes_range(a.stokes));
+  } else if (!a.speeds.empty()) {
+    points.speeds = a.speeds;
+  } else if (a.configs.empty()) {
+    points = default_sweep_points();
+  }
+
+  const std::vector<SweepJob> jobs = sweep_jobs(cases, models, points);
+  const unsigned hardware = std::max(1U, std::thread::hardware_concurrency());
+  const auto threads = static_cast<unsigned>(
+      std::min<std::size_t>(a.threads == 0 ? hardware : a.threads, jobs.size()));
+
+  const fs::path dir{a.out};
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw RuntimeFailure(fmt::format("cannot create the output directory {}: {}", dir.string(),
+                                     ec ? ec.message() : "not a directory"));
+  }
+
+  const auto start = Clock::now();
+  SweepProgress progress;
+  if (::isatty(STDERR_FILENO) != 0) progress = ProgressBar(start);
+  const std::vector<SweepPoint> results = run_sweep(jobs, threads, progress);
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+
+  const fs::path csv = dir / "sweep.csv";
+  write_file_atomically(csv, sweep_csv(results, cases, {command_line(a), elapsed, threads}));
+
+  const std::size_t passes = std::max<std::size_t>(1, models.size());
+  const std::size_t per_pass = jobs.size() / (cases.size() * passes);
+  const auto plural = [](std::size_t n) { return n == 1 ? "" : "s"; };
+  std::cout << fmt::format(
+      "pendular sweep — {} case{} × {} model{} × {} point{} = {} runs in {:.2f} s on {} thread{}\n",
+      cases.size(), plural(cases.size()), passes, plural(passes), per_pass, plural(per_pass),
+      jobs.size(), elapsed, threads, plural(threads));
+  std::cout << summary(results);
+  std::cout << fmt::format("  table           {}\n", csv.string());
+  if (!a.no_plot) {
+    const PlotFiles fig = plot_sweep(csv, dir / "fig4.png", dir / "fig4.svg");
+    std::cout << fmt::format("  figure          {}, {}\n", fig.png.string(), fig.svg.string());
+    std::cout << fmt::format("  gnuplot script  {} (data {})\n", fig.script.string(),
+                             fig.data.string());
+  }
+
+  const auto undecided = std::count_if(results.begin(), results.end(), [](const SweepPoint& p) {
+    return p.outcome == CollisionOutcome::undecided;
+  });
+  if (undecided > 0) {
+    std::cerr << fmt::format(
+        "warning: {} of {} runs were not decided within run.max_time; raise run.max_time\n",
+        undecided, results.size());
+    return static_cast<int>(ExitCode::undecided);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_sweep(CLI::App& app) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "sweep", "restitution against Stokes number (Fig. 4): cases × models × points, in parallel");
+  sub->add_option("config", args->configs,
+                  "TOML case files, one case each, named by `name` or the file stem (default: "
+                  "the built-in cases)");
+  sub->add_option("--models", args->models,
+                  "comma-separated pair models to run every case with, via model.name (default: "
+                  "each case's own)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  auto* stokes = sub->add_option("--stokes", args->stokes,
+                                 "MIN:MAX:N: N Stokes numbers from MIN to MAX, log-spaced; each "
+                                 "is run at the speed that gives it (needs liquid.viscosity)");
+  auto* speeds = sub->add_option("--speeds", args->speeds,
+                                 "comma-separated impact speeds in m/s (default: each case's "
+                                 "sphere1.speed)")
+                     ->delimiter(',')
+                     ->allow_extra_args(false);
+  stokes->excludes(speeds);
+  sub->add_option("--out", args->out, "output directory for sweep.csv and fig4.{png,svg,gp,dat}")
+      ->capture_default_str();
+  sub->add_option("--set", args->overrides,
+                  "override a key in every case: --set run.time_step=5e-8 (repeatable)")
+      ->allow_extra_args(false);
+  sub->add_option("--threads", args->threads, "worker threads (default 0: all cores)");
+  sub->add_flag("--no-plot", args->no_plot, "write sweep.csv only, do not run gnuplot");
+  sub->footer(options_help());
+  return [args] { return run_sweep_command(*args); };
+}
+
+}  // namespace pendular::cli

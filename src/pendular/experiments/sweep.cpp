@@ -1,0 +1,285 @@
+#include "pendular/experiments/sweep.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <utility>
+
+#include "pendular/core/constants.hpp"
+#include "pendular/core/error.hpp"
+
+namespace pendular {
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+constexpr std::string_view viscosity_key = "liquid.viscosity";
+constexpr std::string_view model_key = "model.name";
+
+[[noreturn]] void bad_range(std::string_view text, std::string_view why) {
+  throw InputError(fmt::format(
+      "--stokes {}: error: {}; expected MIN:MAX:N, e.g. --stokes 0.2:12:16 (N log-spaced Stokes "
+      "numbers from MIN to MAX, 0 < MIN <= MAX)",
+      text, why));
+}
+
+double parse_real(std::string_view whole, std::string_view field, std::string_view what) {
+  double v = 0.0;
+  const char* end = field.data() + field.size();
+  const auto [ptr, ec] = std::from_chars(field.data(), end, v);
+  if (field.empty() || ec != std::errc{} || ptr != end)
+    bad_range(whole, fmt::format("{} '{}' is not a number", what, field));
+  if (!std::isfinite(v) || v <= 0.0)
+    bad_range(whole, fmt::format("{} {} is not a positive finite number", what, field));
+  return v;
+}
+
+bool has_key(const Config& c, std::string_view key) {
+  return find_option(key) != nullptr && c.has_value(key);
+}
+
+double mass_of(const Config& c, const std::string& sphere) {
+  return sphere_volume(c.real(sphere + ".radius")) * c.real(sphere + ".density");
+}
+
+std::string job_label(const std::string& case_name, const std::string& model, double speed) {
+  return fmt::format("case '{}', model '{}', speed {:.6g} m/s", case_name, model, speed);
+}
+
+/// Re-throws the current exception with `label` in front, keeping its pendular error type.
+[[noreturn]] void rethrow_with(const std::string& label) {
+  try {
+    throw;
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", label, e.what()));
+  } catch (const RuntimeFailure& e) {
+    throw RuntimeFailure(fmt::format("{}: {}", label, e.what()));
+  } catch (const std::exception& e) {
+    throw RuntimeFailure(fmt::format("{}: {}", label, e.what()));
+  }
+}
+
+}  // namespace
+
+StokesRange parse_stokes_range(std::string_view text) {
+  const auto first = text.find(':');
+  const auto second = first == std::string_view::npos ? first : text.find(':', first + 1);
+  if (second == std::string_view::npos || text.find(':', second + 1) != std::string_view::npos)
+    bad_range(text, "need exactly three fields separated by ':'");
+  StokesRange r;
+  r.min = parse_real(text, text.substr(0, first), "MIN");
+  r.max = parse_real(text, text.substr(first + 1, second - first - 1), "MAX");
+  const std::string_view n = text.substr(second + 1);
+  long long count = 0;
+  const auto [ptr, ec] = std::from_chars(n.data(), n.data() + n.size(), count);
+  if (n.empty() || ec != std::errc{} || ptr != n.data() + n.size() || count < 1)
+    bad_range(text, fmt::format("N '{}' is not a positive integer", n));
+  if (count > 100000) bad_range(text, fmt::format("N = {} is more than 100000 points", count));
+  r.count = static_cast<std::size_t>(count);
+  if (r.min > r.max) bad_range(text, fmt::format("MIN {} is larger than MAX {}", r.min, r.max));
+  if (r.count == 1 && r.min != r.max) bad_range(text, "N = 1 needs MIN = MAX");
+  return r;
+}
+
+std::vector<double> stokes_values(const StokesRange& range) {
+  std::vector<double> v;
+  v.reserve(range.count);
+  if (range.count == 0) return v;
+  if (range.count == 1) return {range.min};
+  const double lo = std::log(range.min);
+  const double step = (std::log(range.max) - lo) / static_cast<double>(range.count - 1);
+  for (std::size_t i = 0; i < range.count; ++i)
+    v.push_back(std::exp(lo + step * static_cast<double>(i)));
+  v.front() = range.min;
+  v.back() = range.max;
+  return v;
+}
+
+double effective_mass(const Config& config) {
+  const double m1 = mass_of(config, "sphere1");
+  const double m2 = mass_of(config, "sphere2");
+  return m1 * m2 / (m1 + m2);
+}
+
+double effective_radius(const Config& config) {
+  const double r1 = config.real("sphere1.radius");
+  const double r2 = config.real("sphere2.radius");
+  return r1 * r2 / (r1 + r2);
+}
+
+double speed_for_stokes(const Config& config, double stokes) {
+  const double mu = config.real(std::string{viscosity_key});
+  const double r = effective_radius(config);
+  return stokes * 6.0 * pi * mu * r * r / effective_mass(config);
+}
+
+std::vector<SweepJob> sweep_jobs(const std::vector<SweepCase>& cases,
+                                 const std::vector<std::string>& models,
+                                 const SweepPoints& points) {
+  if (!points.speeds.empty() && !points.stokes.empty())
+    throw InputError("error: give either impact speeds (--speeds) or Stokes numbers (--stokes)");
+  if (!models.empty() && find_option(model_key) == nullptr) {
+    throw InputError(fmt::format(
+        "--models {}: error: this build has no key '{}' to choose the pair model by; run each "
+        "case with its own model (omit --models)",
+        fmt::join(models, ","), model_key));
+  }
+  for (const double u : points.speeds) {
+    if (!std::isfinite(u) || u <= 0.0)
+      throw InputError(fmt::format("--speeds: error: {} is not a positive impact speed (m/s)", u));
+  }
+  // An empty model list means "the case's own": one pass with no override.
+  const std::vector<std::string> passes = models.empty() ? std::vector<std::string>{""} : models;
+
+  std::vector<SweepJob> jobs;
+  for (const SweepCase& c : cases) {
+    for (const std::string& model : passes) {
+      Config base = c.config;
+      const std::string model_label = model.empty() ? std::string{"(own)"} : model;
+      try {
+        if (!model.empty()) base.apply_override(fmt::format("{}={}", model_key, model));
+        base.validate();
+      } catch (const InputError& e) {
+        throw InputError(fmt::format("case '{}', model '{}': {}", c.name, model_label, e.what()));
+      }
+      const double viscosity = has_key(base, viscosity_key) ? base.real(viscosity_key) : nan;
+
+      // (speed, the St it was chosen for) of each point.
+      std::vector<std::pair<double, std::optional<double>>> targets;
+      for (const double u : points.speeds) targets.emplace_back(u, std::nullopt);
+      if (!points.stokes.empty()) {
+        if (find_option(viscosity_key) == nullptr) {
+          throw InputError(fmt::format(
+              "--stokes: error: this build has no key '{}', so no Stokes number can be turned "
+              "into a speed; give impact speeds with --speeds",
+              viscosity_key));
+        }
+        if (!(viscosity > 0.0)) {
+          throw InputError(fmt::format(
+              "case '{}', model '{}': --stokes needs {} > 0 (it is {}); give impact speeds with "
+              "--speeds",
+              c.name, model_label, viscosity_key, viscosity));
+        }
+        for (const double st : points.stokes) targets.emplace_back(speed_for_stokes(base, st), st);
+      }
+      if (targets.empty()) targets.emplace_back(base.real("sphere1.speed"), std::nullopt);
+
+      for (const auto& [u, st] : targets) {
+        Config config = base;
+        try {
+          if (!points.speeds.empty() || !points.stokes.empty())
+            config.apply_override(fmt::format("sphere1.speed={}", u));
+          config.validate();
+          SweepJob job{c.name, collision_spec_from(config), viscosity, st};
+          job.spec.case_name = c.name;
+          if (const auto problem = time_step_problem(job.spec))
+            config.fail("run.time_step", *problem);
+          jobs.push_back(std::move(job));
+        } catch (const InputError& e) {
+          throw InputError(fmt::format("{}: {}", job_label(c.name, model_label, u), e.what()));
+        }
+      }
+    }
+  }
+  return jobs;
+}
+
+SweepPoint run_sweep_job(const SweepJob& job) {
+  const CollisionResult r = run_collision(job.spec);
+  SweepPoint p;
+  p.case_name = job.case_name;
+  p.model = job.spec.pair_model;
+  p.viscosity = job.viscosity;
+  p.film_thickness1 = job.spec.striker.film_thickness;
+  p.film_thickness2 = job.spec.target.film_thickness;
+  p.speed = job.spec.impact_speed;
+  p.stokes = r.stokes ? *r.stokes : job.target_stokes.value_or(nan);
+  p.restitution = r.restitution;
+  p.outcome = r.outcome;
+  p.rebound_time = r.rebound_time.value_or(nan);
+  p.steps = r.steps;
+  return p;
+}
+
+std::vector<SweepPoint> run_sweep(const std::vector<SweepJob>& jobs, unsigned threads,
+                                  const SweepProgress& progress) {
+  const std::size_t total = jobs.size();
+  std::vector<SweepPoint> results(total);
+  if (total == 0) return results;
+  if (threads == 0) threads = std::max(1U, std::thread::hardware_concurrency());
+  const auto workers = static_cast<unsigned>(std::min<std::size_t>(threads, total));
+
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex mutex;  // guards `done`, `error` and the progress callback
+  std::size_t done = 0;
+  std::exception_ptr error;
+
+  const auto work = [&] {
+    for (;;) {
+      if (failed.load(std::memory_order_relaxed)) return;
+      const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
+      if (i >= total) return;
+      try {
+        try {
+          results[i] = run_sweep_job(jobs[i]);
+        } catch (...) {
+          rethrow_with(
+              job_label(jobs[i].case_name, jobs[i].spec.pair_model, jobs[i].spec.impact_speed));
+        }
+      } catch (...) {
+        const std::lock_guard lock(mutex);
+        if (!error) error = std::current_exception();
+        failed.store(true, std::memory_order_relaxed);
+        return;
+      }
+      const std::lock_guard lock(mutex);
+      ++done;
+      if (progress) progress(done, total);
+    }
+  };
+
+  if (progress) progress(0, total);
+  std::vector<std::thread> pool;
+  pool.reserve(workers - 1);
+  try {
+    for (unsigned t = 1; t < workers; ++t) pool.emplace_back(work);
+  } catch (...) {
+    failed.store(true);  // could not start a thread: stop the others and report
+    for (std::thread& th : pool) th.join();
+    throw RuntimeFailure("sweep: cannot start worker threads");
+  }
+  work();  // the calling thread is a worker too
+  for (std::thread& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+  return results;
+}
+
+std::vector<SweepCase> default_sweep_cases() {
+  // The paper's Fig. 4 (SS 316 with the 3000 cP / 0.20 mm and 10000 cP / 0.28 mm oils) goes here
+  // once the wet models and liquid.viscosity exist; until then the built-in dry default.
+  Config config = Config::defaults();
+  std::string name = config.case_name();
+  return {SweepCase{std::move(name), std::move(config)}};
+}
+
+std::vector<std::string> default_sweep_models() {
+  // The paper's four: {"easo", "washino", "davis-og", "davis-pgt"}, once model.name exists.
+  return {};
+}
+
+SweepPoints default_sweep_points() {
+  // The paper's axis, once the default cases have a viscosity:
+  // {.speeds = {}, .stokes = stokes_values({0.2, 12.0, 24})}.
+  return {};
+}
+
+}  // namespace pendular

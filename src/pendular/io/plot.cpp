@@ -1,0 +1,565 @@
+#include "pendular/io/plot.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <system_error>
+#include <utility>
+
+#include "pendular/core/error.hpp"
+#include "pendular/io/atomic_file.hpp"
+#include "pendular/io/sweep_output.hpp"
+#include "pendular/version.hpp"
+
+namespace pendular {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Okabe–Ito colours: distinguishable, also for colour-blind readers and in greyscale print.
+constexpr std::array<std::string_view, 7> palette = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                                     "#E69F00", "#56B4E9", "#000000"};
+constexpr std::array<int, 7> point_types = {7, 5, 9, 13, 11, 15, 3};
+constexpr int panel_width = 640;   // px
+constexpr int panel_height = 500;  // px
+
+/// A gnuplot single-quoted string literal (only '' is special inside).
+std::string gp_quote(std::string_view s) {
+  std::string out = "'";
+  for (const char ch : s) {
+    if (ch == '\'') out += '\'';
+    out += ch;
+  }
+  return out + "'";
+}
+
+/// `target` as the script (run in `dir`) should name it.
+std::string relative_to(const fs::path& target, const fs::path& dir) {
+  std::error_code ec;
+  const fs::path rel = fs::proximate(fs::absolute(target), fs::absolute(dir), ec);
+  return ec ? fs::absolute(target).string() : rel.string();
+}
+
+fs::path directory_of(const fs::path& file) {
+  return file.has_parent_path() ? file.parent_path() : fs::path{"."};
+}
+
+std::string line_styles(std::size_t n) {
+  std::string s;
+  for (std::size_t i = 0; i < n; ++i) {
+    s += fmt::format("set style line {} lc rgb '{}' lw 2 pt {} ps 1.1\n", i + 1,
+                     palette[i % palette.size()], point_types[i % point_types.size()]);
+  }
+  return s;
+}
+
+/// The script's opening: provenance, output names, and a loop writing the PNG then the SVG with
+/// whatever follows (the caller closes the loop with `close_outputs`).
+std::string open_outputs(std::string_view what, const fs::path& script, const fs::path& png,
+                         const fs::path& svg, int width, int height) {
+  const fs::path dir = directory_of(script);
+  std::string s;
+  s += fmt::format("# pendular {}: {}\n", version, what);
+  s += fmt::format("# Re-run it from this directory: gnuplot {}\n", script.filename().string());
+  s += "# pendular sets png_out/svg_out to temporary names and renames them on success.\n";
+  s += fmt::format("if (!exists('png_out')) png_out = {}\n", gp_quote(relative_to(png, dir)));
+  s += fmt::format("if (!exists('svg_out')) svg_out = {}\n", gp_quote(relative_to(svg, dir)));
+  s += "# pngcairo (anti-aliased) where this gnuplot has it, else libgd's png terminal\n";
+  s += "# (gnuplot -e 'has_cairo = 0' forces the latter).\n";
+  s += "if (!exists('has_cairo')) has_cairo = strstrt(' '.GPVAL_TERMINALS.' ', ' pngcairo ') > 0\n";
+  s += "do for [pass = 1:2] {\n";
+  s += "if (pass == 1) {\n";
+  s += "  if (has_cairo) {\n";
+  s += fmt::format("    set terminal pngcairo size {},{} font 'Sans,11' noenhanced\n", width,
+                   height);
+  s += "  } else {\n";
+  s += fmt::format("    set terminal png size {},{} font 'Sans,11' noenhanced\n", width, height);
+  s += "  }\n";
+  s += "  set output png_out\n";
+  s += "} else {\n";
+  s += fmt::format(
+      "  set terminal svg size {},{} font 'Sans,11' noenhanced background rgb 'white'\n", width,
+      height);
+  s += "  set output svg_out\n";
+  s += "}\n";
+  return s;
+}
+
+/// Solid light-grey grid lines (major ls 100, minor ls 101).
+std::string grid_style(std::string_view tics) {
+  return fmt::format(
+      "set style line 100 lc rgb '#c8c8c8' lw 1 dt 1\n"
+      "set style line 101 lc rgb '#e6e6e6' lw 1 dt 1\n"
+      "set grid {} ls 100, ls 101\n",
+      tics);
+}
+
+std::string close_outputs() {
+  return "set output\n}\n";
+}
+
+/// Finds `program` on PATH (or checks it, if it names a path).
+std::optional<fs::path> find_program(const std::string& program) {
+  if (program.empty()) return std::nullopt;
+  if (program.find('/') != std::string::npos) {
+    if (::access(program.c_str(), X_OK) == 0) return fs::path{program};
+    return std::nullopt;
+  }
+  const char* path = std::getenv("PATH");
+  std::string_view rest = path != nullptr ? path : "/usr/bin:/bin";
+  while (true) {
+    const auto colon = rest.find(':');
+    const std::string_view entry = rest.substr(0, colon);
+    const fs::path candidate = fs::path{entry.empty() ? "." : std::string{entry}} / program;
+    if (::access(candidate.c_str(), X_OK) == 0 && !fs::is_directory(candidate)) return candidate;
+    if (colon == std::string_view::npos) break;
+    rest.remove_prefix(colon + 1);
+  }
+  return std::nullopt;
+}
+
+/// Runs `gnuplot -e SETUP SCRIPT` in the script's directory; throws RuntimeFailure with gnuplot's
+/// output if it cannot be run or fails.
+void run_gnuplot(const PlotOptions& options, const fs::path& script, const std::string& setup) {
+  const auto program = find_program(options.gnuplot);
+  if (!program) {
+    throw RuntimeFailure(fmt::format(
+        "cannot plot: '{}' not found on PATH (install gnuplot, e.g. `apt-get install "
+        "gnuplot-nox`); the script {} and its data are written, run it with gnuplot later",
+        options.gnuplot, script.string()));
+  }
+  const std::string dir = directory_of(script).string();
+  const std::string name = script.filename().string();
+  std::array<int, 2> fds{};
+  if (::pipe(fds.data()) != 0)
+    throw RuntimeFailure(fmt::format("cannot run gnuplot: pipe: {}", std::strerror(errno)));
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw RuntimeFailure(fmt::format("cannot run gnuplot: fork: {}", std::strerror(errno)));
+  }
+  if (pid == 0) {
+    // The child: only async-signal-safe calls until exec.
+    ::close(fds[0]);
+    ::dup2(fds[1], STDOUT_FILENO);
+    ::dup2(fds[1], STDERR_FILENO);
+    ::close(fds[1]);
+    const int devnull = ::open("/dev/null", O_RDONLY);
+    if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+    if (::chdir(dir.c_str()) != 0) ::_exit(126);
+    std::array<const char*, 5> argv = {program->c_str(), "-e", setup.c_str(), name.c_str(),
+                                       nullptr};
+    ::execv(program->c_str(), const_cast<char* const*>(argv.data()));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  std::string output;
+  std::array<char, 4096> buf{};
+  for (;;) {
+    const ssize_t n = ::read(fds[0], buf.data(), buf.size());
+    if (n > 0) {
+      output.append(buf.data(), static_cast<std::size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+  std::string why = WIFEXITED(status) ? fmt::format("exit status {}", WEXITSTATUS(status))
+                                      : std::string{"killed by a signal"};
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 126) why = "cannot enter " + dir;
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) why = "cannot execute " + program->string();
+  while (!output.empty() && (output.back() == '\n' || output.back() == ' ')) output.pop_back();
+  throw RuntimeFailure(fmt::format("gnuplot failed on {} ({}){}{}", script.string(), why,
+                                   output.empty() ? "" : ":\n", output));
+}
+
+/// Writes the script and data, runs gnuplot writing the images under temporary names, then
+/// renames them into place.
+void render(const PlotOptions& options, const PlotFiles& files, const std::string& script_text,
+            const std::string& data_text) {
+  for (const fs::path& p : {files.png, files.svg}) {
+    std::error_code ec;
+    const fs::path dir = directory_of(p);
+    fs::create_directories(dir, ec);
+    if (ec)
+      throw RuntimeFailure(
+          fmt::format("cannot create directory {}: {}", dir.string(), ec.message()));
+  }
+  write_file_atomically(files.data, data_text);
+  write_file_atomically(files.script, script_text);
+  const fs::path dir = directory_of(files.script);
+  // Hidden temporaries beside the targets, as write_file_atomically names them.
+  const auto temporary = [](const fs::path& p) {
+    return directory_of(p) / fmt::format(".{}.tmp.{}", p.filename().string(), ::getpid());
+  };
+  const fs::path png_tmp = temporary(files.png);
+  const fs::path svg_tmp = temporary(files.svg);
+  const auto cleanup = [&] {
+    std::error_code ec;
+    fs::remove(png_tmp, ec);
+    fs::remove(svg_tmp, ec);
+  };
+  try {
+    run_gnuplot(options, files.script,
+                fmt::format("png_out = {}; svg_out = {}", gp_quote(relative_to(png_tmp, dir)),
+                            gp_quote(relative_to(svg_tmp, dir))));
+    const std::array<std::pair<fs::path, fs::path>, 2> outputs = {std::pair{png_tmp, files.png},
+                                                                  std::pair{svg_tmp, files.svg}};
+    for (const auto& [tmp, final_path] : outputs) {
+      std::error_code ec;
+      if (!fs::is_regular_file(tmp, ec) || fs::file_size(tmp, ec) == 0) {
+        throw RuntimeFailure(fmt::format("gnuplot ran {} but wrote no {}", files.script.string(),
+                                         final_path.string()));
+      }
+      fs::rename(tmp, final_path, ec);
+      if (ec) {
+        throw RuntimeFailure(fmt::format("cannot write {}: {}", final_path.string(), ec.message()));
+      }
+    }
+  } catch (...) {
+    cleanup();
+    throw;
+  }
+}
+
+PlotFiles files_for(const fs::path& png, const fs::path& svg) {
+  PlotFiles f;
+  f.png = png;
+  f.svg = svg;
+  f.script = fs::path{png}.replace_extension(".gp");
+  f.data = fs::path{png}.replace_extension(".dat");
+  return f;
+}
+
+/// Keeps at most `limit` of the indices [begin, end), evenly strided, always the last.
+void decimate(std::vector<std::size_t>& keep, std::size_t begin, std::size_t end,
+              std::size_t limit) {
+  if (end <= begin) return;
+  const std::size_t n = end - begin;
+  const std::size_t stride = std::max<std::size_t>(1, (n + limit - 1) / limit);
+  for (std::size_t i = begin; i < end; i += stride) keep.push_back(i);
+  if (keep.back() != end - 1) keep.push_back(end - 1);
+}
+
+/// The 1-2-5 values within [lo, hi], for labelled tics on a log axis.
+std::vector<std::string> log_tics(double lo, double hi) {
+  std::vector<std::string> tics;
+  for (int decade = static_cast<int>(std::floor(std::log10(lo))) - 1;
+       decade <= static_cast<int>(std::ceil(std::log10(hi))); ++decade) {
+    for (const double mantissa : {1.0, 2.0, 5.0}) {
+      const double v = mantissa * std::pow(10.0, decade);
+      if (v >= lo && v <= hi) tics.push_back(fmt::format("{:g}", v));
+    }
+  }
+  return tics;
+}
+
+struct Trajectory {
+  std::string label;
+  std::vector<double> t, x1, x2, v1, v2;  // s, m, m, m/s, m/s
+};
+
+Trajectory read_trajectory(const TrajectorySeries& series) {
+  std::ifstream in(series.csv);
+  if (!in) {
+    throw InputError(
+        fmt::format("{}: error: cannot read the trajectory file", series.csv.string()));
+  }
+  constexpr std::string_view header = "t,x1,x2,v1,v2,gap,viscous,capillary,contact";
+  Trajectory tr;
+  std::string model_name;
+  std::string table;
+  bool seen_header = false;
+  std::size_t line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (line.front() == '#') {
+      // The effective config: "# [model]" opens a table, "# name = "easo"  # ..." in it.
+      const std::string_view body =
+          std::string_view{line}.substr(std::min<std::size_t>(2, line.size()));
+      if (body.starts_with('[') && body.find(']') != std::string_view::npos) {
+        table = std::string{body.substr(1, body.find(']') - 1)};
+      } else if (table == "model" && body.starts_with("name = \"")) {
+        const auto end = body.find('"', 8);
+        if (end != std::string_view::npos) model_name = std::string{body.substr(8, end - 8)};
+      }
+      continue;
+    }
+    if (!seen_header) {
+      if (line != header) {
+        throw InputError(fmt::format("{}:{}: error: expected the trajectory header '{}'",
+                                     series.csv.string(), line_no, header));
+      }
+      seen_header = true;
+      continue;
+    }
+    std::array<double, 5> v{};
+    std::string_view rest = line;
+    for (double& x : v) {
+      const auto comma = rest.find(',');
+      const std::string_view f = rest.substr(0, comma);
+      const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), x);
+      if (f.empty() || ec != std::errc{} || ptr != f.data() + f.size()) {
+        throw InputError(
+            fmt::format("{}:{}: error: '{}' is not a number", series.csv.string(), line_no, f));
+      }
+      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    }
+    tr.t.push_back(v[0]);
+    tr.x1.push_back(v[1]);
+    tr.x2.push_back(v[2]);
+    tr.v1.push_back(v[3]);
+    tr.v2.push_back(v[4]);
+  }
+  if (tr.t.empty()) {
+    throw InputError(
+        fmt::format("{}: error: no trajectory rows (expected the header '{}' and data)",
+                    series.csv.string(), header));
+  }
+  tr.label = !series.label.empty() ? series.label
+             : !model_name.empty() ? model_name
+                                   : series.csv.stem().string();
+  return tr;
+}
+
+/// The first time after t = 0 at which the approach v1 - v2 stopped being positive, or NaN.
+double reversal_time(const Trajectory& tr) {
+  for (std::size_t i = 1; i < tr.t.size(); ++i) {
+    if (tr.t[i] > 0.0 && tr.v1[i - 1] - tr.v2[i - 1] > 0.0 && tr.v1[i] - tr.v2[i] <= 0.0)
+      return tr.t[i];
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// x at t = 0, interpolated linearly (the first sample if the trajectory starts later).
+double at_time_zero(const std::vector<double>& t, const std::vector<double>& x) {
+  const auto it = std::lower_bound(t.begin(), t.end(), 0.0);
+  if (it == t.begin()) return x.front();
+  if (it == t.end()) return x.back();
+  const auto j = static_cast<std::size_t>(it - t.begin());
+  const double w = (0.0 - t[j - 1]) / (t[j] - t[j - 1]);
+  return x[j - 1] + w * (x[j] - x[j - 1]);
+}
+
+}  // namespace
+
+bool gnuplot_available(const std::string& program) {
+  return find_program(program).has_value();
+}
+
+PlotFiles plot_sweep(const fs::path& csv, const fs::path& png, const fs::path& svg,
+                     const PlotOptions& options) {
+  const std::vector<SweepPoint> points = read_sweep_csv(csv);
+  if (points.empty())
+    throw InputError(fmt::format("{}: error: the sweep table has no rows to plot", csv.string()));
+  const PlotFiles files = files_for(png, svg);
+
+  // Cases and models in order of first appearance; a model keeps its colour in every panel.
+  std::vector<std::string> cases;
+  std::vector<std::string> models;
+  for (const SweepPoint& p : points) {
+    if (std::find(cases.begin(), cases.end(), p.case_name) == cases.end())
+      cases.push_back(p.case_name);
+    if (std::find(models.begin(), models.end(), p.model) == models.end()) models.push_back(p.model);
+  }
+  const bool by_stokes = std::all_of(points.begin(), points.end(), [](const SweepPoint& p) {
+    return std::isfinite(p.stokes) && p.stokes > 0.0;
+  });
+  const auto x_of = [&](const SweepPoint& p) { return by_stokes ? p.stokes : p.speed; };
+
+  // The data: one block per (case, model) with decided runs, sorted by x.
+  std::string data = fmt::format(
+      "# pendular {}: e against {} from {}; one block per case and model (undecided runs left "
+      "out)\n# columns: {} restitution outcome(1 rebound, 0 agglomerate)\n",
+      version, by_stokes ? "St" : "impact speed", csv.filename().string(),
+      by_stokes ? "stokes" : "speed_m_per_s");
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> block_of;  // (case, model) -> index
+  double x_min = std::numeric_limits<double>::infinity();
+  double x_max = -x_min;
+  std::size_t undecided = 0;
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    for (std::size_t m = 0; m < models.size(); ++m) {
+      std::vector<const SweepPoint*> rows;
+      for (const SweepPoint& p : points) {
+        if (p.case_name != cases[c] || p.model != models[m]) continue;
+        if (p.outcome == CollisionOutcome::undecided) {
+          ++undecided;
+          continue;
+        }
+        rows.push_back(&p);
+      }
+      if (rows.empty()) continue;
+      std::stable_sort(rows.begin(), rows.end(), [&](const SweepPoint* a, const SweepPoint* b) {
+        return x_of(*a) < x_of(*b);
+      });
+      if (!block_of.empty()) data += "\n\n";
+      block_of[{c, m}] = block_of.size();
+      data += fmt::format("# case '{}', model '{}'\n", cases[c], models[m]);
+      for (const SweepPoint* p : rows) {
+        data += fmt::format("{:.10g} {:.10g} {}\n", x_of(*p), p->restitution,
+                            p->outcome == CollisionOutcome::rebound ? 1 : 0);
+        x_min = std::min(x_min, x_of(*p));
+        x_max = std::max(x_max, x_of(*p));
+      }
+    }
+  }
+  if (block_of.empty()) {
+    throw InputError(
+        fmt::format("{}: error: every run is undecided; nothing to plot", csv.string()));
+  }
+
+  const std::size_t cols = cases.size() <= 3 ? cases.size() : 2;
+  const std::size_t rows = (cases.size() + cols - 1) / cols;
+  const int width = std::max(800, static_cast<int>(cols) * panel_width);
+  const int height = std::max(560, static_cast<int>(rows) * panel_height);
+
+  std::string xrange;
+  if (by_stokes) {
+    xrange = fmt::format("[{:.6g}:{:.6g}]", x_min / 1.25, x_max * 1.25);
+  } else {
+    const double pad = x_max > x_min ? 0.05 * (x_max - x_min) : 0.1 * x_max;
+    xrange = fmt::format("[{:.6g}:{:.6g}]", x_min - pad, x_max + pad);
+  }
+
+  std::string s = open_outputs(
+      fmt::format("coefficient of restitution against {} (Fig. 4 of Danczyk, Fullard & "
+                  "Holland) from {}",
+                  by_stokes ? "Stokes number" : "impact speed", csv.filename().string()),
+      files.script, files.png, files.svg, width, height);
+  s += line_styles(models.size());
+  s += "set border lw 1.2\n";
+  s += grid_style("xtics ytics mxtics");
+  s += "set key top left box opaque samplen 2 spacing 1.2\n";
+  s += "set yrange [0:1]\nset ytics 0.2\nset mytics 2\n";
+  s += fmt::format("set xrange {}\n", xrange);
+  if (by_stokes) {
+    s += "set logscale x\nset format x '%g'\n";
+    s += fmt::format("set xtics ({})\n", fmt::join(log_tics(x_min / 1.25, x_max * 1.25), ", "));
+    s += "set xlabel 'Stokes number St = m_eff u0 / (6 pi mu r_eff^2)'\n";
+  } else {
+    s += "unset logscale x\nset format x '%g'\n";
+    s += "set xlabel 'impact speed u0 (m/s)'\n";
+  }
+  s += "set ylabel 'coefficient of restitution e'\n";
+  if (undecided > 0) s += fmt::format("# {} undecided runs are left out\n", undecided);
+  s += fmt::format("set multiplot layout {},{} title 'pendular: e against {}'\n", rows, cols,
+                   by_stokes ? "St" : "impact speed");
+  const std::string data_name = gp_quote(files.data.filename().string());
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    s += fmt::format("# panel {}: case '{}'\n", c + 1, cases[c]);
+    s += fmt::format("set title {}\n", gp_quote(cases[c]));
+    std::vector<std::string> curves;
+    for (std::size_t m = 0; m < models.size(); ++m) {
+      const auto it = block_of.find({c, m});
+      if (it == block_of.end()) continue;
+      curves.push_back(fmt::format("{} index {} using 1:2 with linespoints ls {} title {}",
+                                   data_name, it->second, m + 1, gp_quote(models[m])));
+    }
+    if (curves.empty()) curves.emplace_back("NaN notitle");
+    s += fmt::format("plot {}\n", fmt::join(curves, ", \\\n     "));
+  }
+  s += "unset multiplot\n";
+  s += close_outputs();
+  render(options, files, s, data);
+  return files;
+}
+
+PlotFiles plot_trajectories(const std::vector<TrajectorySeries>& series, const fs::path& png,
+                            const fs::path& svg, const PlotOptions& options) {
+  if (series.empty()) throw InputError("error: no trajectory files to plot");
+  const PlotFiles files = files_for(png, svg);
+  std::string data = fmt::format(
+      "# pendular {}: displacement of both spheres against the time since the films touched\n"
+      "# columns: t_ms displacement1_mm displacement2_mm (x - x at t = 0); one block per file\n",
+      version);
+  std::vector<Trajectory> trajectories;
+  for (const TrajectorySeries& one : series) trajectories.push_back(read_trajectory(one));
+  // Default time axis: up to where the shortest run ends (or 1.5 times the latest reversal of the
+  // approach, if later), so that the early rebound of one model is not squeezed by the long
+  // bridge of another; never past the longest run.
+  double shortest_end = std::numeric_limits<double>::infinity();
+  double longest_end = 0.0;
+  double latest_reversal = 0.0;
+  for (const Trajectory& tr : trajectories) {
+    shortest_end = std::min(shortest_end, tr.t.back());
+    longest_end = std::max(longest_end, tr.t.back());
+    const double reversal = reversal_time(tr);
+    if (std::isfinite(reversal)) latest_reversal = std::max(latest_reversal, reversal);
+  }
+  const double t_max = std::min(longest_end, std::max(shortest_end, 1.5 * latest_reversal));
+
+  for (std::size_t i = 0; i < trajectories.size(); ++i) {
+    const Trajectory& tr = trajectories[i];
+    const double x1_0 = at_time_zero(tr.t, tr.x1);
+    const double x2_0 = at_time_zero(tr.t, tr.x2);
+    // At most 1000 points of the approach, 4000 on the default time axis and 1000 beyond.
+    const auto index_of = [&](double time) {
+      return static_cast<std::size_t>(std::lower_bound(tr.t.begin(), tr.t.end(), time) -
+                                      tr.t.begin());
+    };
+    const std::size_t zero = index_of(0.0);
+    const std::size_t shown = std::max(zero, index_of(t_max));
+    std::vector<std::size_t> keep;
+    decimate(keep, 0, zero, 1000);
+    decimate(keep, zero, shown, 4000);
+    decimate(keep, shown, tr.t.size(), 1000);
+    if (i > 0) data += "\n\n";
+    data += fmt::format("# {} ({})\n", tr.label, series[i].csv.string());
+    for (const std::size_t k : keep) {
+      data += fmt::format("{:.9g} {:.9g} {:.9g}\n", tr.t[k] * 1e3, (tr.x1[k] - x1_0) * 1e3,
+                          (tr.x2[k] - x2_0) * 1e3);
+    }
+  }
+
+  std::string s = open_outputs(
+      "displacement of both spheres against the time since the films touched (Fig. 3 of "
+      "Danczyk, Fullard & Holland)",
+      files.script, files.png, files.svg, 900, 600);
+  s += line_styles(series.size());
+  s += "set border lw 1.2\n";
+  s += grid_style("xtics ytics");
+  s += "set key top left box opaque samplen 3 spacing 1.2\n";
+  s += "# t < 0 is the approach; set xrange [*:*] shows everything\n";
+  s += fmt::format("set xrange [0:{:.6g}]\n", t_max * 1e3);
+  s += "set xlabel 'time since the films touched t (ms)'\n";
+  s += "set ylabel 'displacement x - x(t = 0) (mm)'\n";
+  s += "set title 'pendular: sphere 1 (striker) solid, sphere 2 (target) dashed'\n";
+  const std::string data_name = gp_quote(files.data.filename().string());
+  std::vector<std::string> curves;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    curves.push_back(fmt::format("{} index {} using 1:2 with lines ls {} dt 1 title {}", data_name,
+                                 i, i + 1, gp_quote(trajectories[i].label)));
+    curves.push_back(
+        fmt::format("{} index {} using 1:3 with lines ls {} dt 2 notitle", data_name, i, i + 1));
+  }
+  curves.emplace_back("NaN with lines lc rgb 'black' lw 2 dt 1 title 'sphere 1'");
+  curves.emplace_back("NaN with lines lc rgb 'black' lw 2 dt 2 title 'sphere 2'");
+  s += fmt::format("plot {}\n", fmt::join(curves, ", \\\n     "));
+  s += close_outputs();
+  render(options, files, s, data);
+  return files;
+}
+
+}  // namespace pendular

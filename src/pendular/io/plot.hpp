@@ -1,0 +1,47 @@
+#pragma once
+// Figures through gnuplot: each plot writes a gnuplot script and the data it reads next to the
+// PNG (so a user can tweak and re-run it: `cd DIR && gnuplot fig4.gp`), then runs gnuplot on it.
+// The script picks the cairo PNG terminal where gnuplot has it and libgd's `png` otherwise, and
+// writes an SVG as well. Images are written atomically (temporary name, renamed on success).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pendular {
+
+struct PlotOptions {
+  std::string gnuplot = "gnuplot";  ///< program to run: a name looked up on PATH, or a path
+};
+
+/// What a plot wrote.
+struct PlotFiles {
+  std::filesystem::path script;  ///< DIR/STEM.gp
+  std::filesystem::path data;    ///< DIR/STEM.dat
+  std::filesystem::path png;
+  std::filesystem::path svg;
+};
+
+/// True if `program` is an executable on PATH (or, containing a '/', an executable path).
+bool gnuplot_available(const std::string& program = "gnuplot");
+
+/// The paper's Fig. 4 from a sweep.csv: restitution e (0 to 1) against St (log axis), one panel
+/// per case, one line with points per model. Without Stokes numbers (a dry sweep) the x axis is
+/// the impact speed (linear). Undecided runs are left out. Throws InputError for an unreadable
+/// table and RuntimeFailure if gnuplot is missing or fails.
+PlotFiles plot_sweep(const std::filesystem::path& csv, const std::filesystem::path& png,
+                     const std::filesystem::path& svg, const PlotOptions& options = {});
+
+/// One trajectory CSV (`pendular collide --trajectory`) and its legend label; an empty label is
+/// the file's model.name if it records one, else the file stem.
+struct TrajectorySeries {
+  std::filesystem::path csv;
+  std::string label;
+};
+
+/// The paper's Fig. 3: displacement x - x(t = 0) of both spheres (mm) against the time since the
+/// films touched (ms); sphere 1 solid, sphere 2 dashed, one colour per series.
+PlotFiles plot_trajectories(const std::vector<TrajectorySeries>& series,
+                            const std::filesystem::path& png, const std::filesystem::path& svg,
+                            const PlotOptions& options = {});
+
+}  // namespace pendular

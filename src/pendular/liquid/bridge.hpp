@@ -1,0 +1,39 @@
+#pragma once
+// Liquid bookkeeping of a bridge: what each particle gives when it forms, how the bridge volume
+// returns at rupture. Every transfer is written so that films + bridges is conserved exactly
+// (the two shares of a returned bridge sum to its volume by construction).
+#include <cmath>
+
+#include "pendular/core/pair_state_store.hpp"
+#include "pendular/liquid/pair_liquid.hpp"
+
+namespace pendular {
+
+/// The Easo cap of particle i's film that enters a bridge with particle j:
+/// 1/2 V_L,i [1 - sqrt(1 - r_j^2/(r_i + r_j)^2)].
+inline double easo_cap_volume(double film_volume_i, double r_i, double r_j) noexcept {
+  const double s = r_j / (r_i + r_j);
+  return 0.5 * film_volume_i * (1.0 - std::sqrt(1.0 - s * s));
+}
+
+/// Moves `from_i` and `from_j` out of the films into the bridge.
+inline void form_bridge(PairState& state, PairLiquid& liquid, double from_i,
+                        double from_j) noexcept {
+  liquid.film_i -= from_i;
+  liquid.film_j -= from_j;
+  state.bridge_formed = true;
+  state.bridge_volume = from_i + from_j;
+}
+
+/// Returns the bridge to the films in proportion to the particles' volumes: 1/(1 + (r_j/r_i)^3)
+/// to i, the exact remainder to j.
+inline void rupture_bridge(PairState& state, PairLiquid& liquid, double r_i, double r_j) noexcept {
+  const double ratio = r_j / r_i;
+  const double to_i = state.bridge_volume / (1.0 + ratio * ratio * ratio);
+  liquid.film_i += to_i;
+  liquid.film_j += state.bridge_volume - to_i;
+  state.bridge_formed = false;
+  state.bridge_volume = 0.0;
+}
+
+}  // namespace pendular
