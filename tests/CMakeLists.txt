@@ -5,6 +5,7 @@ add_executable(pendular_tests
   test_engine_symmetry.cpp
   test_config.cpp
   test_cli.cpp
+  test_sweep.cpp
   test_wet_models.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)

@@ -143,7 +143,9 @@ std::vector<SweepJob> sweep_jobs(const std::vector<SweepCase>& cases,
   for (const SweepCase& c : cases) {
     for (const std::string& model : passes) {
       Config base = c.config;
-      const std::string model_label = model.empty() ? std::string{"(own)"} : model;
+      const std::string model_label = !model.empty()             ? model
+                                      : has_key(base, model_key) ? base.text(model_key)
+                                                                 : std::string{"(own)"};
       try {
         if (!model.empty()) base.apply_override(fmt::format("{}={}", model_key, model));
         base.validate();
@@ -175,6 +177,13 @@ std::vector<SweepJob> sweep_jobs(const std::vector<SweepCase>& cases,
       for (const auto& [u, st] : targets) {
         Config config = base;
         try {
+          if (const OptionSpec* speed = find_option("sphere1.speed");
+              speed != nullptr && !speed->range.contains(u)) {
+            throw InputError(
+                fmt::format("error: {}speed {:.6g} m/s is outside the valid impact speeds {}",
+                            st ? fmt::format("St {:.6g} needs ", *st) : std::string{}, u,
+                            describe_valid(*speed)));
+          }
           if (!points.speeds.empty() || !points.stokes.empty())
             config.apply_override(fmt::format("sphere1.speed={}", u));
           config.validate();

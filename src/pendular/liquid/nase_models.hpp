@@ -96,6 +96,7 @@ struct NaseBridgeModel {
       state.ever_touched = true;
       r.contact = law.normal_force(g, m, -g.gap);
     }
+    state.last_contact_force = r.contact;
     if (!state.bridge_formed) {
       const double from_i = candidate_share_i(g, liquid.film_i);
       const double from_j = candidate_share_j(g, liquid.film_j);
@@ -124,8 +125,9 @@ struct NaseBridgeModel {
   /// momentum away outside contact, and the momentum to cross gaps a..b is int c(h) dh.
   [[nodiscard]] bool provably_bound(const PairGeometry& g, const PairState& state,
                                     const PairLiquid& /*liquid*/) const noexcept {
-    if (!state.bridge_formed || g.gap < 0.0 || state.bridge_volume < min_active_bridge_volume)
-      return false;
+    if (!state.bridge_formed || state.bridge_volume < min_active_bridge_volume) return false;
+    if (params.capillary && escape_energy_exceeds_kinetic(g, state)) return true;
+    if (g.gap < 0.0) return false;
     const double c = viscous_prefactor(params.liquid.viscosity, g.effective_radius);
     const double momentum = g.effective_mass * std::abs(g.approach_speed);
     const double h_floor = floor_gap(g);
@@ -134,6 +136,29 @@ struct NaseBridgeModel {
       return momentum < c * nase_phi_integral(g.gap, d, h_floor);
     }
     return !params.capillary && momentum < c * nase_phi_integral(0.0, g.gap, h_floor);
+  }
+
+  /// Energy test: the kinetic energy plus the elastic energy stored in the contact (at most
+  /// F delta for a stiffening spring) is less than the work against the capillary force alone
+  /// from the current gap to rupture, so the pair cannot escape (viscous forces only dissipate).
+  [[nodiscard]] bool escape_energy_exceeds_kinetic(const PairGeometry& g,
+                                                   const PairState& state) const noexcept {
+    const double d = rupture_distance(g, state.bridge_volume);
+    const double start = std::max(g.gap, 0.0);
+    if (start >= d) return false;
+    constexpr int intervals = 32;  // Simpson's rule on a smooth, monotone integrand
+    const double step = (d - start) / intervals;
+    double work = 0.0;
+    PairGeometry at = g;
+    for (int k = 0; k <= intervals; ++k) {
+      at.gap = start + k * step;
+      const double weight = (k == 0 || k == intervals) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
+      work += weight * -capillary_force(at, state.bridge_volume);
+    }
+    work *= step / 3.0;
+    const double kinetic = 0.5 * g.effective_mass * g.approach_speed * g.approach_speed;
+    const double elastic = g.gap < 0.0 ? std::abs(state.last_contact_force) * -g.gap : 0.0;
+    return kinetic + elastic < 0.9 * work;  // 10% margin for the quadrature
   }
 };
 

@@ -1,0 +1,341 @@
+// The sweep: Stokes-range parsing, job building, parallel = serial, the CSV contract, the plots
+// and the `pendular sweep` command.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "pendular/core/constants.hpp"
+#include "pendular/core/error.hpp"
+#include "pendular/experiments/sweep.hpp"
+#include "pendular/io/atomic_file.hpp"
+#include "pendular/io/collision_output.hpp"
+#include "pendular/io/plot.hpp"
+#include "pendular/io/sweep_output.hpp"
+#include "test_support.hpp"
+
+namespace pendular {
+namespace {
+
+using testing::run_pendular;
+using testing::TempFile;
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool is_png(const std::filesystem::path& p) {
+  const std::string bytes = slurp(p);
+  return bytes.size() > 1000 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
+}
+
+SweepCase dry_case(const std::string& name, double restitution) {
+  Config c = Config::defaults();
+  c.apply_override(fmt::format("contact.restitution={}", restitution));
+  c.validate();
+  return {name, c};
+}
+
+std::vector<double> few_speeds() {
+  return {0.05, 0.1, 0.2, 0.4, 0.8};
+}
+
+TEST(StokesRange, ParsesMinMaxCount) {
+  const StokesRange r = parse_stokes_range("0.2:12:24");
+  EXPECT_EQ(r.min, 0.2);
+  EXPECT_EQ(r.max, 12.0);
+  EXPECT_EQ(r.count, 24U);
+  const StokesRange one = parse_stokes_range("2.7:2.7:1");
+  EXPECT_EQ(one.count, 1U);
+  EXPECT_EQ(parse_stokes_range("1e-1:1E1:3").max, 10.0);
+}
+
+TEST(StokesRange, ValuesAreLogSpacedWithExactEnds) {
+  const std::vector<double> v = stokes_values(parse_stokes_range("0.2:12:24"));
+  ASSERT_EQ(v.size(), 24U);
+  EXPECT_EQ(v.front(), 0.2);
+  EXPECT_EQ(v.back(), 12.0);
+  const double ratio = std::pow(12.0 / 0.2, 1.0 / 23.0);
+  for (std::size_t i = 1; i < v.size(); ++i) EXPECT_NEAR(v[i] / v[i - 1], ratio, 1e-12);
+  EXPECT_EQ(stokes_values(parse_stokes_range("3:3:1")), std::vector<double>{3.0});
+}
+
+TEST(StokesRange, BadSyntaxIsAClearInputError) {
+  for (const char* bad : {"", "1:2", "1:2:3:4", "a:2:3", "1:b:3", "1:2:c", "0:2:3", "-1:2:3",
+                          "2:1:3", "1:2:0", "1:2:-3", "1:2:1.5", "1:2:1", "1:inf:3", "1::3"}) {
+    try {
+      (void)parse_stokes_range(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("--stokes"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("MIN:MAX:N"), std::string::npos) << msg;
+    }
+  }
+}
+
+TEST(Sweep, SpeedForStokesInvertsTheStokesNumber) {
+  // PHYSICS.md §4: 25.4 mm stainless-steel spheres, 3 Pa s, 0.18 m/s give St = 2.70.
+  Config c = Config::defaults();
+  c.apply_override("liquid.viscosity=3");
+  const double r = 0.0127;
+  const double m = 4.0 / 3.0 * pi * r * r * r * 7960.0;
+  EXPECT_DOUBLE_EQ(effective_mass(c), m / 2.0);
+  EXPECT_DOUBLE_EQ(effective_radius(c), r / 2.0);
+  const double st = (m / 2.0) * 0.18 / (6.0 * pi * 3.0 * (r / 2.0) * (r / 2.0));
+  EXPECT_NEAR(st, 2.70, 0.005);
+  EXPECT_NEAR(speed_for_stokes(c, st), 0.18, 1e-12);
+  EXPECT_NEAR(speed_for_stokes(c, 2.0 * st), 0.36, 1e-12);
+}
+
+TEST(Sweep, JobsNestCasesThenModelsThenPoints) {
+  const std::vector<SweepCase> cases = {dry_case("a", 0.9), dry_case("b", 0.5)};
+  const auto jobs = sweep_jobs(cases, {}, {.speeds = few_speeds(), .stokes = {}});
+  ASSERT_EQ(jobs.size(), 10U);
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    EXPECT_EQ(jobs[i].case_name, i < 5 ? "a" : "b");
+    EXPECT_EQ(jobs[i].spec.impact_speed, few_speeds()[i % 5]);
+    EXPECT_EQ(jobs[i].spec.restitution, i < 5 ? 0.9 : 0.5);
+  }
+  // No points: each case's own sphere1.speed.
+  const auto own = sweep_jobs(cases, {}, {});
+  ASSERT_EQ(own.size(), 2U);
+  EXPECT_EQ(own[0].spec.impact_speed, 0.18);
+}
+
+TEST(Sweep, ParallelResultsEqualSerialRunsInJobOrder) {
+  const std::vector<SweepCase> cases = {dry_case("a", 0.9), dry_case("b", 0.5)};
+  const auto jobs = sweep_jobs(cases, {}, {.speeds = few_speeds(), .stokes = {}});
+  std::vector<std::pair<std::size_t, std::size_t>> calls;
+  const auto points = run_sweep(
+      jobs, 3, [&](std::size_t done, std::size_t total) { calls.emplace_back(done, total); });
+  ASSERT_EQ(points.size(), jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const CollisionResult serial = run_collision(jobs[i].spec);
+    const SweepPoint& p = points[i];
+    EXPECT_EQ(p.case_name, jobs[i].case_name);
+    EXPECT_EQ(p.model, "dry");
+    EXPECT_EQ(p.speed, jobs[i].spec.impact_speed);
+    EXPECT_EQ(p.restitution, serial.restitution) << i;  // bitwise: same code, same inputs
+    EXPECT_EQ(p.steps, serial.steps) << i;
+    EXPECT_EQ(p.outcome, CollisionOutcome::rebound);
+    EXPECT_NEAR(p.restitution, jobs[i].spec.restitution, 2e-4);
+    EXPECT_TRUE(std::isnan(p.stokes)) << "a dry run at a given speed has no St";
+    EXPECT_EQ(p.film_thickness1, 0.0);
+    EXPECT_EQ(p.film_thickness2, 0.0);
+  }
+  // One thread gives the same table.
+  const auto one = run_sweep(jobs, 1);
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    EXPECT_EQ(one[i].restitution, points[i].restitution);
+    EXPECT_EQ(one[i].steps, points[i].steps);
+  }
+  // Progress: (0, n) first, then every count up to n once, serialized.
+  ASSERT_EQ(calls.size(), jobs.size() + 1);
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    EXPECT_EQ(calls[i].first, i);
+    EXPECT_EQ(calls[i].second, jobs.size());
+  }
+}
+
+TEST(Sweep, BadPointsAreInputErrorsBeforeAnythingRuns) {
+  const std::vector<SweepCase> cases = {dry_case("a", 0.9)};
+  EXPECT_THROW((void)sweep_jobs(cases, {}, {.speeds = {0.1}, .stokes = {1.0}}), InputError);
+  EXPECT_THROW((void)sweep_jobs(cases, {}, {.speeds = {-0.1}, .stokes = {}}), InputError);
+  EXPECT_THROW((void)sweep_jobs(cases, {}, {.speeds = {std::nan("")}, .stokes = {}}), InputError);
+  try {
+    (void)sweep_jobs(cases, {}, {.speeds = {0.1, 500.0}, .stokes = {}});
+    ADD_FAILURE() << "accepted 500 m/s";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("case 'a'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("speed 500 m/s"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("(0, 100] m/s"), std::string::npos) << msg;
+  }
+}
+
+TEST(Sweep, RunFailuresNameTheJob) {
+  std::vector<SweepCase> cases = {dry_case("a", 0.9)};
+  auto jobs = sweep_jobs(cases, {}, {.speeds = {0.1, 0.2}, .stokes = {}});
+  jobs[1].spec.time_step = 1e-3;  // refused by run_collision
+  try {
+    (void)run_sweep(jobs, 2);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string{e.what()}.find("case 'a', model 'dry', speed 0.2 m/s"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SweepCsv, HeaderColumnsCommentsAndRoundTrip) {
+  const std::vector<SweepCase> cases = {dry_case("a", 0.9), dry_case("b, quoted", 0.5)};
+  const auto jobs = sweep_jobs(cases, {}, {.speeds = {0.1, 0.3}, .stokes = {}});
+  const auto points = run_sweep(jobs, 2);
+  const std::string csv = sweep_csv(points, cases, {"pendular sweep --speeds 0.1,0.3", 1.5, 2});
+
+  std::istringstream in(csv);
+  std::vector<std::string> comments;
+  std::string header;
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.starts_with('#')) {
+      ASSERT_TRUE(header.empty()) << "comment after the header: " << line;
+      comments.push_back(line);
+    } else if (header.empty()) {
+      header = line;
+    } else {
+      rows.push_back(line);
+    }
+  }
+  EXPECT_EQ(header,
+            "case,model,viscosity,film_thickness1,film_thickness2,speed,stokes,restitution,outcome,"
+            "rebound_time,steps");
+  ASSERT_EQ(rows.size(), 4U);
+  EXPECT_TRUE(rows[0].starts_with("a,dry,")) << rows[0];
+  EXPECT_TRUE(rows[2].starts_with("\"b, quoted\",dry,")) << rows[2];
+  EXPECT_NE(csv.find("# command: pendular sweep --speeds 0.1,0.3\n"), std::string::npos);
+  EXPECT_NE(csv.find("# timing: 4 runs in 1.500 s"), std::string::npos);
+  EXPECT_NE(csv.find("# case 'a'"), std::string::npos);
+  EXPECT_NE(csv.find("# restitution = 0.5  # --set contact.restitution=0.5"), std::string::npos);
+
+  TempFile file("sweep.csv", csv);
+  const auto back = read_sweep_csv(file.path());
+  ASSERT_EQ(back.size(), points.size());
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    EXPECT_EQ(back[i].case_name, points[i].case_name);
+    EXPECT_EQ(back[i].model, points[i].model);
+    EXPECT_EQ(back[i].outcome, points[i].outcome);
+    EXPECT_EQ(back[i].steps, points[i].steps);
+    EXPECT_NEAR(back[i].restitution, points[i].restitution, 1e-9);
+    EXPECT_EQ(back[i].speed, points[i].speed);
+    EXPECT_TRUE(std::isnan(back[i].stokes));
+  }
+}
+
+TEST(SweepCsv, MalformedTableNamesFileAndLine) {
+  TempFile file("bad.csv", "# c\nnot,the,header\n");
+  try {
+    (void)read_sweep_csv(file.path());
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string{e.what()}.find("bad.csv:2: error"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Plot, SweepFigureIsANonEmptyPng) {
+  if (!gnuplot_available()) GTEST_SKIP() << "gnuplot is not installed";
+  const std::vector<SweepCase> cases = {dry_case("a", 0.9), dry_case("b", 0.5)};
+  const auto points = run_sweep(sweep_jobs(cases, {}, {.speeds = few_speeds(), .stokes = {}}), 2);
+  TempFile file("sweep.csv", sweep_csv(points, cases, {"test", 0.0, 2}));
+  const auto dir = file.dir();
+  const PlotFiles f = plot_sweep(file.path(), dir / "fig4.png", dir / "fig4.svg");
+  EXPECT_TRUE(is_png(dir / "fig4.png"));
+  EXPECT_NE(slurp(dir / "fig4.svg").find("<svg"), std::string::npos);
+  EXPECT_EQ(f.script, dir / "fig4.gp");
+  EXPECT_NE(slurp(f.script).find("set multiplot layout 1,2"), std::string::npos);
+  EXPECT_NE(slurp(f.data).find("# case 'b', model 'dry'"), std::string::npos);
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+TEST(Plot, TrajectoryFigureIsANonEmptyPng) {
+  if (!gnuplot_available()) GTEST_SKIP() << "gnuplot is not installed";
+  const Config config = Config::defaults();
+  std::vector<TrajectorySample> samples;
+  (void)run_collision(collision_spec_from(config), &samples);
+  TempFile file("dry.csv", trajectory_csv(samples, config));
+  const auto dir = file.dir();
+  const PlotFiles f = plot_trajectories({{file.path(), ""}, {file.path(), "again"}},
+                                        dir / "fig3.png", dir / "fig3.svg");
+  EXPECT_TRUE(is_png(dir / "fig3.png"));
+  const std::string script = slurp(f.script);
+  EXPECT_NE(script.find("title 'dry'"), std::string::npos) << "label from model.name";
+  EXPECT_NE(script.find("title 'again'"), std::string::npos);
+  EXPECT_NE(script.find("dt 2"), std::string::npos) << "sphere 2 dashed";
+}
+
+TEST(Plot, MissingGnuplotIsARuntimeFailureAfterWritingTheScript) {
+  const std::vector<SweepCase> cases = {dry_case("a", 0.9)};
+  const auto points = run_sweep(sweep_jobs(cases, {}, {.speeds = {0.1}, .stokes = {}}), 1);
+  TempFile file("sweep.csv", sweep_csv(points, cases, {"test", 0.0, 1}));
+  const auto dir = file.dir();
+  try {
+    (void)plot_sweep(file.path(), dir / "fig4.png", dir / "fig4.svg",
+                     {.gnuplot = "/no/such/gnuplot"});
+    ADD_FAILURE() << "no error";
+  } catch (const RuntimeFailure& e) {
+    EXPECT_NE(std::string{e.what()}.find("'/no/such/gnuplot' not found"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "fig4.gp"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "fig4.png"));
+}
+
+TEST(Plot, GnuplotErrorsAreReported) {
+  // `false` runs but fails: the message names the script.
+  const std::vector<SweepCase> cases = {dry_case("a", 0.9)};
+  const auto points = run_sweep(sweep_jobs(cases, {}, {.speeds = {0.1}, .stokes = {}}), 1);
+  TempFile file("sweep.csv", sweep_csv(points, cases, {"test", 0.0, 1}));
+  const auto dir = file.dir();
+  if (!gnuplot_available("false")) GTEST_SKIP() << "no `false` program";
+  try {
+    (void)plot_sweep(file.path(), dir / "fig4.png", dir / "fig4.svg", {.gnuplot = "false"});
+    ADD_FAILURE() << "no error";
+  } catch (const RuntimeFailure& e) {
+    EXPECT_NE(std::string{e.what()}.find("gnuplot failed on"), std::string::npos) << e.what();
+    EXPECT_NE(std::string{e.what()}.find("exit status 1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CliSweep, WritesTheTableAndTheFigure) {
+  TempFile dir("unused", "");
+  const auto out = dir.dir() / "sweep-out";
+  const bool plot = gnuplot_available();
+  const auto r = run_pendular("sweep --speeds 0.1,0.2 --set contact.restitution=0.8 --out " +
+                              out.string() + (plot ? "" : " --no-plot"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("1 case × 1 model × 2 points = 2 runs"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find((out / "sweep.csv").string()), std::string::npos) << r.output;
+  const std::string csv = slurp(out / "sweep.csv");
+  EXPECT_NE(csv.find("# command: pendular sweep --speeds 0.1,0.2 --set contact.restitution=0.8"),
+            std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find("\ndefault,dry,"), std::string::npos) << csv;
+  if (plot) {
+    EXPECT_TRUE(is_png(out / "fig4.png"));
+  }
+  EXPECT_EQ(r.output.find("\r"), std::string::npos) << "no progress bar when stderr is no tty";
+}
+
+TEST(CliSweep, BadStokesSyntaxExitsWithUsage) {
+  const auto r = run_pendular("sweep --stokes 0.2:12 --no-plot --out /tmp/pendular-unused");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--stokes 0.2:12: error"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("MIN:MAX:N"), std::string::npos) << r.output;
+}
+
+TEST(CliSweep, StokesAndSpeedsExcludeEachOther) {
+  const auto r = run_pendular("sweep --stokes 1:2:2 --speeds 0.1 --no-plot");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+TEST(CliSweep, CaseFilesAreNamedByStem) {
+  TempFile f("soft.toml", "[contact]\nrestitution = 0.6\n");
+  const auto out = f.dir() / "o";
+  const auto r =
+      run_pendular("sweep " + f.path().string() + " --speeds 0.2 --no-plot --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string csv = slurp(out / "sweep.csv");
+  EXPECT_NE(csv.find("\nsoft,dry,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("# restitution = 0.6  # " + f.path().string() + ":2:15"), std::string::npos)
+      << csv;
+}
+
+}  // namespace
+}  // namespace pendular
