@@ -179,6 +179,7 @@ int run_sweep_command(const SweepArgs& a) {
   }
 
   const std::vector<SweepJob> jobs = sweep_jobs(cases, models, points);
+  if (jobs.empty()) throw InputError("error: the sweep has no cases to run");
   const unsigned hardware = std::max(1U, std::thread::hardware_concurrency());
   const auto threads = static_cast<unsigned>(
       std::min<std::size_t>(a.threads == 0 ? hardware : a.threads, jobs.size()));
@@ -204,9 +205,10 @@ int run_sweep_command(const SweepArgs& a) {
   const std::size_t per_pass = jobs.size() / (cases.size() * passes);
   const auto plural = [](std::size_t n) { return n == 1 ? "" : "s"; };
   std::cout << fmt::format(
-      "pendular sweep — {} case{} × {} model{} × {} point{} = {} runs in {:.2f} s on {} thread{}\n",
+      "pendular sweep — {} case{} × {} model{} × {} point{} = {} run{} in {:.2f} s on {} "
+      "thread{}\n",
       cases.size(), plural(cases.size()), passes, plural(passes), per_pass, plural(per_pass),
-      jobs.size(), elapsed, threads, plural(threads));
+      jobs.size(), plural(jobs.size()), elapsed, threads, plural(threads));
   std::cout << summary(results);
   std::cout << fmt::format("  table           {}\n", csv.string());
   if (!a.no_plot) {

@@ -10,6 +10,7 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <tuple>
 #include <thread>
 #include <utility>
 
@@ -131,6 +132,15 @@ std::vector<SweepJob> sweep_jobs(const std::vector<SweepCase>& cases,
         "--models {}: error: this build has no key '{}' to choose the pair model by; run each "
         "case with its own model (omit --models)",
         fmt::join(models, ","), model_key));
+  }
+  if (const OptionSpec* spec = find_option(model_key); spec != nullptr) {
+    for (const std::string& m : models) {
+      if (!spec->choices.empty() &&
+          std::find(spec->choices.begin(), spec->choices.end(), m) == spec->choices.end()) {
+        throw InputError(fmt::format("--models: error: unknown model '{}'; valid: {}", m,
+                                     describe_valid(*spec)));
+      }
+    }
   }
   for (const double u : points.speeds) {
     if (!std::isfinite(u) || u <= 0.0)
@@ -273,22 +283,28 @@ std::vector<SweepPoint> run_sweep(const std::vector<SweepJob>& jobs, unsigned th
 }
 
 std::vector<SweepCase> default_sweep_cases() {
-  // The paper's Fig. 4 (SS 316 with the 3000 cP / 0.20 mm and 10000 cP / 0.28 mm oils) goes here
-  // once the wet models and liquid.viscosity exist; until then the built-in dry default.
-  Config config = Config::defaults();
-  std::string name = config.case_name();
-  return {SweepCase{std::move(name), std::move(config)}};
+  // The paper's Fig. 4: SS 316 spheres, sphere 2 coated with 3000 cP / 0.20 mm or
+  // 10000 cP / 0.28 mm silicone oil (examples/stokes-cradle-ss-*.toml hold the same cases).
+  std::vector<SweepCase> cases;
+  for (const auto& [name, viscosity, film] :
+       {std::tuple{"ss-3000cp", "3.0", "0.20e-3"}, std::tuple{"ss-10000cp", "10.0", "0.28e-3"}}) {
+    Config config = Config::defaults();
+    config.apply_override(std::string{"name=\""} + name + "\"");
+    config.apply_override(std::string{"liquid.viscosity="} + viscosity);
+    config.apply_override(std::string{"sphere2.film_thickness="} + film);
+    config.validate();
+    cases.push_back(SweepCase{name, std::move(config)});
+  }
+  return cases;
 }
 
 std::vector<std::string> default_sweep_models() {
-  // The paper's four: {"easo", "washino", "davis-og", "davis-pgt"}, once model.name exists.
-  return {};
+  return {"easo", "washino", "davis-og", "davis-pgt"};
 }
 
 SweepPoints default_sweep_points() {
-  // The paper's axis, once the default cases have a viscosity:
-  // {.speeds = {}, .stokes = stokes_values({0.2, 12.0, 24})}.
-  return {};
+  // The paper's Fig. 4 axis: St 0.2-12, 40 log-spaced points.
+  return {.speeds = {}, .stokes = stokes_values({0.2, 12.0, 40})};
 }
 
 }  // namespace pendular
