@@ -294,19 +294,23 @@ TEST(Plot, GnuplotErrorsAreReported) {
 }
 
 TEST(CliSweep, WritesTheTableAndTheFigure) {
+  // An explicit case: the built-in default sweep (no CONFIG) is the paper's, too long for a test.
   TempFile dir("unused", "");
   const auto out = dir.dir() / "sweep-out";
   const bool plot = gnuplot_available();
-  const auto r = run_pendular("sweep --speeds 0.1,0.2 --set contact.restitution=0.8 --out " +
-                              out.string() + (plot ? "" : " --no-plot"));
+  const std::string example = std::string{PENDULAR_SOURCE_DIR} + "/examples/stokes-cradle-ss.toml";
+  const auto r =
+      run_pendular("sweep " + example + " --speeds 0.1,0.2 --set contact.restitution=0.8 --out " +
+                   out.string() + (plot ? "" : " --no-plot"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("1 case × 1 model × 2 points = 2 runs"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find((out / "sweep.csv").string()), std::string::npos) << r.output;
   const std::string csv = slurp(out / "sweep.csv");
-  EXPECT_NE(csv.find("# command: pendular sweep --speeds 0.1,0.2 --set contact.restitution=0.8"),
+  EXPECT_NE(csv.find("# command: pendular sweep " + example +
+                     " --speeds 0.1,0.2 --set contact.restitution=0.8"),
             std::string::npos)
       << csv;
-  EXPECT_NE(csv.find("\ndefault,dry,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nstokes-cradle-ss,dry,"), std::string::npos) << csv;
   if (plot) {
     EXPECT_TRUE(is_png(out / "fig4.png"));
   }

@@ -10,8 +10,8 @@
 #include <limits>
 #include <mutex>
 #include <optional>
-#include <tuple>
 #include <thread>
+#include <tuple>
 #include <utility>
 
 #include "pendular/core/constants.hpp"
