@@ -236,6 +236,14 @@ std::vector<SweepPoint> run_sweep(const std::vector<SweepJob>& jobs, unsigned th
   if (threads == 0) threads = std::max(1U, std::thread::hardware_concurrency());
   const auto workers = static_cast<unsigned>(std::min<std::size_t>(threads, total));
 
+  // Slow impacts take the most steps (approach and bridge both last ~1/u): start them first so
+  // that no long run is left alone at the end. Results still go to their job's index.
+  std::vector<std::size_t> order(total);
+  for (std::size_t i = 0; i < total; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return jobs[a].spec.impact_speed < jobs[b].spec.impact_speed;
+  });
+
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::mutex mutex;  // guards `done`, `error` and the progress callback
@@ -245,8 +253,9 @@ std::vector<SweepPoint> run_sweep(const std::vector<SweepJob>& jobs, unsigned th
   const auto work = [&] {
     for (;;) {
       if (failed.load(std::memory_order_relaxed)) return;
-      const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
-      if (i >= total) return;
+      const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
+      if (k >= total) return;
+      const std::size_t i = order[k];
       try {
         try {
           results[i] = run_sweep_job(jobs[i]);

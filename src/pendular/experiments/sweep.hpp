@@ -96,9 +96,10 @@ using SweepProgress = std::function<void(std::size_t done, std::size_t total)>;
 SweepPoint run_sweep_job(const SweepJob& job);
 
 /// Runs all jobs on `threads` threads (0: std::thread::hardware_concurrency()), each thread taking
-/// the next job from an atomic counter; results are stored by job index, so the output order is
-/// that of `jobs` whatever the scheduling. The first failure stops the sweep and is rethrown
-/// (InputError or RuntimeFailure, its message prefixed with the job it came from).
+/// the next job from an atomic counter, slowest impacts first (they take the most steps); results
+/// are stored by job index, so the output order is that of `jobs` whatever the scheduling. The
+/// first failure stops the sweep and is rethrown (InputError or RuntimeFailure, its message
+/// prefixed with the job it came from).
 std::vector<SweepPoint> run_sweep(const std::vector<SweepJob>& jobs, unsigned threads = 0,
                                   const SweepProgress& progress = {});
 
