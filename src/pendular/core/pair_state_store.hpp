@@ -32,14 +32,14 @@ struct PairKeyHash {
 
 /// Per-pair history. Plain data; each contact or liquid model reads and writes its own fields.
 struct PairState {
-  bool in_contact = false;          ///< solids overlapped at the last evaluation
-  bool ever_touched = false;        ///< solids have overlapped at some time (Easo bridge formation)
-  bool bridge_formed = false;       ///< a liquid bridge joins the pair
-  double bridge_volume = 0.0;       ///< m^3 of liquid in the bridge
-  double liquid_from_low = 0.0;     ///< m^3 given to the bridge by the lower-id particle
-  double liquid_from_high = 0.0;    ///< m^3 given by the higher-id particle
-  bool rebounded = false;           ///< a hard-sphere rebound fired during the current encounter
-  double last_contact_force = 0.0;  ///< N, solid contact force at the last evaluation
+  bool in_contact = false;        ///< solids overlapped at the last evaluation
+  bool ever_touched = false;      ///< solids have overlapped at some time (Easo bridge formation)
+  bool bridge_formed = false;     ///< a liquid bridge joins the pair
+  double bridge_volume = 0.0;     ///< m^3 of liquid in the bridge
+  double liquid_from_low = 0.0;   ///< m^3 given to the bridge by the lower-id particle
+  double liquid_from_high = 0.0;  ///< m^3 given by the higher-id particle
+  bool rebounded = false;         ///< a hard-sphere rebound fired during the current encounter
+  double contact_spring_force = 0.0;  ///< N, elastic part of the last solid contact force
   bool has_previous_margin = false;
   double previous_margin = 0.0;  ///< gap - rebound gap at the last evaluation (Davis models)
 };

@@ -218,7 +218,7 @@ CollisionResult run_collision(const CollisionSpec& spec,
   while (sim.step_count() < max_steps) {
     const double t_before = sim.time();
     const double gap_before = gap;
-    sim.step(&log);
+    sim.step(trajectory != nullptr ? &log : nullptr);
     const ParticleStore& p = sim.particles();
     if (!is_finite(p.position[0]) || !is_finite(p.position[1]) || !is_finite(p.velocity[0]) ||
         !is_finite(p.velocity[1])) {
@@ -265,7 +265,8 @@ CollisionResult run_collision(const CollisionSpec& spec,
       result.outcome = CollisionOutcome::rebound;
       break;
     }
-    if (interacting && is_bound(sim)) {
+    // The bound test integrates the capillary force: every 32 steps is often enough.
+    if (interacting && sim.step_count() % 32 == 0 && is_bound(sim)) {
       result.outcome = CollisionOutcome::agglomerate;
       break;
     }

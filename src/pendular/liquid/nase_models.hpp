@@ -96,7 +96,11 @@ struct NaseBridgeModel {
       state.ever_touched = true;
       r.contact = law.normal_force(g, m, -g.gap);
     }
-    state.last_contact_force = r.contact;
+    if (state.in_contact) {
+      PairGeometry at_rest = g;  // the spring part alone bounds the stored elastic energy
+      at_rest.approach_speed = 0.0;
+      state.contact_spring_force = law.normal_force(at_rest, m, -g.gap);
+    }
     if (!state.bridge_formed) {
       const double from_i = candidate_share_i(g, liquid.film_i);
       const double from_j = candidate_share_j(g, liquid.film_j);
@@ -120,45 +124,44 @@ struct NaseBridgeModel {
     return r;
   }
 
-  /// True if the pair can never separate past the rupture distance (or, approaching without
-  /// capillary attraction, never reach solid contact): viscous and capillary forces only take
-  /// momentum away outside contact, and the momentum to cross gaps a..b is int c(h) dh.
+  /// True if the pair can provably never separate past the rupture distance d. Outside
+  /// contact only viscous (dissipative) and capillary (attractive) forces act, so leaving from
+  /// gap a takes at least the momentum C(a) = int_a^d c(h) dh. A pair still approaching or in
+  /// contact must first leave the contact, with a kinetic energy at most its kinetic energy now
+  /// plus the elastic energy stored (at most F_spring delta) plus the capillary work on the way
+  /// in; if even that momentum is below C(0), it stays (PHYSICS.md §4, "agglomerate").
   [[nodiscard]] bool provably_bound(const PairGeometry& g, const PairState& state,
                                     const PairLiquid& /*liquid*/) const noexcept {
     if (!state.bridge_formed || state.bridge_volume < min_active_bridge_volume) return false;
-    if (params.capillary && escape_energy_exceeds_kinetic(g, state)) return true;
-    if (g.gap < 0.0) return false;
     const double c = viscous_prefactor(params.liquid.viscosity, g.effective_radius);
-    const double momentum = g.effective_mass * std::abs(g.approach_speed);
     const double h_floor = floor_gap(g);
-    if (g.approach_speed < 0.0) {
-      const double d = rupture_distance(g, state.bridge_volume);
-      return momentum < c * nase_phi_integral(g.gap, d, h_floor);
+    const double d = rupture_distance(g, state.bridge_volume);
+    const double m = g.effective_mass;
+    const double u = g.approach_speed;
+    if (g.gap >= d) return false;
+    if (g.gap >= 0.0 && u < 0.0) return m * -u < c * nase_phi_integral(g.gap, d, h_floor);
+    double energy = 0.5 * m * u * u;
+    if (g.gap < 0.0) {
+      energy += std::abs(state.contact_spring_force) * -g.gap;
+    } else if (params.capillary) {
+      energy += 1.1 * capillary_work(g, state.bridge_volume, 0.0, g.gap);  // 10%: quadrature
     }
-    return !params.capillary && momentum < c * nase_phi_integral(0.0, g.gap, h_floor);
+    return std::sqrt(2.0 * m * energy) < c * nase_phi_integral(0.0, d, h_floor);
   }
 
-  /// Energy test: the kinetic energy plus the elastic energy stored in the contact (at most
-  /// F delta for a stiffening spring) is less than the work against the capillary force alone
-  /// from the current gap to rupture, so the pair cannot escape (viscous forces only dissipate).
-  [[nodiscard]] bool escape_energy_exceeds_kinetic(const PairGeometry& g,
-                                                   const PairState& state) const noexcept {
-    const double d = rupture_distance(g, state.bridge_volume);
-    const double start = std::max(g.gap, 0.0);
-    if (start >= d) return false;
-    constexpr int intervals = 32;  // Simpson's rule on a smooth, monotone integrand
-    const double step = (d - start) / intervals;
+  /// Work of the (attractive) capillary force between gaps a < b, Simpson's rule.
+  [[nodiscard]] double capillary_work(const PairGeometry& g, double bridge_volume, double a,
+                                      double b) const noexcept {
+    constexpr int intervals = 32;
+    const double step = (b - a) / intervals;
     double work = 0.0;
     PairGeometry at = g;
     for (int k = 0; k <= intervals; ++k) {
-      at.gap = start + k * step;
+      at.gap = a + k * step;
       const double weight = (k == 0 || k == intervals) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
-      work += weight * -capillary_force(at, state.bridge_volume);
+      work += weight * -capillary_force(at, bridge_volume);
     }
-    work *= step / 3.0;
-    const double kinetic = 0.5 * g.effective_mass * g.approach_speed * g.approach_speed;
-    const double elastic = g.gap < 0.0 ? std::abs(state.last_contact_force) * -g.gap : 0.0;
-    return kinetic + elastic < 0.9 * work;  // 10% margin for the quadrature
+    return work * step / 3.0;
   }
 };
 
