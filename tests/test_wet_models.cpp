@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pendular/experiments/collision.hpp"
@@ -191,6 +192,30 @@ TEST(WetCollision, ReportsStokesAndCapillaryNumbers) {
   ASSERT_TRUE(r.capillary_number.has_value());
   EXPECT_NEAR(*r.capillary_number, 3 * 3.0 * 0.18 * 0.00635 / (0.021 * 2e-4),
               1e-6 * *r.capillary_number);
+}
+
+}  // namespace
+}  // namespace pendular
+
+namespace pendular {
+namespace {
+
+TEST(AdaptiveStepping, AgreesWithFixedStepWithin1e3) {
+  for (const std::string model : {"easo", "washino", "davis-og", "davis-pgt"}) {
+    for (const auto& [mu, film] : {std::pair{3.0, 2e-4}, std::pair{10.0, 2.8e-4}}) {
+      for (double st : {0.8, 2.0, 5.0, 12.0}) {
+        CollisionSpec fixed = wet_pair(model, mu, film, st);
+        fixed.adaptive = false;
+        CollisionSpec adaptive = fixed;
+        adaptive.adaptive = true;
+        const CollisionResult a = run_collision(adaptive);
+        const CollisionResult f = run_collision(fixed);
+        EXPECT_EQ(a.outcome, f.outcome) << model << " mu " << mu << " St " << st;
+        EXPECT_NEAR(a.restitution, f.restitution, 1e-3) << model << " mu " << mu << " St " << st;
+        EXPECT_LE(a.steps, f.steps);
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -23,6 +23,9 @@ class Simulation {
   /// Advances one time step. If `log` is given it receives every evaluated pair of this step.
   void step(PairLog* log = nullptr);
 
+  /// Changes the step from the next step on (adaptive stepping); forces stay as evaluated.
+  void set_time_step(double dt) noexcept { time_step_ = dt; }
+
   [[nodiscard]] const ParticleStore& particles() const noexcept { return particles_; }
   [[nodiscard]] const PairStateStore& pair_states() const noexcept { return pair_states_; }
   [[nodiscard]] double time() const noexcept { return time_; }

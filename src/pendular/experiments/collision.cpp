@@ -8,6 +8,7 @@
 
 #include "pendular/core/error.hpp"
 #include "pendular/engine/simulation.hpp"
+#include "pendular/integrate/adaptive_step.hpp"
 #include "pendular/liquid/film.hpp"
 
 namespace pendular {
@@ -211,13 +212,36 @@ CollisionResult run_collision(const CollisionSpec& spec,
   double approach_before = spec.impact_speed;
   double gap = initial_gap;
   double contact_start = 0.0;
-  const double dt = spec.time_step;
-  const auto max_steps = static_cast<std::uint64_t>(std::ceil(spec.max_time / dt));
+  const AdaptiveStepPolicy step_policy{spec.time_step, spec.max_time_step, spec.step_tolerance};
+  // Step length for the coming step: the base step, or (adaptive) as long as the distance to
+  // the pair's next event and its speed change allow.
+  const auto next_step = [&](const Simulation& engine) {
+    if (!spec.adaptive) return spec.time_step;
+    const ParticleStore& q = engine.particles();
+    const PairGeometry g =
+        make_pair_geometry(q.position[0], q.position[1], q.velocity[0], q.velocity[1], q.radius[0],
+                           q.radius[1], q.mass[0], q.mass[1]);
+    double l1 = q.liquid_volume[0];
+    double l2 = q.liquid_volume[1];
+    const PairLiquid liquid{l1, l2};
+    const PairState* state = engine.pair_states().find(q.id[0], q.id[1]);
+    const double acceleration = q.force[0].x * q.inverse_mass[0] - q.force[1].x * q.inverse_mass[1];
+    return std::visit(
+        [&](const auto& model) {
+          const EventGaps events = model.event_gaps(g, state, liquid);
+          return adaptive_pair_step(step_policy, g.gap, g.approach_speed, acceleration,
+                                    {s.film_touch_gap, events[0], events[1]});
+        },
+        s.model);
+  };
   if (trajectory != nullptr) trajectory->clear();
 
-  while (sim.step_count() < max_steps) {
+  // Half a base step of slack so that a fixed-step run makes exactly ceil(max_time / dt) steps.
+  while (sim.time() < spec.max_time - 0.5 * spec.time_step) {
     const double t_before = sim.time();
     const double gap_before = gap;
+    const double dt = next_step(sim);
+    sim.set_time_step(dt);
     sim.step(trajectory != nullptr ? &log : nullptr);
     const ParticleStore& p = sim.particles();
     if (!is_finite(p.position[0]) || !is_finite(p.position[1]) || !is_finite(p.velocity[0]) ||

@@ -31,6 +31,9 @@ struct CollisionSpec {
   FixedReboundGap fixed_gap;                   ///< davis-og
   GlassTransitionReboundGap glass_transition;  ///< davis-pgt
   double time_step = 1e-7;                     ///< s
+  bool adaptive = true;                        ///< run.adaptive_time_step
+  double max_time_step = 1e-5;                 ///< s, bound of the adaptive step
+  double step_tolerance = 0.02;                ///< run.step_tolerance
   double max_time = 1.0;                       ///< s
   std::optional<double> initial_gap;           ///< m; default just outside the model's force range
 };

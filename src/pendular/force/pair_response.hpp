@@ -1,6 +1,7 @@
 #pragma once
 // What a pair model returns for one pair: the normal force split by physical origin, so that
 // trajectories can report each part, and whether the pair's history can be dropped.
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -18,6 +19,10 @@ struct PairResponse {
 
   [[nodiscard]] double normal_total() const noexcept { return contact + viscous + capillary; }
 };
+
+/// Gaps (m) at which a pair model's force changes character (bridge onset and rupture, film
+/// edge, rebound gap); 0 for none. Adaptive stepping crosses them at the base step.
+using EventGaps = std::array<double, 2>;
 
 /// One evaluated pair, for observers such as the collision trajectory.
 struct PairRecord {

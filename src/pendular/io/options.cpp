@@ -206,6 +206,28 @@ std::vector<OptionSpec> build_table() {
                open_closed(0, 1e3),
                {},
                "simulated-time limit; a run stops earlier once its outcome is decided"});
+  t.push_back({"run.adaptive_time_step",
+               OptionType::boolean,
+               true,
+               "",
+               {},
+               {},
+               "lengthen the step between events (film touch, bridge onset/rupture, contact)"});
+  t.push_back({"run.max_time_step",
+               OptionType::real,
+               1e-5,
+               "s",
+               open_closed(0, 1e-3),
+               {},
+               "largest adaptive step"});
+  t.push_back({"run.step_tolerance",
+               OptionType::real,
+               0.02,
+               "-",
+               open_closed(0, 0.5),
+               {},
+               "adaptive step: largest fraction of the distance to the next event, and of the "
+               "approach speed, covered or changed in one step"});
   t.push_back({"run.initial_gap",
                OptionType::real,
                std::monostate{},

@@ -58,6 +58,13 @@ struct DavisModelBase {
     return film_gap(g, l);
   }
 
+  /// The film edge H and the rebound gap h_min(u).
+  [[nodiscard]] EventGaps event_gaps(const PairGeometry& g, const PairState*,
+                                     const PairLiquid& l) const noexcept {
+    const double film = film_gap(g, l);
+    return {film, rebound_gap.at(film, g.approach_speed, liquid, g.effective_radius)};
+  }
+
   template <ContactLaw Law>
   [[nodiscard]] PairResponse evaluate(const Law& /*law*/, const PairGeometry& g,
                                       const PairMaterial& m, PairState& state, PairLiquid& l,

@@ -18,6 +18,12 @@ struct DryModel {
     return 0.0;
   }
 
+  /// Only solid contact (gap 0, always an event) changes the force.
+  [[nodiscard]] EventGaps event_gaps(const PairGeometry&, const PairState*,
+                                     const PairLiquid&) const noexcept {
+    return {0.0, 0.0};
+  }
+
   /// A dry pair is never bound: the elastic contact always gives the momentum back.
   [[nodiscard]] bool provably_bound(const PairGeometry&, const PairState&,
                                     const PairLiquid&) const noexcept {

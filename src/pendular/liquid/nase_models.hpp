@@ -70,6 +70,14 @@ struct NaseBridgeModel {
     }
   }
 
+  /// Bridge onset (washino) and rupture.
+  [[nodiscard]] EventGaps event_gaps(const PairGeometry& g, const PairState* state,
+                                     const PairLiquid& liquid) const noexcept {
+    const bool bridged = state != nullptr && state->bridge_formed;
+    return {interaction_range(g, liquid),
+            bridged ? rupture_distance(g, state->bridge_volume) : 0.0};
+  }
+
   [[nodiscard]] double capillary_force(const PairGeometry& g, double bridge_volume) const noexcept {
     const LiquidProperties& l = params.liquid;
     if constexpr (Onset == BridgeOnset::first_solid_contact) {

@@ -23,6 +23,8 @@ concept PairModel = requires(const M model, const HertzContact& law, const PairG
   noexcept->std::same_as<PairResponse>;
   { model.provably_bound(g, s, l) }
   noexcept->std::same_as<bool>;
+  { model.event_gaps(g, &s, l) }
+  noexcept->std::same_as<EventGaps>;
 };
 
 using AnyPairModel = std::variant<DryModel, EasoModel, WashinoModel, DavisOgModel, DavisPgtModel>;
