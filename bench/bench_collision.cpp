@@ -1,6 +1,8 @@
 // Google Benchmark: the cost of one engine step of a two-sphere contact and of a full collision.
 #include <benchmark/benchmark.h>
 
+#include <string>
+
 #include "pendular/engine/simulation.hpp"
 #include "pendular/experiments/collision.hpp"
 
@@ -46,6 +48,20 @@ void BM_FullDryCollision(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(run_collision(spec).restitution);
 }
 BENCHMARK(BM_FullDryCollision)->Unit(benchmark::kMillisecond);
+
+/// One full wet collision of the paper's SS / 3000 cP case at St = 2.7, per model; the second
+/// argument switches adaptive stepping off (1) to show what it saves.
+void BM_FullWetCollision(benchmark::State& state) {
+  static const char* const models[] = {"easo", "washino", "davis-og", "davis-pgt"};
+  CollisionSpec spec = stainless_pair();
+  spec.pair_model = models[state.range(0)];
+  spec.target.film_thickness = 0.20e-3;
+  spec.nase.liquid.viscosity = 3.0;
+  spec.adaptive = state.range(1) == 0;
+  state.SetLabel(std::string{spec.pair_model} + (spec.adaptive ? " adaptive" : " fixed dt"));
+  for (auto _ : state) benchmark::DoNotOptimize(run_collision(spec).restitution);
+}
+BENCHMARK(BM_FullWetCollision)->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace pendular
