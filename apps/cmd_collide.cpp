@@ -1,8 +1,10 @@
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "commands.hpp"
 #include "pendular/core/error.hpp"
@@ -10,6 +12,8 @@
 #include "pendular/io/atomic_file.hpp"
 #include "pendular/io/collision_output.hpp"
 #include "pendular/io/options.hpp"
+#include "pendular/io/plot.hpp"
+#include "pendular/liquid/pair_model.hpp"
 
 namespace pendular::cli {
 
@@ -19,31 +23,110 @@ struct CollideArgs {
   std::vector<std::string> overrides;
   bool json = false;
   std::string trajectory;
+  std::string plot;
+  std::string models;  ///< comma-separated model.name values; empty: the config's own
+};
+
+/// `base` with "-SUFFIX" inserted before the extension: traj.csv -> traj-easo.csv.
+std::filesystem::path with_suffix(const std::filesystem::path& base, const std::string& suffix) {
+  return base.parent_path() / (base.stem().string() + "-" + suffix + base.extension().string());
+}
+
+std::vector<std::string> split_models(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream in(list);
+  for (std::string name; std::getline(in, name, ',');) {
+    if (name.empty()) continue;
+    AnyPairModel probe;
+    if (!make_pair_model(name, probe)) {
+      throw InputError(fmt::format("--models: unknown model '{}'; valid: {}", name,
+                                   fmt::join(pair_model_names(), ", ")));
+    }
+    out.push_back(name);
+  }
+  if (out.empty())
+    throw InputError("--models: give at least one model, e.g. --models easo,davis-pgt");
+  return out;
+}
+
+struct Run {
+  Config config;
+  CollisionResult result;
+  std::filesystem::path trajectory;  ///< where its trajectory was written, if anywhere
 };
 
 int run_collide(const CollideArgs& a) {
-  const Config config = load_config(a.config, a.overrides);
-  const CollisionSpec spec = collision_spec_from(config);
-  if (const auto problem = time_step_problem(spec)) config.fail("run.time_step", *problem);
+  const Config base = load_config(a.config, a.overrides);
+  const bool several = !a.models.empty();
+  std::vector<Config> configs;
+  if (several) {
+    for (const std::string& model : split_models(a.models)) {
+      Config c = base;
+      c.apply_override("model.name=" + model);
+      c.validate();
+      configs.push_back(std::move(c));
+    }
+  } else {
+    configs.push_back(base);
+  }
 
-  std::vector<TrajectorySample> trajectory;
-  const CollisionResult result = run_collision(spec, a.trajectory.empty() ? nullptr : &trajectory);
-  if (!a.trajectory.empty())
-    write_file_atomically(a.trajectory, trajectory_csv(trajectory, config));
+  // Check every run before starting any, so a bad combination fails at once.
+  std::vector<CollisionSpec> specs;
+  for (const Config& c : configs) {
+    specs.push_back(collision_spec_from(c));
+    if (const auto problem = time_step_problem(specs.back())) c.fail("run.time_step", *problem);
+  }
+
+  const std::filesystem::path plot_png = a.plot;
+  std::vector<Run> runs;
+  for (std::size_t k = 0; k < configs.size(); ++k) {
+    std::filesystem::path traj_path;
+    if (!a.trajectory.empty()) {
+      traj_path = several ? with_suffix(a.trajectory, specs[k].pair_model)
+                          : std::filesystem::path{a.trajectory};
+    } else if (!a.plot.empty()) {
+      traj_path = with_suffix(plot_png.parent_path() / (plot_png.stem().string() + ".csv"),
+                              specs[k].pair_model);
+    }
+    std::vector<TrajectorySample> samples;
+    CollisionResult result = run_collision(specs[k], traj_path.empty() ? nullptr : &samples);
+    if (!traj_path.empty()) write_file_atomically(traj_path, trajectory_csv(samples, configs[k]));
+    runs.push_back({configs[k], std::move(result), traj_path});
+  }
+
+  std::vector<std::filesystem::path> written;
+  if (!a.plot.empty()) {
+    std::vector<TrajectorySeries> series;
+    for (const Run& r : runs) series.push_back({r.trajectory, r.config.text("model.name")});
+    std::filesystem::path svg = plot_png;
+    svg.replace_extension(".svg");
+    const PlotFiles files = plot_trajectories(series, plot_png, svg);
+    written = {files.png, files.svg, files.script};
+  }
 
   if (a.json) {
-    std::cout << collision_json(result, config).dump(2) << '\n';
+    nlohmann::json out = nlohmann::json::array();
+    for (const Run& r : runs) out.push_back(collision_json(r.result, r.config));
+    std::cout << (several ? out : out[0]).dump(2) << '\n';
   } else {
-    std::cout << collision_summary(result, config);
-    if (!a.trajectory.empty()) std::cout << fmt::format("  trajectory      {}\n", a.trajectory);
+    for (const Run& r : runs) {
+      std::cout << collision_summary(r.result, r.config);
+      if (!r.trajectory.empty())
+        std::cout << fmt::format("  trajectory      {}\n", r.trajectory.string());
+    }
+    for (const auto& path : written)
+      std::cout << fmt::format("  figure          {}\n", path.string());
   }
-  if (result.outcome == CollisionOutcome::undecided) {
+  int code = 0;
+  for (const Run& r : runs) {
+    if (r.result.outcome != CollisionOutcome::undecided) continue;
     std::cerr << fmt::format(
-        "warning: the outcome was not decided within run.max_time = {} s; raise run.max_time\n",
-        spec.max_time);
-    return static_cast<int>(ExitCode::undecided);
+        "warning: {}: the outcome was not decided within run.max_time = {} s; raise "
+        "run.max_time\n",
+        r.config.text("model.name"), r.config.real("run.max_time"));
+    code = static_cast<int>(ExitCode::undecided);
   }
-  return 0;
+  return code;
 }
 }  // namespace
 
@@ -53,8 +136,15 @@ Command add_collide(CLI::App& app) {
   sub->add_option("config", args->config,
                   "TOML case file (default: built-in stainless-steel case)");
   sub->add_option("--set", args->overrides, "override a key: --set sphere1.speed=0.2 (repeatable)");
-  sub->add_flag("--json", args->json, "print one JSON object instead of the summary");
-  sub->add_option("--trajectory", args->trajectory, "write t, x1, x2, v1, v2, gap, forces as CSV");
+  sub->add_flag("--json", args->json,
+                "print one JSON object instead of the summary (with --models: an array)");
+  sub->add_option("--trajectory", args->trajectory,
+                  "write t, x1, x2, v1, v2, gap, forces as CSV (with --models: FILE-MODEL.csv)");
+  sub->add_option("--plot", args->plot,
+                  "draw the paper's Fig. 3 (displacements vs time since the films touched) to "
+                  "FILE.png and FILE.svg");
+  sub->add_option("--models", args->models,
+                  "comma-separated models to run the same case with, overlaid by --plot");
   sub->footer(options_help());
   return [args] { return run_collide(*args); };
 }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "pendular/io/plot.hpp"
 #include "test_support.hpp"
 
 namespace pendular {
@@ -95,6 +96,35 @@ TEST(Cli, ModelsListsLawsAndParameters) {
   EXPECT_NE(r.output.find("hertz"), std::string::npos);
   EXPECT_NE(r.output.find("hooke"), std::string::npos);
   EXPECT_NE(r.output.find("contact.restitution"), std::string::npos);
+}
+
+TEST(Cli, ModelsOverlayWritesOneTrajectoryPerModelAndFig3) {
+  TempFile dir("unused", "");
+  const auto png = dir.dir() / "figs" / "fig3.png";
+  const std::string example =
+      std::string{PENDULAR_SOURCE_DIR} + "/examples/stokes-cradle-ss-3000cp.toml";
+  const bool plot = gnuplot_available();
+  const auto r = run_pendular("collide " + example + " --json --models easo,davis-pgt" +
+                              (plot ? " --plot " + png.string() : ""));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output.substr(r.output.find('[')));
+  ASSERT_EQ(j.size(), 2U);
+  EXPECT_EQ(j[0]["model"], "easo/hertz");
+  EXPECT_EQ(j[1]["model"], "davis-pgt/hertz");
+  EXPECT_NEAR(j[0]["stokes"].get<double>(), 2.70, 0.01);
+  if (plot) {
+    EXPECT_GT(std::filesystem::file_size(png), 1000U);
+    EXPECT_TRUE(std::filesystem::exists(dir.dir() / "figs" / "fig3-easo.csv"));
+    EXPECT_TRUE(std::filesystem::exists(dir.dir() / "figs" / "fig3-davis-pgt.csv"));
+  }
+}
+
+TEST(Cli, UnknownModelInModelsListsTheValidOnes) {
+  const auto r = run_pendular("collide --models easo,nase");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown model 'nase'; valid: dry, easo, washino, davis-og, davis-pgt"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(Cli, UnknownSubcommandIsAUsageError) {

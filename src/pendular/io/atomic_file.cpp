@@ -20,6 +20,10 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     std::filesystem::remove(tmp, ignored);
     throw RuntimeFailure(fmt::format("{}: error: cannot {}: {}", path.string(), what, reason));
   };
+  if (!path.parent_path().empty()) {
+    std::error_code dir_error;
+    std::filesystem::create_directories(path.parent_path(), dir_error);  // failure shows below
+  }
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) fail("create output file");
   const bool written = std::fwrite(contents.data(), 1, contents.size(), f) == contents.size();
