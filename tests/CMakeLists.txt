@@ -7,6 +7,7 @@ add_executable(pendular_tests
   test_cli.cpp
   test_sweep.cpp
   test_wet_models.cpp
+  test_tangential_viscous.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)
 target_compile_definitions(pendular_tests PRIVATE

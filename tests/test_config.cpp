@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pendular/core/error.hpp"
+#include "pendular/experiments/collision_spec.hpp"
 #include "pendular/io/config.hpp"
 #include "test_support.hpp"
 
@@ -125,6 +126,47 @@ TEST(Config, FilmAndLiquidContentAreExclusive) {
   EXPECT_NE(m.find("case.toml:3:18: error: key 'sphere2.liquid_content': give either"),
             std::string::npos)
       << m;
+}
+
+TEST(Config, WetModelKeysAreRangeChecked) {
+  EXPECT_NE(load_error("[liquid]\nviscosity = -3\n")
+                .find("case.toml:2:13: error: key 'liquid.viscosity': -3 is out of range; valid: "
+                      "(0, 1000000] Pa s"),
+            std::string::npos);
+  EXPECT_NE(load_error("[model]\nglass_transition_pressure = 0\n")
+                .find("key 'model.glass_transition_pressure': 0 is out of range"),
+            std::string::npos);
+  EXPECT_NE(load_error("[model]\nmin_gap_ratio = 1.0\n")
+                .find("key 'model.min_gap_ratio': 1 is out of range; valid: (0, 1)"),
+            std::string::npos);
+  const std::string m = load_error("[model]\nname = \"nase\"\n");
+  EXPECT_NE(m.find("unknown value \"nase\"; valid: one of dry, easo, washino, davis-og, davis-pgt"),
+            std::string::npos)
+      << m;
+}
+
+TEST(Config, DavisWithoutFilmAndMinGapBeyondFilmAreRefused) {
+  TempFile dry("dry.toml", "[model]\nname = \"davis-og\"\n");
+  const Config c = Config::load(dry.path());
+  try {
+    collision_spec_from(c);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string{e.what()}.find("key 'sphere2.film_thickness': model davis-og acts only "
+                                         "through the liquid films"),
+              std::string::npos)
+        << e.what();
+  }
+  TempFile gap("gap.toml",
+               "[sphere2]\nfilm_thickness = 1e-4\n[model]\nname = \"davis-og\"\nmin_gap = 2e-4\n");
+  try {
+    collision_spec_from(Config::load(gap.path()));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string{e.what()}.find("gap.toml:5:11: error: key 'model.min_gap'"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Config, OverridesUseDottedKeysAndTomlValues) {

@@ -17,6 +17,7 @@ std::size_t ParticleStore::add(const ParticleInit& init) {
   radius.push_back(init.radius);
   mass.push_back(m);
   inverse_mass.push_back(1.0 / m);
+  inverse_inertia.push_back(1.0 / (0.4 * m * init.radius * init.radius));
   liquid_volume.push_back(init.liquid_volume);
   material.push_back(init.material);
   return id.size() - 1;

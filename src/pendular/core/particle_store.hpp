@@ -44,6 +44,7 @@ class ParticleStore {
   std::vector<double> radius;          ///< m
   std::vector<double> mass;            ///< kg
   std::vector<double> inverse_mass;    ///< 1/kg, precomputed for the integrator
+  std::vector<double> inverse_inertia; ///< 1/(kg m^2), solid sphere I = 2/5 m r^2
   std::vector<double> liquid_volume;   ///< m^3 in the particle's film
   std::vector<MaterialIndex> material;
 

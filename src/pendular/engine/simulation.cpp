@@ -18,13 +18,13 @@ Simulation::Simulation(ParticleStore particles, MaterialPairTable materials, Any
 }
 
 void Simulation::compute_forces(PairLog* log) {
-  predict_velocity(particles_, time_step_, velocity_estimate_);
+  predict_velocity(particles_, time_step_, velocity_estimate_, angular_velocity_estimate_);
   particles_.clear_forces();
   search_.update(particles_, 0.0);
   // One dispatch per evaluation, outside the pair loop.
   std::visit(
       [&](const auto& model, const auto& law) {
-        accumulate_pair_forces(model, law, particles_, velocity_estimate_, search_.pairs(),
+        accumulate_pair_forces(model, law, particles_, velocity_estimate_, angular_velocity_estimate_, search_.pairs(),
                                pair_states_, materials_, time_step_, log);
       },
       model_, law_);

@@ -41,6 +41,7 @@ class Simulation {
   AnyContactLaw law_;
   AnyPairModel model_;
   AllPairsSearch search_;
+  std::vector<Vec3> angular_velocity_estimate_;
   std::vector<Vec3> velocity_estimate_;  ///< v at the force-evaluation time (integrator scratch)
   double time_step_;
   double time_ = 0.0;

@@ -17,13 +17,15 @@ namespace pendular {
 template <class Model, ContactLaw Law>
 void accumulate_pair_forces(const Model& model, const Law& law, ParticleStore& p,
                             const std::vector<Vec3>& velocity,
+                            const std::vector<Vec3>& angular_velocity,
                             const std::vector<CandidatePair>& pairs, PairStateStore& states,
                             const MaterialPairTable& materials, double dt, PairLog* log) {
   for (const CandidatePair& c : pairs) {
     const std::size_t i = c.i;
     const std::size_t j = c.j;
     const PairGeometry g =
-        make_pair_geometry(p.position[i], p.position[j], velocity[i], velocity[j], p.radius[i],
+        make_pair_geometry(p.position[i], p.position[j], velocity[i], velocity[j],
+                           angular_velocity[i], angular_velocity[j], p.radius[i],
                            p.radius[j], p.mass[i], p.mass[j]);
     PairLiquid liquid{p.liquid_volume[i], p.liquid_volume[j]};
     const bool has_history = states.find(p.id[i], p.id[j]) != nullptr;
@@ -36,6 +38,14 @@ void accumulate_pair_forces(const Model& model, const Law& law, ParticleStore& p
     const Vec3 f = g.normal * r.normal_total();
     p.force[i] -= f;
     p.force[j] += f;
+    if (r.tangential != Vec3{}) {
+      p.force[i] += r.tangential;
+      p.force[j] -= r.tangential;
+      // i's arm points along n, j's against it, and j's force is opposite: same sign.
+      const Vec3 arm_cross_force = cross(g.normal, r.tangential);
+      p.torque[i] += arm_cross_force * g.lever_arm_i;
+      p.torque[j] += arm_cross_force * g.lever_arm_j;
+    }
     if (r.impulse != 0.0) {
       // An instantaneous rebound inside the step: change the velocities, and move the particles
       // as if they had had the new velocities since the impulse.

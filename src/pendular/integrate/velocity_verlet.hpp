@@ -10,10 +10,13 @@
 
 namespace pendular {
 
-/// v += (dt/2) F/m for every particle.
+/// v += (dt/2) F/m and omega += (dt/2) T/I for every particle.
 inline void half_kick(ParticleStore& p, double dt) noexcept {
   const double h = 0.5 * dt;
-  for (std::size_t k = 0; k < p.size(); ++k) p.velocity[k] += p.force[k] * (h * p.inverse_mass[k]);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    p.velocity[k] += p.force[k] * (h * p.inverse_mass[k]);
+    p.angular_velocity[k] += p.torque[k] * (h * p.inverse_inertia[k]);
+  }
 }
 
 /// x += dt v for every particle.
@@ -21,12 +24,17 @@ inline void drift(ParticleStore& p, double dt) noexcept {
   for (std::size_t k = 0; k < p.size(); ++k) p.position[k] += p.velocity[k] * dt;
 }
 
-/// Predicted full-step velocity v + (dt/2) F/m, with F still holding the previous step's force.
-inline void predict_velocity(const ParticleStore& p, double dt, std::vector<Vec3>& out) {
-  out.resize(p.size());
+/// Predicted full-step velocities v + (dt/2) F/m and omega + (dt/2) T/I, with F and T still
+/// holding the previous step's force and torque.
+inline void predict_velocity(const ParticleStore& p, double dt, std::vector<Vec3>& velocity,
+                             std::vector<Vec3>& angular_velocity) {
+  velocity.resize(p.size());
+  angular_velocity.resize(p.size());
   const double h = 0.5 * dt;
-  for (std::size_t k = 0; k < p.size(); ++k)
-    out[k] = p.velocity[k] + p.force[k] * (h * p.inverse_mass[k]);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    velocity[k] = p.velocity[k] + p.force[k] * (h * p.inverse_mass[k]);
+    angular_velocity[k] = p.angular_velocity[k] + p.torque[k] * (h * p.inverse_inertia[k]);
+  }
 }
 
 }  // namespace pendular

@@ -70,6 +70,15 @@ struct NaseBridgeModel {
     }
   }
 
+  /// 6 pi mu r_eff (8/15 ln(r_eff/h) + 0.9588) with the floored gap h (PHYSICS.md §3.1);
+  /// clamped at zero, since for S_min > e^(0.9588 * 15/8) ~ 6 the formula would drive sliding.
+  [[nodiscard]] double tangential_damping(const PairGeometry& g, bool in_contact) const noexcept {
+    const double h_floor = floor_gap(g);
+    const double h = in_contact ? h_floor : std::max(g.gap, h_floor);
+    const double shape = 8.0 / 15.0 * std::log(g.effective_radius / h) + 0.9588;
+    return 6.0 * pi * params.liquid.viscosity * g.effective_radius * std::max(shape, 0.0);
+  }
+
   /// Bridge onset (washino) and rupture.
   [[nodiscard]] EventGaps event_gaps(const PairGeometry& g, const PairState* state,
                                      const PairLiquid& liquid) const noexcept {
@@ -127,6 +136,7 @@ struct NaseBridgeModel {
       r.viscous = viscous_prefactor(params.liquid.viscosity, g.effective_radius) *
                   g.approach_speed * nase_phi(state.in_contact ? h_floor : g.gap, h_floor);
       if (params.capillary) r.capillary = capillary_force(g, state.bridge_volume);
+      r.tangential = g.tangential_velocity * -tangential_damping(g, state.in_contact);
     }
     r.finished = !state.bridge_formed && !state.in_contact;
     return r;
