@@ -36,16 +36,16 @@ class ParticleStore {
   void clear_forces() noexcept;
 
   std::vector<ParticleId> id;
-  std::vector<Vec3> position;          ///< m
-  std::vector<Vec3> velocity;          ///< m/s
-  std::vector<Vec3> angular_velocity;  ///< rad/s
-  std::vector<Vec3> force;             ///< N, accumulated by the pair loop
-  std::vector<Vec3> torque;            ///< N m
-  std::vector<double> radius;          ///< m
-  std::vector<double> mass;            ///< kg
-  std::vector<double> inverse_mass;    ///< 1/kg, precomputed for the integrator
-  std::vector<double> inverse_inertia; ///< 1/(kg m^2), solid sphere I = 2/5 m r^2
-  std::vector<double> liquid_volume;   ///< m^3 in the particle's film
+  std::vector<Vec3> position;           ///< m
+  std::vector<Vec3> velocity;           ///< m/s
+  std::vector<Vec3> angular_velocity;   ///< rad/s
+  std::vector<Vec3> force;              ///< N, accumulated by the pair loop
+  std::vector<Vec3> torque;             ///< N m
+  std::vector<double> radius;           ///< m
+  std::vector<double> mass;             ///< kg
+  std::vector<double> inverse_mass;     ///< 1/kg, precomputed for the integrator
+  std::vector<double> inverse_inertia;  ///< 1/(kg m^2), solid sphere I = 2/5 m r^2
+  std::vector<double> liquid_volume;    ///< m^3 in the particle's film
   std::vector<MaterialIndex> material;
 
  private:

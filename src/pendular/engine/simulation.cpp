@@ -24,8 +24,9 @@ void Simulation::compute_forces(PairLog* log) {
   // One dispatch per evaluation, outside the pair loop.
   std::visit(
       [&](const auto& model, const auto& law) {
-        accumulate_pair_forces(model, law, particles_, velocity_estimate_, angular_velocity_estimate_, search_.pairs(),
-                               pair_states_, materials_, time_step_, log);
+        accumulate_pair_forces(model, law, particles_, velocity_estimate_,
+                               angular_velocity_estimate_, search_.pairs(), pair_states_,
+                               materials_, time_step_, log);
       },
       model_, law_);
 }

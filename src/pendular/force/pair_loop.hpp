@@ -23,10 +23,9 @@ void accumulate_pair_forces(const Model& model, const Law& law, ParticleStore& p
   for (const CandidatePair& c : pairs) {
     const std::size_t i = c.i;
     const std::size_t j = c.j;
-    const PairGeometry g =
-        make_pair_geometry(p.position[i], p.position[j], velocity[i], velocity[j],
-                           angular_velocity[i], angular_velocity[j], p.radius[i],
-                           p.radius[j], p.mass[i], p.mass[j]);
+    const PairGeometry g = make_pair_geometry(p.position[i], p.position[j], velocity[i],
+                                              velocity[j], angular_velocity[i], angular_velocity[j],
+                                              p.radius[i], p.radius[j], p.mass[i], p.mass[j]);
     PairLiquid liquid{p.liquid_volume[i], p.liquid_volume[j]};
     const bool has_history = states.find(p.id[i], p.id[j]) != nullptr;
     if (!has_history && g.gap >= model.interaction_range(g, liquid)) continue;

@@ -13,7 +13,7 @@ struct PairResponse {
   double contact = 0.0;    ///< N, solid contact (repulsive positive)
   double viscous = 0.0;    ///< N, lubrication / viscous force (repulsive positive)
   double capillary = 0.0;  ///< N, capillary force (attractive, so normally negative)
-  Vec3 tangential;        ///< N, tangential force on particle i (j gets the opposite)
+  Vec3 tangential;         ///< N, tangential force on particle i (j gets the opposite)
   double impulse = 0.0;    ///< N s along the normal (repulsive positive): a hard-sphere rebound
   double impulse_lead_time = 0.0;  ///< s between the impulse and the end of the step
   bool finished = false;           ///< the pair no longer interacts; its history may be dropped
