@@ -55,17 +55,18 @@ def main():
                     "delta_e", "outcome_liggghts", "outcome_pendular"])
         w.writerows(rows)
     plot = os.path.join(HERE, "out/liggghts_comparison.png")
-    script = f"""set terminal png size 1100,450
+    script = f"""set terminal pngcairo size 1100,800 font ',10'
 set output '{plot}'
 set datafile separator ','
-set multiplot layout 1,2
-set logscale x; set xlabel 'St'; set ylabel 'e'; set yrange [0:1]; set key left top
+set multiplot layout 2,2 title 'easo and washino, SS spheres, sphere 2 coated: LIGGGHTS 3.8 (lines) vs pendular (points)'
+set logscale x; set xrange [0.15:15]; set xtics (0.2,0.5,1,2,5,10)
+set xlabel 'St'; set ylabel 'e'; set yrange [0:1]; set key right bottom; set grid
 do for [m in 'easo washino'] {{
-  set title m.' (SS spheres; lines: LIGGGHTS 3.8, points: pendular)'
-  plot for [mu in '3 10'] for [cap in 'on off'] \\
-    '< grep ^'.m.','.mu.','.cap.', {out_csv}' u 4:5 w l t 'LIGGGHTS mu='.mu.' cap '.cap, \\
-    for [mu in '3 10'] for [cap in 'on off'] \\
-    '< grep ^'.m.','.mu.','.cap.', {out_csv}' u 4:6 w p pt 6 t 'pendular mu='.mu.' cap '.cap
+  do for [cap in 'on off'] {{
+    set title m.', capillary '.cap
+    plot for [mu in '3 10'] '< grep ^'.m.','.mu.','.cap.', {out_csv}' u 4:5 w l lw 2 t 'LIGGGHTS, mu = '.mu.' Pa s', \\
+         for [mu in '3 10'] '< grep ^'.m.','.mu.','.cap.', {out_csv}' u 4:6 w p pt 7 ps 0.8 t 'pendular, mu = '.mu.' Pa s'
+  }}
 }}
 unset multiplot
 """
