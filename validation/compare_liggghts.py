@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """Cross-check pendular's easo and washino models against LIGGGHTS 3.8 (issue 3, PHYSICS.md §3).
 
-For each LIGGGHTS result table (validation/liggghts/results/*_cap_*.csv, produced by
-liggghts/run_paper_cases.sh, which installs Debian's liggghts if missing) it runs the same
-collision in pendular and writes validation/out/liggghts_comparison.csv and .png with e from
+It first runs LIGGGHTS (liggghts/run_paper_cases.sh, which installs Debian's liggghts if missing;
+about 1.5 minutes on 2 cores), then, for each LIGGGHTS result table
+(validation/liggghts/results/*_cap_*.csv), runs the same collision in pendular and writes validation/out/liggghts_comparison.csv and .png with e from
 both codes. Agreement required: |de| <= 0.005 and the same outcome at every point.
-Usage: python3 validation/compare_liggghts.py [--rerun-liggghts] [--pendular PATH]
+Usage: python3 validation/compare_liggghts.py [--stored] [--pendular PATH]
+  --stored: reuse the LIGGGHTS tables already in validation/liggghts/results/
 """
 import argparse, csv, json, os, subprocess, sys
 
@@ -27,9 +28,10 @@ def pendular_point(binary, model, mu, film, speed, capillary):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--pendular", default=os.path.join(ROOT, "build/release/apps/pendular"))
-    ap.add_argument("--rerun-liggghts", action="store_true")
+    ap.add_argument("--stored", action="store_true",
+                    help="reuse the stored LIGGGHTS tables instead of running LIGGGHTS")
     a = ap.parse_args()
-    if a.rerun_liggghts:
+    if not a.stored:
         subprocess.run(["bash", os.path.join(HERE, "liggghts/run_paper_cases.sh")], check=True)
     os.makedirs(os.path.join(HERE, "out"), exist_ok=True)
     rows, worst, mismatches = [], 0.0, 0
