@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -18,6 +19,7 @@
 #include "pendular/io/atomic_file.hpp"
 #include "pendular/io/options.hpp"
 #include "pendular/io/plot.hpp"
+#include "pendular/io/sweep_journal.hpp"
 #include "pendular/io/sweep_output.hpp"
 
 namespace pendular::cli {
@@ -36,6 +38,7 @@ struct SweepArgs {
   std::vector<std::string> overrides;
   unsigned threads = 0;
   bool no_plot = false;
+  bool fresh = false;
 };
 
 /// An argument as a POSIX shell would need it.
@@ -141,6 +144,31 @@ std::string summary(const std::vector<SweepPoint>& points) {
   return s;
 }
 
+/// Set by SIGINT while a sweep runs.
+std::atomic<bool> interrupt_requested{false};
+
+extern "C" void on_interrupt(int /*signal*/) {
+  interrupt_requested.store(true);
+}
+
+/// Installs the SIGINT handler for its lifetime; a second Ctrl-C kills as usual.
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    struct sigaction action {};
+    action.sa_handler = on_interrupt;
+    action.sa_flags = SA_RESETHAND;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &previous_);
+  }
+  ~InterruptGuard() { ::sigaction(SIGINT, &previous_, nullptr); }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+};
+
 int run_sweep_command(const SweepArgs& a) {
   // What to run: the given cases (each its own model and speed unless told otherwise), or the
   // built-in defaults.
@@ -192,14 +220,37 @@ int run_sweep_command(const SweepArgs& a) {
                                      ec ? ec.message() : "not a directory"));
   }
 
+  // Every finished point is kept in DIR/points, so an interrupted sweep resumes where it
+  // stopped; --fresh discards what an earlier run left.
+  const fs::path points_dir = dir / "points";
+  if (a.fresh) fs::remove_all(points_dir, ec);
+  const SweepJournal journal(points_dir);
+
   const auto start = Clock::now();
   SweepProgress progress;
   if (::isatty(STDERR_FILENO) != 0) progress = ProgressBar(start);
-  const std::vector<SweepPoint> results = run_sweep(jobs, threads, progress);
+  interrupt_requested.store(false);
+  const InterruptGuard guard;  // Ctrl-C: finish the running points, start no new ones
+  SweepRunResult run =
+      run_sweep_resumable(jobs, {threads, progress, &journal, &interrupt_requested});
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
 
+  std::vector<SweepPoint> results;
+  for (std::optional<SweepPoint>& p : run.points)
+    if (p) results.push_back(std::move(*p));
   const fs::path csv = dir / "sweep.csv";
   write_file_atomically(csv, sweep_csv(results, cases, {command_line(a), elapsed, threads}));
+  if (run.resumed > 0) {
+    std::cout << fmt::format("  resumed         {} of {} points from {}\n", run.resumed,
+                             jobs.size(), points_dir.string());
+  }
+  if (run.interrupted) {
+    std::cerr << fmt::format(
+        "interrupted: {} of {} points done and kept ({} written with them); run the same command "
+        "again to resume\n",
+        results.size(), jobs.size(), csv.string());
+    return 130;  // the shell's code for SIGINT
+  }
 
   const std::size_t passes = std::max<std::size_t>(1, models.size());
   const std::size_t per_pass = jobs.size() / (cases.size() * passes);
@@ -260,6 +311,8 @@ Command add_sweep(CLI::App& app) {
       ->allow_extra_args(false);
   sub->add_option("--threads", args->threads, "worker threads (default 0: all cores)");
   sub->add_flag("--no-plot", args->no_plot, "write sweep.csv only, do not run gnuplot");
+  sub->add_flag("--fresh", args->fresh,
+                "discard the points an earlier run of this sweep left in DIR/points");
   sub->footer(options_help());
   return [args] { return run_sweep_command(*args); };
 }

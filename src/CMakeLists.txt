@@ -11,6 +11,7 @@ add_library(pendular_core
   pendular/io/atomic_file.cpp
   pendular/io/collision_output.cpp
   pendular/io/sweep_output.cpp
+  pendular/io/sweep_journal.cpp
   pendular/io/plot.cpp
   pendular/experiments/collision_spec.cpp
   pendular/experiments/collision.cpp

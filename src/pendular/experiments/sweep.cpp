@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <charconv>
@@ -16,6 +18,8 @@
 
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
+#include "pendular/io/sweep_journal.hpp"
+#include "pendular/version.hpp"
 
 namespace pendular {
 
@@ -66,6 +70,17 @@ std::string job_label(const std::string& case_name, const std::string& model, do
   } catch (const std::exception& e) {
     throw RuntimeFailure(fmt::format("{}: {}", label, e.what()));
   }
+}
+
+/// FNV-1a (64 bit) of the case name, pendular's version and the job's effective values.
+std::string fingerprint_of(const std::string& case_name, const Config& config) {
+  const std::string text = fmt::format("{}\n{}\n{}", version, case_name, config.to_json().dump());
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char ch : text) {
+    h ^= static_cast<unsigned char>(ch);
+    h *= 0x100000001b3ULL;
+  }
+  return fmt::format("{:016x}", h);
 }
 
 }  // namespace
@@ -197,7 +212,8 @@ std::vector<SweepJob> sweep_jobs(const std::vector<SweepCase>& cases,
           if (!points.speeds.empty() || !points.stokes.empty())
             config.apply_override(fmt::format("sphere1.speed={}", u));
           config.validate();
-          SweepJob job{c.name, collision_spec_from(config), viscosity, st};
+          SweepJob job{c.name, collision_spec_from(config), viscosity, st,
+                       fingerprint_of(c.name, config)};
           job.spec.case_name = c.name;
           if (const auto problem = time_step_problem(job.spec))
             config.fail("run.time_step", *problem);
@@ -230,35 +246,63 @@ SweepPoint run_sweep_job(const SweepJob& job) {
 
 std::vector<SweepPoint> run_sweep(const std::vector<SweepJob>& jobs, unsigned threads,
                                   const SweepProgress& progress) {
-  const std::size_t total = jobs.size();
-  std::vector<SweepPoint> results(total);
-  if (total == 0) return results;
-  if (threads == 0) threads = std::max(1U, std::thread::hardware_concurrency());
-  const auto workers = static_cast<unsigned>(std::min<std::size_t>(threads, total));
+  SweepRunResult run = run_sweep_resumable(jobs, {threads, progress, nullptr, nullptr});
+  std::vector<SweepPoint> results;
+  results.reserve(run.points.size());
+  for (std::optional<SweepPoint>& p : run.points) results.push_back(std::move(*p));
+  return results;
+}
 
+SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
+                                   const SweepRunOptions& options) {
+  const std::size_t total = jobs.size();
+  SweepRunResult run;
+  run.points.resize(total);
+  if (total == 0) return run;
+  unsigned threads = options.threads;
+  if (threads == 0) threads = std::max(1U, std::thread::hardware_concurrency());
+
+  // Points finished by an earlier run of the same sweep are taken as they are.
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < total; ++i) {
+    if (options.journal != nullptr) {
+      if (auto p = options.journal->find(jobs[i])) {
+        run.points[i] = std::move(*p);
+        ++run.resumed;
+        continue;
+      }
+    }
+    order.push_back(i);
+  }
   // Slow impacts take the most steps (approach and bridge both last ~1/u): start them first so
   // that no long run is left alone at the end. Results still go to their job's index.
-  std::vector<std::size_t> order(total);
-  for (std::size_t i = 0; i < total; ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return jobs[a].spec.impact_speed < jobs[b].spec.impact_speed;
   });
+  const std::size_t to_run = order.size();
+  const auto workers =
+      static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(threads, to_run)));
 
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::mutex mutex;  // guards `done`, `error` and the progress callback
-  std::size_t done = 0;
+  std::size_t done = run.resumed;
   std::exception_ptr error;
+  const auto cancelled = [&] {
+    return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
+  };
 
   const auto work = [&] {
     for (;;) {
-      if (failed.load(std::memory_order_relaxed)) return;
+      if (failed.load(std::memory_order_relaxed) || cancelled()) return;
       const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
-      if (k >= total) return;
+      if (k >= to_run) return;
       const std::size_t i = order[k];
       try {
         try {
-          results[i] = run_sweep_job(jobs[i]);
+          SweepPoint p = run_sweep_job(jobs[i]);
+          if (options.journal != nullptr) options.journal->record(jobs[i], p);
+          run.points[i] = std::move(p);
         } catch (...) {
           rethrow_with(
               job_label(jobs[i].case_name, jobs[i].spec.pair_model, jobs[i].spec.impact_speed));
@@ -271,11 +315,11 @@ std::vector<SweepPoint> run_sweep(const std::vector<SweepJob>& jobs, unsigned th
       }
       const std::lock_guard lock(mutex);
       ++done;
-      if (progress) progress(done, total);
+      if (options.progress) options.progress(done, total);
     }
   };
 
-  if (progress) progress(0, total);
+  if (options.progress) options.progress(done, total);
   std::vector<std::thread> pool;
   pool.reserve(workers - 1);
   try {
@@ -288,7 +332,9 @@ std::vector<SweepPoint> run_sweep(const std::vector<SweepJob>& jobs, unsigned th
   work();  // the calling thread is a worker too
   for (std::thread& th : pool) th.join();
   if (error) std::rethrow_exception(error);
-  return results;
+  run.interrupted = std::any_of(run.points.begin(), run.points.end(),
+                                [](const std::optional<SweepPoint>& p) { return !p; });
+  return run;
 }
 
 std::vector<SweepCase> default_sweep_cases() {

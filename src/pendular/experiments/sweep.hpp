@@ -2,6 +2,7 @@
 // The e–St sweep (the paper's Fig. 4): many head-on collisions, one per (case × model × point),
 // run in parallel on all cores. A point is either an impact speed or a target Stokes number that
 // is turned into the speed giving it.
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -79,6 +80,9 @@ struct SweepJob {
   CollisionSpec spec;
   double viscosity = 0.0;               ///< Pa s; NaN without liquid.viscosity
   std::optional<double> target_stokes;  ///< the St this job's speed was chosen for (--stokes)
+  /// 16 hex digits identifying the job's effective configuration and pendular's version: what
+  /// a resumed sweep matches finished points by.
+  std::string fingerprint;
 };
 
 /// Builds every (case × model × point) job, in that nesting order (cases outermost). An empty
@@ -102,6 +106,29 @@ SweepPoint run_sweep_job(const SweepJob& job);
 /// prefixed with the job it came from).
 std::vector<SweepPoint> run_sweep(const std::vector<SweepJob>& jobs, unsigned threads = 0,
                                   const SweepProgress& progress = {});
+
+class SweepJournal;
+
+/// How a resumable sweep runs: threads, progress, where finished points are recorded and found
+/// again, and a flag that, once set (e.g. by SIGINT), stops workers from starting new jobs.
+struct SweepRunOptions {
+  unsigned threads = 0;
+  SweepProgress progress;
+  const SweepJournal* journal = nullptr;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+/// What a resumable sweep produced: one entry per job, empty where the job did not run.
+struct SweepRunResult {
+  std::vector<std::optional<SweepPoint>> points;
+  std::size_t resumed = 0;   ///< jobs taken from the journal
+  bool interrupted = false;  ///< `cancel` stopped it before every job ran
+};
+
+/// run_sweep with a journal (each finished point recorded as it finishes; recorded points
+/// skipped) and cancellation. Failures are rethrown as in run_sweep.
+SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
+                                   const SweepRunOptions& options);
 
 /// The cases `pendular sweep` runs when given no CONFIG. Today: the built-in default config.
 std::vector<SweepCase> default_sweep_cases();
