@@ -25,6 +25,7 @@ struct CollideArgs {
   std::string trajectory;
   std::string plot;
   std::string models;  ///< comma-separated model.name values; empty: the config's own
+  bool force = false;
 };
 
 /// `base` with "-SUFFIX" inserted before the extension: traj.csv -> traj-easo.csv.
@@ -74,7 +75,7 @@ int run_collide(const CollideArgs& a) {
   std::vector<CollisionSpec> specs;
   for (const Config& c : configs) {
     specs.push_back(collision_spec_from(c));
-    if (const auto problem = time_step_problem(specs.back())) c.fail("run.time_step", *problem);
+    enforce_time_step(c, specs.back(), a.force);
   }
 
   const std::filesystem::path plot_png = a.plot;
@@ -145,6 +146,7 @@ Command add_collide(CLI::App& app) {
                   "FILE.png and FILE.svg");
   sub->add_option("--models", args->models,
                   "comma-separated models to run the same case with, overlaid by --plot");
+  sub->add_flag("--force", args->force, "run even if run.time_step is above the stable limit");
   sub->footer(options_help());
   return [args] { return run_collide(*args); };
 }

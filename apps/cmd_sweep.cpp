@@ -39,6 +39,7 @@ struct SweepArgs {
   unsigned threads = 0;
   bool no_plot = false;
   bool fresh = false;
+  bool force = false;
 };
 
 /// An argument as a POSIX shell would need it.
@@ -206,7 +207,7 @@ int run_sweep_command(const SweepArgs& a) {
     points = default_sweep_points();
   }
 
-  const std::vector<SweepJob> jobs = sweep_jobs(cases, models, points);
+  const std::vector<SweepJob> jobs = sweep_jobs(cases, models, points, a.force);
   if (jobs.empty()) throw InputError("error: the sweep has no cases to run");
   const unsigned hardware = std::max(1U, std::thread::hardware_concurrency());
   const auto threads = static_cast<unsigned>(
@@ -311,6 +312,7 @@ Command add_sweep(CLI::App& app) {
       ->allow_extra_args(false);
   sub->add_option("--threads", args->threads, "worker threads (default 0: all cores)");
   sub->add_flag("--no-plot", args->no_plot, "write sweep.csv only, do not run gnuplot");
+  sub->add_flag("--force", args->force, "run even if run.time_step is above the stable limit");
   sub->add_flag("--fresh", args->fresh,
                 "discard the points an earlier run of this sweep left in DIR/points");
   sub->footer(options_help());

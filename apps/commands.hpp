@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "pendular/experiments/collision.hpp"
 #include "pendular/io/config.hpp"
 
 namespace pendular::cli {
@@ -19,6 +20,10 @@ Command add_collide(CLI::App& app);
 Command add_check(CLI::App& app);
 Command add_models(CLI::App& app);
 Command add_sweep(CLI::App& app);
+
+/// Refuses a spec whose run.time_step is too large (InputError at the key's origin), or with
+/// `force` warns on stderr and lets it run.
+void enforce_time_step(const Config& config, CollisionSpec& spec, bool force);
 
 /// Loads CONFIG (or the built-in default), applies --set overrides, validates.
 Config load_config(const std::optional<std::string>& file,

@@ -15,6 +15,7 @@ add_library(pendular_core
   pendular/io/plot.cpp
   pendular/experiments/collision_spec.cpp
   pendular/experiments/collision.cpp
+  pendular/experiments/time_step_safety.cpp
   pendular/experiments/sweep.cpp
 )
 target_include_directories(pendular_core PUBLIC

@@ -133,3 +133,34 @@ TEST(Cli, UnknownSubcommandIsAUsageError) {
 
 }  // namespace
 }  // namespace pendular
+
+namespace pendular {
+namespace {
+
+TEST(CliTimeStep, CheckReportsEveryLimitAndForceOverrides) {
+  const std::string example =
+      std::string{PENDULAR_SOURCE_DIR} + "/examples/stokes-cradle-ss-3000cp.toml";
+  const auto ok = testing::run_pendular("check " + example + " --set model.name=easo");
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  for (const char* limit : {"solid contact", "Rayleigh", "lubrication relaxation", "stable step"})
+    EXPECT_NE(ok.output.find(limit), std::string::npos) << limit << "\n" << ok.output;
+  // Davis: no solid contact, but the rebound gap must be resolved.
+  const auto davis = testing::run_pendular("check " + example + " --set run.time_step=5e-5");
+  EXPECT_EQ(davis.exit_code, 2);
+  EXPECT_NE(davis.output.find("rebound-gap crossing time scale"), std::string::npos)
+      << davis.output;
+  const auto forced =
+      testing::run_pendular("check " + example + " --set run.time_step=5e-5 --force");
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_NE(forced.output.find("warning: --force: time step 5e-05 s is too large"),
+            std::string::npos)
+      << forced.output;
+  const auto lub = testing::run_pendular(
+      "check " + example +
+      " --set model.name=easo --set model.min_separation_ratio=1e-6 --set liquid.viscosity=1000");
+  EXPECT_EQ(lub.exit_code, 2);
+  EXPECT_NE(lub.output.find("lubrication relaxation time scale"), std::string::npos) << lub.output;
+}
+
+}  // namespace
+}  // namespace pendular

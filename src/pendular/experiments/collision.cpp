@@ -8,6 +8,7 @@
 
 #include "pendular/core/error.hpp"
 #include "pendular/engine/simulation.hpp"
+#include "pendular/experiments/time_step_safety.hpp"
 #include "pendular/integrate/adaptive_step.hpp"
 #include "pendular/liquid/film.hpp"
 
@@ -18,8 +19,6 @@ namespace {
 // The start gap lies this far outside the model's force range, so that the striker arrives with
 // its nominal speed and the film-touch instant is resolved.
 constexpr double start_margin = 1e-5;  // m
-// The time step must resolve the solid contact with at least this many steps.
-constexpr double min_steps_per_contact = 20.0;
 
 struct Setup {
   MaterialPairTable materials;
@@ -79,19 +78,6 @@ Setup make_setup(const CollisionSpec& spec) {
   return s;
 }
 
-/// Duration of an undamped contact at the impact speed, for the time-step check.
-double contact_duration(const CollisionSpec& spec, const Setup& s) {
-  const PairMaterial& m = s.materials.of(0, 1);
-  if (const auto* hooke = std::get_if<HookeContact>(&s.law)) {
-    PairGeometry g;
-    g.effective_mass = s.effective_mass;
-    g.effective_radius = s.effective_radius;
-    return pi * std::sqrt(s.effective_mass / hooke->stiffness(g, m));
-  }
-  return hertz_contact_time(s.effective_mass, s.effective_radius, m.effective_modulus,
-                            spec.impact_speed);
-}
-
 /// Time at which a linearly interpolated quantity crossed `level` between two steps.
 double crossing_time(double t_before, double dt, double before, double after, double level) {
   const double denom = before - after;
@@ -127,18 +113,15 @@ double hertz_contact_time(double effective_mass, double effective_radius, double
 }
 
 std::optional<std::string> time_step_problem(const CollisionSpec& spec) {
-  const Setup s = make_setup(spec);
-  const double limit = contact_duration(spec, s) / min_steps_per_contact;
-  if (spec.time_step <= limit) return std::nullopt;
-  return fmt::format(
-      "time step {} s is too large: the solid contact lasts {:.3g} s and needs at least {} steps; "
-      "use run.time_step <= {:.3g} s",
-      spec.time_step, contact_duration(spec, s), min_steps_per_contact, limit);
+  return time_step_report(spec).problem(spec.time_step);
 }
 
 CollisionResult run_collision(const CollisionSpec& spec,
                               std::vector<TrajectorySample>* trajectory) {
-  if (const auto problem = time_step_problem(spec)) throw InputError("run.time_step: " + *problem);
+  if (!spec.allow_unsafe_time_step) {
+    if (const auto problem = time_step_problem(spec))
+      throw InputError("run.time_step: " + *problem);
+  }
   Setup s = make_setup(spec);
 
   double film1 = film_volume(spec.striker.radius, spec.striker.film_thickness);

@@ -67,10 +67,6 @@ CollisionSpec collision_spec_from(const Config& c) {
   spec.adaptive = c.boolean("run.adaptive_time_step");
   spec.max_time_step = c.real("run.max_time_step");
   spec.step_tolerance = c.real("run.step_tolerance");
-  if (spec.adaptive && spec.max_time_step < spec.time_step) {
-    c.fail("run.max_time_step",
-           fmt::format("must not be below run.time_step = {} s", spec.time_step));
-  }
   if (c.has_value("run.initial_gap")) spec.initial_gap = c.real("run.initial_gap");
   return spec;
 }

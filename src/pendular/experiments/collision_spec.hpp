@@ -34,6 +34,7 @@ struct CollisionSpec {
   bool adaptive = true;                        ///< run.adaptive_time_step
   double max_time_step = 1e-5;                 ///< s, bound of the adaptive step
   double step_tolerance = 0.02;                ///< run.step_tolerance
+  bool allow_unsafe_time_step = false;         ///< --force: run even if time_step_problem()
   double max_time = 1.0;                       ///< s
   std::optional<double> initial_gap;           ///< m; default just outside the model's force range
 };

@@ -138,8 +138,8 @@ double speed_for_stokes(const Config& config, double stokes) {
 }
 
 std::vector<SweepJob> sweep_jobs(const std::vector<SweepCase>& cases,
-                                 const std::vector<std::string>& models,
-                                 const SweepPoints& points) {
+                                 const std::vector<std::string>& models, const SweepPoints& points,
+                                 bool allow_unsafe_time_step) {
   if (!points.speeds.empty() && !points.stokes.empty())
     throw InputError("error: give either impact speeds (--speeds) or Stokes numbers (--stokes)");
   if (!models.empty() && find_option(model_key) == nullptr) {
@@ -215,7 +215,8 @@ std::vector<SweepJob> sweep_jobs(const std::vector<SweepCase>& cases,
           SweepJob job{c.name, collision_spec_from(config), viscosity, st,
                        fingerprint_of(c.name, config)};
           job.spec.case_name = c.name;
-          if (const auto problem = time_step_problem(job.spec))
+          job.spec.allow_unsafe_time_step = allow_unsafe_time_step;
+          if (const auto problem = time_step_problem(job.spec); problem && !allow_unsafe_time_step)
             config.fail("run.time_step", *problem);
           jobs.push_back(std::move(job));
         } catch (const InputError& e) {

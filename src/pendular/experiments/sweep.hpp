@@ -89,8 +89,10 @@ struct SweepJob {
 /// model list runs each case's own model; otherwise each model name is applied with
 /// `model.name=<m>`. Every job is validated here (keys, ranges, time step), so bad input fails
 /// before anything runs; errors are InputErrors naming the case, model and point.
+/// With `allow_unsafe_time_step` (--force) a too-large run.time_step is accepted.
 std::vector<SweepJob> sweep_jobs(const std::vector<SweepCase>& cases,
-                                 const std::vector<std::string>& models, const SweepPoints& points);
+                                 const std::vector<std::string>& models, const SweepPoints& points,
+                                 bool allow_unsafe_time_step = false);
 
 /// Called after each finished job with (jobs done, jobs in total); calls are serialized but come
 /// from the worker threads.

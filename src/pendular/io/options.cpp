@@ -219,7 +219,7 @@ std::vector<OptionSpec> build_table() {
                "s",
                open_closed(0, 1e-3),
                {},
-               "largest adaptive step"});
+               "largest adaptive step (never below run.time_step)"});
   t.push_back({"run.step_tolerance",
                OptionType::real,
                0.02,

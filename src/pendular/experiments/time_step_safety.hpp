@@ -1,0 +1,37 @@
+#pragma once
+// Time-step safety of a collision set-up: the time scales the step must resolve, each with the
+// largest step it allows, and the verdict on the configured step (issue: time-step safety).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pendular/experiments/collision_spec.hpp"
+
+namespace pendular {
+
+struct TimeStepLimit {
+  std::string name;       ///< "solid contact", "Rayleigh", ...
+  double time_scale = 0;  ///< s
+  double max_step = 0;    ///< s, the largest step this scale allows
+  std::string rule;       ///< how max_step follows from time_scale, for the report
+};
+
+struct TimeStepReport {
+  std::vector<TimeStepLimit> limits;
+  /// The binding limit: the smallest max_step (infinite if there is no limit).
+  [[nodiscard]] double stable_step() const noexcept;
+  /// Why `dt` is too large (naming the binding limit and the largest allowed step), or nullopt.
+  [[nodiscard]] std::optional<std::string> problem(double dt) const;
+  /// One line per limit, for `pendular check`.
+  [[nodiscard]] std::string describe(double dt) const;
+};
+
+/// The limits of the spec's model and materials at its impact speed:
+/// - solid contact (models with one): the undamped contact time t_c, dt <= t_c / 20;
+/// - Rayleigh time t_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766) of the smaller sphere,
+///   dt <= 0.2 t_R (the LIGGGHTS convention);
+/// - lubrication relaxation tau = m_eff h_min / (6 pi mu r_eff^2) (wet models), dt <= tau / 10;
+/// - rebound gap (Davis models): the approach may cover at most a tenth of h_min per step.
+TimeStepReport time_step_report(const CollisionSpec& spec);
+
+}  // namespace pendular
