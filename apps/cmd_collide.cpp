@@ -26,6 +26,7 @@ struct CollideArgs {
   std::string plot;
   std::string models;  ///< comma-separated model.name values; empty: the config's own
   bool force = false;
+  CheckOptions check;
 };
 
 /// `base` with "-SUFFIX" inserted before the extension: traj.csv -> traj-easo.csv.
@@ -76,6 +77,7 @@ int run_collide(const CollideArgs& a) {
   for (const Config& c : configs) {
     specs.push_back(collision_spec_from(c));
     enforce_time_step(c, specs.back(), a.force);
+    a.check.apply(specs.back());
   }
 
   const std::filesystem::path plot_png = a.plot;
@@ -147,6 +149,7 @@ Command add_collide(CLI::App& app) {
   sub->add_option("--models", args->models,
                   "comma-separated models to run the same case with, overlaid by --plot");
   sub->add_flag("--force", args->force, "run even if run.time_step is above the stable limit");
+  args->check.add_to(*sub);
   sub->footer(options_help());
   return [args] { return run_collide(*args); };
 }

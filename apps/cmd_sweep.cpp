@@ -40,6 +40,7 @@ struct SweepArgs {
   bool no_plot = false;
   bool fresh = false;
   bool force = false;
+  CheckOptions check;
 };
 
 /// An argument as a POSIX shell would need it.
@@ -207,7 +208,12 @@ int run_sweep_command(const SweepArgs& a) {
     points = default_sweep_points();
   }
 
-  const std::vector<SweepJob> jobs = sweep_jobs(cases, models, points, a.force);
+  std::vector<SweepJob> jobs = sweep_jobs(cases, models, points, a.force);
+  for (SweepJob& job : jobs) {
+    a.check.apply(job.spec);
+    // One dump per point, so that parallel failures do not overwrite each other.
+    job.spec.check_dump = (fs::path{a.out} / "failures" / (job.fingerprint + ".csv")).string();
+  }
   if (jobs.empty()) throw InputError("error: the sweep has no cases to run");
   const unsigned hardware = std::max(1U, std::thread::hardware_concurrency());
   const auto threads = static_cast<unsigned>(
@@ -312,6 +318,7 @@ Command add_sweep(CLI::App& app) {
       ->allow_extra_args(false);
   sub->add_option("--threads", args->threads, "worker threads (default 0: all cores)");
   sub->add_flag("--no-plot", args->no_plot, "write sweep.csv only, do not run gnuplot");
+  args->check.add_to(*sub);
   sub->add_flag("--force", args->force, "run even if run.time_step is above the stable limit");
   sub->add_flag("--fresh", args->fresh,
                 "discard the points an earlier run of this sweep left in DIR/points");

@@ -25,6 +25,16 @@ Command add_sweep(CLI::App& app);
 /// `force` warns on stderr and lets it run.
 void enforce_time_step(const Config& config, CollisionSpec& spec, bool force);
 
+/// The run-time invariant options shared by collide and sweep (--check, --check-every,
+/// --check-dump); `apply` copies them into a spec.
+struct CheckOptions {
+  bool enabled = false;
+  std::uint64_t every = 1000;
+  std::string dump = "pendular-last-good-state.csv";
+  void add_to(CLI::App& sub);
+  void apply(CollisionSpec& spec) const;
+};
+
 /// Loads CONFIG (or the built-in default), applies --set overrides, validates.
 Config load_config(const std::optional<std::string>& file,
                    const std::vector<std::string>& overrides);

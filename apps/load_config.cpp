@@ -14,6 +14,21 @@ Config load_config(const std::optional<std::string>& file,
   return config;
 }
 
+void CheckOptions::add_to(CLI::App& sub) {
+  sub.add_flag("--check", enabled,
+               "verify finiteness, momentum, liquid volume and energy every --check-every steps "
+               "(always on in debug builds)");
+  sub.add_option("--check-every", every, "steps between invariant checks")
+      ->check(CLI::PositiveNumber);
+  sub.add_option("--check-dump", dump, "where a failed check writes the last good state");
+}
+
+void CheckOptions::apply(CollisionSpec& spec) const {
+  if (enabled) spec.check_every = every;
+  if (spec.check_every > 0 && !enabled) spec.check_every = every;  // debug default, same period
+  spec.check_dump = dump;
+}
+
 void enforce_time_step(const Config& config, CollisionSpec& spec, bool force) {
   const auto problem = time_step_problem(spec);
   if (!problem) return;

@@ -1,3 +1,6 @@
+# GSL (Debian libgsl-dev): linear regression and the optimisers of `pendular fit`.
+find_package(GSL REQUIRED)
+
 configure_file(pendular/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pendular/version.hpp @ONLY)
 
 add_library(pendular_core
@@ -6,6 +9,7 @@ add_library(pendular_core
   pendular/contact/contact_law.cpp
   pendular/liquid/pair_model.cpp
   pendular/engine/simulation.cpp
+  pendular/engine/invariant_monitor.cpp
   pendular/io/options.cpp
   pendular/io/config.cpp
   pendular/io/atomic_file.cpp

@@ -27,6 +27,8 @@ class Simulation {
   void set_time_step(double dt) noexcept { time_step_ = dt; }
 
   [[nodiscard]] const ParticleStore& particles() const noexcept { return particles_; }
+  /// For set-up code and tests that change the state between steps (forces are not recomputed).
+  [[nodiscard]] ParticleStore& mutable_particles() noexcept { return particles_; }
   [[nodiscard]] const PairStateStore& pair_states() const noexcept { return pair_states_; }
   [[nodiscard]] double time() const noexcept { return time_; }
   [[nodiscard]] double time_step() const noexcept { return time_step_; }

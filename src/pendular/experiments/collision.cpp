@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "pendular/core/error.hpp"
+#include "pendular/engine/invariant_monitor.hpp"
 #include "pendular/engine/simulation.hpp"
 #include "pendular/experiments/time_step_safety.hpp"
 #include "pendular/integrate/adaptive_step.hpp"
@@ -182,13 +183,14 @@ CollisionResult run_collision(const CollisionSpec& spec,
                       s.model);
   };
 
-  const auto total_liquid = [](const Simulation& engine) {
-    double total = 0.0;
-    for (double v : engine.particles().liquid_volume) total += v;
-    for (const auto& entry : engine.pair_states()) total += entry.second.bridge_volume;
-    return total;
-  };
   result.liquid_initial = total_liquid(sim);
+  std::optional<InvariantMonitor> monitor;
+  if (spec.check_every > 0) {
+    InvariantOptions options;
+    options.every = spec.check_every;
+    options.dump = spec.check_dump;
+    monitor.emplace(sim, options);
+  }
 
   PairLog log;
   bool ever_interacted = false;
@@ -227,8 +229,10 @@ CollisionResult run_collision(const CollisionSpec& spec,
     sim.set_time_step(dt);
     sim.step(trajectory != nullptr ? &log : nullptr);
     const ParticleStore& p = sim.particles();
+    if (monitor) monitor->after_step(sim);
     if (!is_finite(p.position[0]) || !is_finite(p.position[1]) || !is_finite(p.velocity[0]) ||
         !is_finite(p.velocity[1])) {
+      if (monitor) monitor->check(sim);  // writes the last good state and names the particles
       throw RuntimeFailure(fmt::format("non-finite particle state at step {} (t = {} s)",
                                        sim.step_count(), sim.time()));
     }
@@ -301,7 +305,7 @@ CollisionResult run_collision(const CollisionSpec& spec,
   }
   result.steps = sim.step_count();
   result.liquid_final = total_liquid(sim);
-  result.liquid_final = total_liquid(sim);
+  if (monitor) monitor->check(sim);
   result.simulated_time = sim.time();
   if (gap < 0.0) result.contact_time += sim.time() - contact_start;
   if (std::isnan(result.film_touch_time)) result.film_touch_time = 0.0;

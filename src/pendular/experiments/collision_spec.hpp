@@ -1,5 +1,6 @@
 #pragma once
 // The head-on two-sphere collision ("Stokes' cradle") in physical terms, read from a Config.
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -34,9 +35,16 @@ struct CollisionSpec {
   bool adaptive = true;                        ///< run.adaptive_time_step
   double max_time_step = 1e-5;                 ///< s, bound of the adaptive step
   double step_tolerance = 0.02;                ///< run.step_tolerance
-  bool allow_unsafe_time_step = false;         ///< --force: run even if time_step_problem()
-  double max_time = 1.0;                       ///< s
-  std::optional<double> initial_gap;           ///< m; default just outside the model's force range
+  /// Steps between run-time invariant checks (0: off). On by default in debug builds.
+#ifdef NDEBUG
+  std::uint64_t check_every = 0;
+#else
+  std::uint64_t check_every = 1000;
+#endif
+  std::string check_dump = "pendular-last-good-state.csv";  ///< where a failed check writes
+  bool allow_unsafe_time_step = false;  ///< --force: run even if time_step_problem()
+  double max_time = 1.0;                ///< s
+  std::optional<double> initial_gap;    ///< m; default just outside the model's force range
 };
 
 /// Reads the spec from a validated config (throws InputError for inconsistent combinations).
