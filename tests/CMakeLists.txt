@@ -10,6 +10,7 @@ add_executable(pendular_tests
   test_tangential_viscous.cpp
   test_sweep_resume.cpp
   test_invariants.cpp
+  test_properties.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)
 target_compile_definitions(pendular_tests PRIVATE

@@ -142,14 +142,16 @@ CollisionResult run_collision(const CollisionSpec& spec,
   ParticleStore particles;
   const double r1 = spec.striker.radius;
   const double r2 = spec.target.radius;
-  particles.add({.position = {0.0, 0.0, 0.0},
-                 .velocity = {spec.impact_speed, 0.0, 0.0},
+  // The collision axis may point anywhere and start anywhere: results must not depend on it.
+  const Vec3 axis = spec.axis * (1.0 / norm(spec.axis));
+  particles.add({.position = spec.origin,
+                 .velocity = axis * spec.impact_speed,
                  .angular_velocity = {},
                  .radius = r1,
                  .material = 0,
                  .density = spec.striker.material.density,
                  .liquid_volume = film1});
-  particles.add({.position = {r1 + r2 + initial_gap, 0.0, 0.0},
+  particles.add({.position = spec.origin + axis * (r1 + r2 + initial_gap),
                  .velocity = {},
                  .angular_velocity = {},
                  .radius = r2,
@@ -210,7 +212,8 @@ CollisionResult run_collision(const CollisionSpec& spec,
     double l2 = q.liquid_volume[1];
     const PairLiquid liquid{l1, l2};
     const PairState* state = engine.pair_states().find(q.id[0], q.id[1]);
-    const double acceleration = q.force[0].x * q.inverse_mass[0] - q.force[1].x * q.inverse_mass[1];
+    const double acceleration =
+        dot(q.force[0] * q.inverse_mass[0] - q.force[1] * q.inverse_mass[1], axis);
     return std::visit(
         [&](const auto& model) {
           const EventGaps events = model.event_gaps(g, state, liquid);
@@ -236,7 +239,7 @@ CollisionResult run_collision(const CollisionSpec& spec,
       throw RuntimeFailure(fmt::format("non-finite particle state at step {} (t = {} s)",
                                        sim.step_count(), sim.time()));
     }
-    gap = p.position[1].x - p.position[0].x - r1 - r2;
+    gap = norm(p.position[1] - p.position[0]) - r1 - r2;
     result.min_gap = std::min(result.min_gap, gap);
     if (std::isnan(result.film_touch_time) && gap <= s.film_touch_gap) {
       result.film_touch_time = crossing_time(t_before, dt, gap_before, gap, s.film_touch_gap);
@@ -249,10 +252,10 @@ CollisionResult run_collision(const CollisionSpec& spec,
 
     if (trajectory != nullptr) {
       TrajectorySample row{sim.time(),
-                           p.position[0].x,
-                           p.position[1].x,
-                           p.velocity[0].x,
-                           p.velocity[1].x,
+                           dot(p.position[0] - spec.origin, axis),
+                           dot(p.position[1] - spec.origin, axis),
+                           dot(p.velocity[0], axis),
+                           dot(p.velocity[1], axis),
                            gap,
                            0.0,
                            0.0,
@@ -267,7 +270,7 @@ CollisionResult run_collision(const CollisionSpec& spec,
 
     const bool interacting = sim.pair_states().size() > 0;
     ever_interacted = ever_interacted || interacting;
-    const double approach = p.velocity[0].x - p.velocity[1].x;
+    const double approach = dot(p.velocity[0] - p.velocity[1], axis);
     if (!result.rebound_time && approach_before > 0.0 && approach <= 0.0) {
       result.rebound_time = crossing_time(t_before, dt, approach_before, approach, 0.0);
     }
@@ -284,12 +287,12 @@ CollisionResult run_collision(const CollisionSpec& spec,
   }
 
   const ParticleStore& p = sim.particles();
-  result.v1_final = p.velocity[0].x;
-  result.v2_final = p.velocity[1].x;
+  result.v1_final = dot(p.velocity[0], axis);
+  result.v2_final = dot(p.velocity[1], axis);
   if (result.outcome == CollisionOutcome::agglomerate) {
     // The pair stays bound: both end with the centre-of-mass velocity, e = 0.
     const double cm =
-        (p.mass[0] * p.velocity[0].x + p.mass[1] * p.velocity[1].x) / (p.mass[0] + p.mass[1]);
+        (p.mass[0] * result.v1_final + p.mass[1] * result.v2_final) / (p.mass[0] + p.mass[1]);
     result.v1_final = cm;
     result.v2_final = cm;
   }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "pendular/contact/material.hpp"
+#include "pendular/core/vec3.hpp"
 #include "pendular/liquid/davis_models.hpp"
 #include "pendular/liquid/liquid_properties.hpp"
 #include "pendular/liquid/nase_models.hpp"
@@ -44,7 +45,9 @@ struct CollisionSpec {
   std::string check_dump = "pendular-last-good-state.csv";  ///< where a failed check writes
   bool allow_unsafe_time_step = false;  ///< --force: run even if time_step_problem()
   double max_time = 1.0;                ///< s
-  std::optional<double> initial_gap;    ///< m; default just outside the model's force range
+  Vec3 origin;                          ///< m, where the striker's centre starts
+  Vec3 axis{1, 0, 0};                 ///< direction from striker to target (need not be normalised)
+  std::optional<double> initial_gap;  ///< m; default just outside the model's force range
 };
 
 /// Reads the spec from a validated config (throws InputError for inconsistent combinations).

@@ -97,7 +97,8 @@ TimeStepReport time_step_report(const CollisionSpec& spec) {
         {"lubrication relaxation", tau, relaxation_fraction * tau,
          fmt::format("dt <= {} tau, tau = m_eff h_min / (6 pi mu r_eff^2)", relaxation_fraction)});
     if (davis) {
-      const double crossing = h_min / spec.impact_speed;
+      const double film = spec.striker.film_thickness + spec.target.film_thickness;
+      const double crossing = std::min(h_min, film) / spec.impact_speed;
       report.limits.push_back({"rebound-gap crossing", crossing, rebound_gap_fraction * crossing,
                                fmt::format("dt <= {} h_min / u0", rebound_gap_fraction)});
     }

@@ -77,11 +77,14 @@ struct DavisModelBase {
     }
     const double c = viscous_prefactor(liquid.viscosity, g.effective_radius);
     const double u = g.approach_speed;
-    const double h_min = rebound_gap.at(film, u, liquid, g.effective_radius);
+    // The rebound cannot precede the films' touching: if h_g(u) >= H it fires at h = H.
+    const double h_min = std::min(rebound_gap.at(film, u, liquid, g.effective_radius), film);
     const double margin = g.gap - h_min;
     if (u > 0.0 && margin <= 0.0) {
-      // Fraction of the step after the crossing of h = h_min(u), linear in the margin.
-      const double before = state.has_previous_margin ? state.previous_margin : margin;
+      // Fraction of the step after the crossing of h = h_min(u), linear in the margin. On the
+      // first evaluation of an encounter the gap at the start of the step is gap + u dt.
+      const double before =
+          state.has_previous_margin ? state.previous_margin : g.gap + u * dt - h_min;
       const double elapsed = before > 0.0 ? before / (before - margin) : 1.0;
       const double remaining = std::clamp(1.0 - elapsed, 0.0, 1.0);
       const double u_after = -m.restitution * u;
