@@ -13,6 +13,7 @@ endif()
 option(PENDULAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PENDULAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PENDULAR_WERROR "Treat warnings as errors" ON)
+option(PENDULAR_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 
 # All dependencies are Debian packages (scripts/install-deps.sh).
 find_package(fmt REQUIRED)
@@ -33,6 +34,10 @@ if(PENDULAR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(PENDULAR_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(PENDULAR_BUILD_BENCHMARKS)

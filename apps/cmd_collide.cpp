@@ -41,7 +41,7 @@ std::vector<std::string> split_models(const std::string& list) {
     if (name.empty()) continue;
     AnyPairModel probe;
     if (!make_pair_model(name, probe)) {
-      throw InputError(fmt::format("--models: unknown model '{}'; valid: {}", name,
+      throw InputError(fmt::format("--models: error: unknown model '{}'; valid: {}", name,
                                    fmt::join(pair_model_names(), ", ")));
     }
     out.push_back(name);
@@ -100,6 +100,7 @@ int run_collide(const CollideArgs& a) {
   std::vector<std::filesystem::path> written;
   if (!a.plot.empty()) {
     std::vector<TrajectorySeries> series;
+    series.reserve(runs.size());
     for (const Run& r : runs) series.push_back({r.trajectory, r.config.text("model.name")});
     std::filesystem::path svg = plot_png;
     svg.replace_extension(".svg");

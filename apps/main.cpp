@@ -9,7 +9,8 @@
 #include "pendular/core/error.hpp"
 #include "pendular/version.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   using pendular::ExitCode;
   CLI::App app{"pendular: DEM of wet granular matter in the pendular regime"};
   app.set_version_flag("--version", std::string{pendular::version});
@@ -41,4 +42,15 @@ int main(int argc, char** argv) {
     return static_cast<int>(ExitCode::runtime_failure);
   }
   return static_cast<int>(ExitCode::input_error);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Nothing may escape main: even building the command line (allocation) is guarded.
+  try {
+    return run(argc, argv);
+  } catch (...) {
+    std::cerr << "internal error: unexpected exception\n";
+    return static_cast<int>(pendular::ExitCode::runtime_failure);
+  }
 }

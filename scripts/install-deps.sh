@@ -2,7 +2,7 @@
 # Installs everything pendular needs to build, test and plot on Debian 12 (bookworm).
 set -euo pipefail
 packages=(
-  cmake ninja-build g++ clang
+  cmake ninja-build g++ clang clang-tidy libclang-rt-14-dev
   libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox python3

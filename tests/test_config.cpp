@@ -152,8 +152,8 @@ TEST(Config, DavisWithoutFilmAndMinGapBeyondFilmAreRefused) {
     collision_spec_from(c);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string{e.what()}.find("key 'sphere2.film_thickness': model davis-og acts only "
-                                         "through the liquid films"),
+    EXPECT_NE(std::string{e.what()}.find("dry.toml:2:8: error: key 'model.name': model davis-og "
+                                         "acts only through the liquid films"),
               std::string::npos)
         << e.what();
   }

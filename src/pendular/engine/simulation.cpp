@@ -11,8 +11,8 @@ Simulation::Simulation(ParticleStore particles, MaterialPairTable materials, Any
                        AnyPairModel model, double time_step)
     : particles_(std::move(particles)),
       materials_(std::move(materials)),
-      law_(std::move(law)),
-      model_(std::move(model)),
+      law_(law),  // variants of trivially copyable models: a copy is a move
+      model_(model),
       time_step_(time_step) {
   compute_forces(nullptr);  // velocity-Verlet needs F(t = 0) for the first half kick
 }

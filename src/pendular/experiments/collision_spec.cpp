@@ -52,7 +52,7 @@ CollisionSpec collision_spec_from(const Config& c) {
   const double film_gap = spec.striker.film_thickness + spec.target.film_thickness;
   const bool davis = spec.pair_model.starts_with("davis");
   if (davis && film_gap <= 0.0) {
-    c.fail("sphere2.film_thickness",
+    c.fail(c.is_explicit("sphere2.film_thickness") ? "sphere2.film_thickness" : "model.name",
            fmt::format("model {} acts only through the liquid films and has no solid contact; "
                        "give sphere1 and/or sphere2 a film",
                        spec.pair_model));

@@ -4,7 +4,9 @@
 
 #include <toml++/toml.h>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "pendular/core/error.hpp"
 
@@ -19,7 +21,7 @@ std::string where(const ValueOrigin& o) {
 
 [[noreturn]] void throw_at(const ValueOrigin& o, std::string_view key, std::string_view what,
                            const OptionSpec* spec) {
-  std::string msg = fmt::format("{}: error: key '{}': {}", where(o), key, what);
+  std::string msg = fmt::format("{}: error: key '{}': {}", where(o), printable(key), what);
   if (spec != nullptr) msg += fmt::format("; valid: {}", describe_valid(*spec));
   throw InputError(msg);
 }
@@ -90,7 +92,7 @@ void check_value(const OptionSpec& spec, const OptionValue& v, const ValueOrigin
   } else if (const auto* s = std::get_if<std::string>(&v)) {
     if (!spec.choices.empty() &&
         std::find(spec.choices.begin(), spec.choices.end(), *s) == spec.choices.end())
-      throw_at(o, spec.key, fmt::format("unknown value \"{}\"", *s), &spec);
+      throw_at(o, spec.key, fmt::format("unknown value \"{}\"", printable(*s)), &spec);
   }
 }
 
@@ -98,7 +100,7 @@ void check_value(const OptionSpec& spec, const OptionValue& v, const ValueOrigin
   std::string what = "unknown key";
   if (const auto hint = closest_option(key)) what += fmt::format(" (did you mean '{}'?)", *hint);
   throw InputError(fmt::format("{}: error: key '{}': {}; see `pendular check --help` for all keys",
-                               where(o), key, what));
+                               where(o), printable(key), what));
 }
 
 bool is_table_prefix(std::string_view prefix) {
@@ -117,7 +119,7 @@ std::string ValueOrigin::describe() const {
     case Kind::file:
       return fmt::format("{}:{}:{}", file, line, column);
     case Kind::command_line:
-      return fmt::format("--set {}", argument);
+      return fmt::format("--set {}", printable(argument));
   }
   return {};
 }
@@ -129,19 +131,30 @@ Config Config::defaults() {
 }
 
 Config Config::load(const std::filesystem::path& file) {
-  Config c = defaults();
   const std::string name = file.string();
-  c.source_name_ = name;
-  c.stem_ = file.stem().string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
     throw InputError(
         fmt::format("{}: error: cannot read configuration file: {}", name,
                     std::filesystem::exists(file, ec) ? "not a regular file" : "no such file"));
   }
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) {
+    throw InputError(fmt::format("{}: error: cannot read configuration file", name));
+  }
+  Config c = parse(text.str(), name);
+  c.stem_ = file.stem().string();
+  return c;
+}
+
+Config Config::parse(std::string_view text, const std::string& name) {
+  Config c = defaults();
+  c.source_name_ = name;
   toml::table root;
   try {
-    root = toml::parse_file(name);
+    root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
     throw InputError(fmt::format("{}:{}:{}: error: invalid TOML: {}", name, e.source().begin.line,
                                  e.source().begin.column, e.description()));
@@ -181,8 +194,9 @@ void Config::apply_override(std::string_view assignment) {
   o.argument = std::string{assignment};
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0) {
-    throw InputError(fmt::format(
-        "--set {}: error: expected KEY=VALUE, e.g. --set sphere1.speed=0.2", assignment));
+    throw InputError(
+        fmt::format("--set {}: error: expected KEY=VALUE, e.g. --set sphere1.speed=0.2",
+                    printable(assignment)));
   }
   const std::string key{assignment.substr(0, eq)};
   const std::string text{assignment.substr(eq + 1)};
@@ -195,7 +209,8 @@ void Config::apply_override(std::string_view assignment) {
   } catch (const toml::parse_error&) {
     // Strings may be given bare on the command line: --set contact.model=hooke.
     if (spec->type != OptionType::text)
-      throw_at(o, key, fmt::format("cannot read '{}' as {}", text, type_name(spec->type)), spec);
+      throw_at(o, key,
+               fmt::format("cannot read '{}' as {}", printable(text), type_name(spec->type)), spec);
     value = text;
   }
   set(*spec, std::move(value), o);

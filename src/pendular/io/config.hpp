@@ -33,6 +33,8 @@ class Config {
   static Config defaults();
   /// Reads and validates a TOML file; throws InputError naming file:line:col and key.
   static Config load(const std::filesystem::path& file);
+  /// Reads and validates TOML text; `name` stands for the file in messages.
+  static Config parse(std::string_view text, const std::string& name);
 
   /// Applies "KEY=VALUE" (dotted key, VALUE in TOML syntax; bare words allowed for strings).
   void apply_override(std::string_view assignment);

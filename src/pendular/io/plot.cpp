@@ -374,7 +374,7 @@ PlotFiles plot_sweep(const fs::path& csv, const fs::path& png, const fs::path& s
   const std::vector<SweepPoint> points = read_sweep_csv(csv);
   if (points.empty())
     throw InputError(fmt::format("{}: error: the sweep table has no rows to plot", csv.string()));
-  const PlotFiles files = files_for(png, svg);
+  PlotFiles files = files_for(png, svg);
 
   // Cases and models in order of first appearance; a model keeps its colour in every panel.
   std::vector<std::string> cases;
@@ -489,12 +489,13 @@ PlotFiles plot_sweep(const fs::path& csv, const fs::path& png, const fs::path& s
 PlotFiles plot_trajectories(const std::vector<TrajectorySeries>& series, const fs::path& png,
                             const fs::path& svg, const PlotOptions& options) {
   if (series.empty()) throw InputError("error: no trajectory files to plot");
-  const PlotFiles files = files_for(png, svg);
+  PlotFiles files = files_for(png, svg);
   std::string data = fmt::format(
       "# pendular {}: displacement of both spheres against the time since the films touched\n"
       "# columns: t_ms displacement1_mm displacement2_mm (x - x at t = 0); one block per file\n",
       version);
   std::vector<Trajectory> trajectories;
+  trajectories.reserve(series.size());
   for (const TrajectorySeries& one : series) trajectories.push_back(read_trajectory(one));
   // Default time axis: up to where the shortest run ends (or 1.5 times the latest reversal of the
   // approach, if later), so that the early rebound of one model is not squeezed by the long
