@@ -20,6 +20,9 @@ Command add_collide(CLI::App& app);
 Command add_check(CLI::App& app);
 Command add_models(CLI::App& app);
 Command add_sweep(CLI::App& app);
+Command add_analyze(CLI::App& app);
+Command add_fit(CLI::App& app);
+Command add_synth_tracks(CLI::App& app);
 
 /// Refuses a spec whose run.time_step is too large (InputError at the key's origin), or with
 /// `force` warns on stderr and lets it run.

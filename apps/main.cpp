@@ -20,6 +20,9 @@ int run(int argc, char** argv) {
       {"check", pendular::cli::add_check(app)},
       {"models", pendular::cli::add_models(app)},
       {"sweep", pendular::cli::add_sweep(app)},
+      {"analyze", pendular::cli::add_analyze(app)},
+      {"fit", pendular::cli::add_fit(app)},
+      {"synth-tracks", pendular::cli::add_synth_tracks(app)},
   };
   try {
     app.parse(argc, argv);

@@ -21,10 +21,19 @@ add_library(pendular_core
   pendular/experiments/collision.cpp
   pendular/experiments/time_step_safety.cpp
   pendular/experiments/sweep.cpp
+  pendular/io/csv_table.cpp
+  pendular/io/track_reader.cpp
+  pendular/experiments/track_analysis.cpp
+  pendular/experiments/track_synthesis.cpp
+  pendular/experiments/model_fit.cpp
+  pendular/io/analysis_output.cpp
+  pendular/io/analysis_plot.cpp
+  pendular/io/track_writer.cpp
+  pendular/io/fit_output.cpp
 )
 target_include_directories(pendular_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(pendular_core
   PUBLIC fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE tomlplusplus::tomlplusplus pendular_warnings)
+  PRIVATE tomlplusplus::tomlplusplus GSL::gsl pendular_warnings)

@@ -11,6 +11,8 @@ add_executable(pendular_tests
   test_sweep_resume.cpp
   test_invariants.cpp
   test_properties.cpp
+  test_track_analysis.cpp
+  test_model_fit.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)
 target_compile_definitions(pendular_tests PRIVATE

@@ -22,6 +22,7 @@
 
 #include "pendular/core/error.hpp"
 #include "pendular/io/atomic_file.hpp"
+#include "pendular/io/plot_support.hpp"
 #include "pendular/io/sweep_output.hpp"
 #include "pendular/version.hpp"
 
@@ -38,6 +39,14 @@ constexpr std::array<int, 7> point_types = {7, 5, 9, 13, 11, 15, 3};
 constexpr int panel_width = 640;   // px
 constexpr int panel_height = 500;  // px
 
+}  // namespace
+
+namespace plot_support {
+
+std::string_view palette_colour(std::size_t i) {
+  return palette[i % palette.size()];
+}
+
 /// A gnuplot single-quoted string literal (only '' is special inside).
 std::string gp_quote(std::string_view s) {
   std::string out = "'";
@@ -47,6 +56,10 @@ std::string gp_quote(std::string_view s) {
   }
   return out + "'";
 }
+
+}  // namespace plot_support
+
+namespace {
 
 /// `target` as the script (run in `dir`) should name it.
 std::string relative_to(const fs::path& target, const fs::path& dir) {
@@ -58,6 +71,10 @@ std::string relative_to(const fs::path& target, const fs::path& dir) {
 fs::path directory_of(const fs::path& file) {
   return file.has_parent_path() ? file.parent_path() : fs::path{"."};
 }
+
+}  // namespace
+
+namespace plot_support {
 
 std::string line_styles(std::size_t n) {
   std::string s;
@@ -112,6 +129,10 @@ std::string grid_style(std::string_view tics) {
 std::string close_outputs() {
   return "set output\n}\n";
 }
+
+}  // namespace plot_support
+
+namespace {
 
 /// Finds `program` on PATH (or checks it, if it names a path).
 std::optional<fs::path> find_program(const std::string& program) {
@@ -193,6 +214,10 @@ void run_gnuplot(const PlotOptions& options, const fs::path& script, const std::
                                    output.empty() ? "" : ":\n", output));
 }
 
+}  // namespace
+
+namespace plot_support {
+
 /// Writes the script and data, runs gnuplot writing the images under temporary names, then
 /// renames them into place.
 void render(const PlotOptions& options, const PlotFiles& files, const std::string& script_text,
@@ -273,6 +298,20 @@ std::vector<std::string> log_tics(double lo, double hi) {
   }
   return tics;
 }
+
+}  // namespace plot_support
+
+using plot_support::close_outputs;
+using plot_support::decimate;
+using plot_support::files_for;
+using plot_support::gp_quote;
+using plot_support::grid_style;
+using plot_support::line_styles;
+using plot_support::log_tics;
+using plot_support::open_outputs;
+using plot_support::render;
+
+namespace {
 
 struct Trajectory {
   std::string label;
