@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -73,8 +74,20 @@ std::string job_label(const std::string& case_name, const std::string& model, do
 }
 
 /// FNV-1a (64 bit) of the case name, pendular's version and the job's effective values.
+/// Identifies the running build: a rebuilt program (new physics, same version string) must not
+/// reuse the points of the old one, so the executable's modification time enters the fingerprint.
+const std::string& build_identity() {
+  static const std::string identity = [] {
+    std::error_code ec;
+    const auto stamp = std::filesystem::last_write_time("/proc/self/exe", ec);
+    return ec ? std::string{"unknown build"} : std::to_string(stamp.time_since_epoch().count());
+  }();
+  return identity;
+}
+
 std::string fingerprint_of(const std::string& case_name, const Config& config) {
-  const std::string text = fmt::format("{}\n{}\n{}", version, case_name, config.to_json().dump());
+  const std::string text =
+      fmt::format("{} {}\n{}\n{}", version, build_identity(), case_name, config.to_json().dump());
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (const char ch : text) {
     h ^= static_cast<unsigned char>(ch);

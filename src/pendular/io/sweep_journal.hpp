@@ -1,8 +1,9 @@
 #pragma once
 // Sweeps survive interruption: every finished point is written at once, atomically, as its own
 // small file DIR/points/<fingerprint>.csv (a one-row sweep table). Re-running the same sweep
-// finds the points whose fingerprint (the job's effective configuration and pendular's version)
-// matches and skips them; a changed key gives a new fingerprint, so stale points are never reused.
+// finds the points whose fingerprint (the job's effective configuration, pendular's version and
+// the build of the executable) matches and skips them; a changed key or a rebuilt program gives a
+// new fingerprint, so stale points are never reused.
 #include <filesystem>
 #include <optional>
 #include <string>
