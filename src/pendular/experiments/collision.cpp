@@ -170,19 +170,29 @@ CollisionResult run_collision(const CollisionSpec& spec,
   result.min_gap = initial_gap;
   result.film_touch_time = std::numeric_limits<double>::quiet_NaN();
 
+  // The pair as the models see it (geometry, a copy of the films, history), for the outcome
+  // test and the step control.
+  struct PairView {
+    PairGeometry geometry;
+    double film1;
+    double film2;
+    const PairState* state;
+  };
+  const auto view_of = [](const Simulation& engine) {
+    const ParticleStore& q = engine.particles();
+    return PairView{make_pair_geometry(q.position[0], q.position[1], q.velocity[0], q.velocity[1],
+                                       q.radius[0], q.radius[1], q.mass[0], q.mass[1]),
+                    q.liquid_volume[0], q.liquid_volume[1],
+                    engine.pair_states().find(q.id[0], q.id[1])};
+  };
   // Asks the model whether the pair can provably never separate (PHYSICS.md §4: agglomerate).
   const auto is_bound = [&](const Simulation& engine) {
-    const ParticleStore& q = engine.particles();
-    const PairState* state = engine.pair_states().find(q.id[0], q.id[1]);
-    if (state == nullptr) return false;
-    const PairGeometry g =
-        make_pair_geometry(q.position[0], q.position[1], q.velocity[0], q.velocity[1], q.radius[0],
-                           q.radius[1], q.mass[0], q.mass[1]);
-    double l1 = q.liquid_volume[0];
-    double l2 = q.liquid_volume[1];
-    const PairLiquid liquid{l1, l2};
-    return std::visit([&](const auto& model) { return model.provably_bound(g, *state, liquid); },
-                      s.model);
+    PairView v = view_of(engine);
+    if (v.state == nullptr) return false;
+    const PairLiquid liquid{v.film1, v.film2};
+    return std::visit(
+        [&](const auto& model) { return model.provably_bound(v.geometry, *v.state, liquid); },
+        s.model);
   };
 
   result.liquid_initial = total_liquid(sim);
@@ -205,13 +215,10 @@ CollisionResult run_collision(const CollisionSpec& spec,
   const auto next_step = [&](const Simulation& engine) {
     if (!spec.adaptive) return spec.time_step;
     const ParticleStore& q = engine.particles();
-    const PairGeometry g =
-        make_pair_geometry(q.position[0], q.position[1], q.velocity[0], q.velocity[1], q.radius[0],
-                           q.radius[1], q.mass[0], q.mass[1]);
-    double l1 = q.liquid_volume[0];
-    double l2 = q.liquid_volume[1];
-    const PairLiquid liquid{l1, l2};
-    const PairState* state = engine.pair_states().find(q.id[0], q.id[1]);
+    PairView v = view_of(engine);
+    const PairGeometry& g = v.geometry;
+    const PairLiquid liquid{v.film1, v.film2};
+    const PairState* state = v.state;
     const double acceleration =
         dot(q.force[0] * q.inverse_mass[0] - q.force[1] * q.inverse_mass[1], axis);
     return std::visit(

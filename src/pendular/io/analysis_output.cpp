@@ -14,16 +14,6 @@ namespace pendular {
 
 namespace {
 
-std::string csv_field(std::string_view s) {
-  if (s.find_first_of(",\"\r\n") == std::string_view::npos) return std::string{s};
-  std::string out = "\"";
-  for (const char ch : s) {
-    if (ch == '"') out += '"';
-    out += ch;
-  }
-  return out + '"';
-}
-
 std::string velocity(const Estimate& e) {
   return fmt::format("{:+.4f} ± {:.4f} m/s", e.value, e.error);
 }

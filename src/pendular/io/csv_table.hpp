@@ -13,6 +13,17 @@
 
 namespace pendular {
 
+/// A CSV field for writing, quoted (RFC 4180) when it holds a comma, quote or line break.
+inline std::string csv_field(std::string_view s) {
+  if (s.find_first_of(",\"\r\n") == std::string_view::npos) return std::string{s};
+  std::string out = "\"";
+  for (const char ch : s) {
+    if (ch == '"') out += '"';
+    out += ch;
+  }
+  return out + '"';
+}
+
 struct CsvCell {
   std::string text;        ///< trimmed of surrounding blanks; quotes removed
   std::size_t column = 1;  ///< character column where the cell starts (1-based)

@@ -8,22 +8,12 @@
 #include <sstream>
 
 #include "pendular/core/error.hpp"
+#include "pendular/io/csv_table.hpp"
 #include "pendular/version.hpp"
 
 namespace pendular {
 
 namespace {
-
-/// A CSV field, quoted (RFC 4180) when it holds a comma, quote or line break.
-std::string field(std::string_view s) {
-  if (s.find_first_of(",\"\r\n") == std::string_view::npos) return std::string{s};
-  std::string out = "\"";
-  for (const char ch : s) {
-    if (ch == '"') out += '"';
-    out += ch;
-  }
-  return out + '"';
-}
 
 void comment_block(std::string& out, std::string_view text) {
   std::istringstream in{std::string{text}};
@@ -75,7 +65,7 @@ std::string sweep_csv(const std::vector<SweepPoint>& points, const std::vector<S
   out += '\n';
   for (const SweepPoint& p : points) {
     out += fmt::format("{},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{:.10g},{}\n",
-                       field(p.case_name), field(p.model), p.viscosity, p.film_thickness1,
+                       csv_field(p.case_name), csv_field(p.model), p.viscosity, p.film_thickness1,
                        p.film_thickness2, p.speed, p.stokes, p.restitution, to_string(p.outcome),
                        p.rebound_time, p.steps);
   }
