@@ -190,7 +190,6 @@ int run_analyze(const AnalyzeArgs& a) {
   std::vector<std::string> written;
   if (!analyses.empty()) {
     const fs::path table{a.table};
-    if (table.has_parent_path()) fs::create_directories(table.parent_path(), ec);
     write_file_atomically(table,
                           measurements_csv(analyses, command_line(a), provenance(config, pair)));
     written.push_back(table.string());

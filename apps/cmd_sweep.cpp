@@ -220,17 +220,15 @@ int run_sweep_command(const SweepArgs& a) {
       std::min<std::size_t>(a.threads == 0 ? hardware : a.threads, jobs.size()));
 
   const fs::path dir{a.out};
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    throw RuntimeFailure(fmt::format("cannot create the output directory {}: {}", dir.string(),
-                                     ec ? ec.message() : "not a directory"));
-  }
+  create_output_directory(dir);
 
   // Every finished point is kept in DIR/points, so an interrupted sweep resumes where it
   // stopped; --fresh discards what an earlier run left.
   const fs::path points_dir = dir / "points";
-  if (a.fresh) fs::remove_all(points_dir, ec);
+  if (a.fresh) {
+    std::error_code ignored;  // a missing record is fine; the journal reports a real problem
+    fs::remove_all(points_dir, ignored);
+  }
   const SweepJournal journal(points_dir);
 
   const auto start = Clock::now();

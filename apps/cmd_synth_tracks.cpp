@@ -79,12 +79,7 @@ int run_synth(const SynthArgs& a) {
     }
   }
   const fs::path dir{a.out};
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    throw RuntimeFailure(fmt::format("cannot create the output directory {}: {}", dir.string(),
-                                     ec ? ec.message() : "not a directory"));
-  }
+  create_output_directory(dir);
   std::cout << fmt::format(
       "pendular synth-tracks — {} record{} of case '{}', model {}: {} fps, noise {} mm\n",
       configs.size(), configs.size() == 1 ? "" : "s", base.case_name(), base.text("model.name"),

@@ -11,6 +11,15 @@
 
 namespace pendular {
 
+void create_output_directory(const std::filesystem::path& directory) {
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  if (ec || !std::filesystem::is_directory(directory)) {
+    throw RuntimeFailure(fmt::format("{}: error: cannot create the output directory: {}",
+                                     directory.string(), ec ? ec.message() : "not a directory"));
+  }
+}
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
   const std::filesystem::path tmp =
       path.parent_path() / fmt::format(".{}.tmp.{}", path.filename().string(), ::getpid());

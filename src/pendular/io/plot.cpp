@@ -222,14 +222,7 @@ namespace plot_support {
 /// renames them into place.
 void render(const PlotOptions& options, const PlotFiles& files, const std::string& script_text,
             const std::string& data_text) {
-  for (const fs::path& p : {files.png, files.svg}) {
-    std::error_code ec;
-    const fs::path dir = directory_of(p);
-    fs::create_directories(dir, ec);
-    if (ec)
-      throw RuntimeFailure(
-          fmt::format("cannot create directory {}: {}", dir.string(), ec.message()));
-  }
+  for (const fs::path& p : {files.png, files.svg}) create_output_directory(directory_of(p));
   write_file_atomically(files.data, data_text);
   write_file_atomically(files.script, script_text);
   const fs::path dir = directory_of(files.script);

@@ -18,12 +18,7 @@ std::string fingerprint_line(const SweepJob& job) {
 }  // namespace
 
 SweepJournal::SweepJournal(std::filesystem::path directory) : directory_(std::move(directory)) {
-  std::error_code ec;
-  std::filesystem::create_directories(directory_, ec);
-  if (ec || !std::filesystem::is_directory(directory_)) {
-    throw RuntimeFailure(fmt::format("{}: error: cannot create the sweep's point directory: {}",
-                                     directory_.string(), ec ? ec.message() : "not a directory"));
-  }
+  create_output_directory(directory_);
 }
 
 std::filesystem::path SweepJournal::path_of(const SweepJob& job) const {
