@@ -7,6 +7,7 @@
 #include "pendular/experiments/collision.hpp"
 #include "pendular/experiments/time_step_safety.hpp"
 #include "pendular/io/options.hpp"
+#include "pendular/scenario/scenario_setup.hpp"
 
 namespace pendular::cli {
 
@@ -17,7 +18,23 @@ struct CheckArgs {
   bool force = false;
 };
 
+/// A many-particle scenario: read it, insert its particles and check the engine's conditions.
+int check_scenario(const CheckArgs& a) {
+  const ScenarioSpec spec = load_scenario(*a.config, a.overrides);
+  const FlowSimulation sim = make_flow_simulation(spec, a.force);
+  std::cout << spec.effective_toml << '\n'
+            << fmt::format(
+                   "# {} particles, {} walls, {} steps of {} s ({} s), reach {} m, skin {} m, "
+                   "{} candidate pairs, {} thread(s)\n",
+                   sim.particles().size(), sim.walls().size(), spec.steps, spec.time_step,
+                   static_cast<double>(spec.steps) * spec.time_step, sim.reach(),
+                   sim.settings().skin, sim.neighbors().pair_count(), sim.settings().threads);
+  std::cerr << fmt::format("{}: ok (scenario)\n", spec.source.string());
+  return 0;
+}
+
 int run_check(const CheckArgs& a) {
+  if (a.config && is_scenario_file(*a.config)) return check_scenario(a);
   const Config config = load_config(a.config, a.overrides);
   CollisionSpec spec = collision_spec_from(config);
   enforce_time_step(config, spec, a.force);
@@ -29,7 +46,8 @@ int run_check(const CheckArgs& a) {
 
 Command add_check(CLI::App& app) {
   auto args = std::make_shared<CheckArgs>();
-  CLI::App* sub = app.add_subcommand("check", "validate a config and print the effective config");
+  CLI::App* sub =
+      app.add_subcommand("check", "validate a config or scenario and print the effective config");
   sub->add_option("config", args->config, "TOML case file (default: the built-in case)");
   sub->add_option("--set", args->overrides,
                   "override a key: --set run.time_step=1e-8 (repeatable)");

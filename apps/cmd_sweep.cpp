@@ -21,6 +21,7 @@
 #include "pendular/io/plot.hpp"
 #include "pendular/io/sweep_journal.hpp"
 #include "pendular/io/sweep_output.hpp"
+#include "run_control.hpp"
 
 namespace pendular::cli {
 
@@ -69,41 +70,6 @@ std::string command_line(const SweepArgs& a) {
   return s;
 }
 
-std::string clock_text(double seconds) {
-  const auto s = std::llround(std::max(0.0, seconds));
-  return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
-                   : fmt::format("{}:{:02}", s / 60, s % 60);
-}
-
-/// A one-line progress bar with ETA on stderr, redrawn at most 10 times a second.
-class ProgressBar {
- public:
-  explicit ProgressBar(Clock::time_point start) : start_(start) {}
-  void operator()(std::size_t done, std::size_t total) {
-    const auto now = Clock::now();
-    if (done != total && done != 0 && now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    constexpr std::size_t width = 30;
-    const double fraction =
-        total == 0 ? 1.0 : static_cast<double>(done) / static_cast<double>(total);
-    const auto filled = static_cast<std::size_t>(fraction * static_cast<double>(width));
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const std::string eta =
-        done == 0
-            ? std::string{"--:--"}
-            : clock_text(elapsed * static_cast<double>(total - done) / static_cast<double>(done));
-    std::cerr << fmt::format("\rsweep [{}{}] {}/{} {:3.0f}%  elapsed {}  ETA {}   ",
-                             std::string(filled, '#'), std::string(width - filled, '.'), done,
-                             total, 100.0 * fraction, clock_text(elapsed), eta)
-              << std::flush;
-    if (done == total) std::cerr << '\n';
-  }
-
- private:
-  Clock::time_point start_;
-  Clock::time_point last_{};
-};
-
 /// Per (case, model): outcomes, the range of e and the lowest St (or speed) that rebounded.
 std::string summary(const std::vector<SweepPoint>& points) {
   std::vector<std::pair<std::string, std::string>> groups;
@@ -145,31 +111,6 @@ std::string summary(const std::vector<SweepPoint>& points) {
   }
   return s;
 }
-
-/// Set by SIGINT while a sweep runs.
-std::atomic<bool> interrupt_requested{false};
-
-extern "C" void on_interrupt(int /*signal*/) {
-  interrupt_requested.store(true);
-}
-
-/// Installs the SIGINT handler for its lifetime; a second Ctrl-C kills as usual.
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    struct sigaction action {};
-    action.sa_handler = on_interrupt;
-    action.sa_flags = static_cast<int>(SA_RESETHAND);
-    sigemptyset(&action.sa_mask);
-    ::sigaction(SIGINT, &action, &previous_);
-  }
-  ~InterruptGuard() { ::sigaction(SIGINT, &previous_, nullptr); }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  struct sigaction previous_ {};
-};
 
 int run_sweep_command(const SweepArgs& a) {
   // What to run: the given cases (each its own model and speed unless told otherwise), or the
@@ -233,7 +174,7 @@ int run_sweep_command(const SweepArgs& a) {
 
   const auto start = Clock::now();
   SweepProgress progress;
-  if (::isatty(STDERR_FILENO) != 0) progress = ProgressBar(start);
+  if (::isatty(STDERR_FILENO) != 0) progress = ProgressBar("sweep", start);
   interrupt_requested.store(false);
   const InterruptGuard guard;  // Ctrl-C: finish the running points, start no new ones
   SweepRunResult run =

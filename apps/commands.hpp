@@ -23,6 +23,7 @@ Command add_sweep(CLI::App& app);
 Command add_analyze(CLI::App& app);
 Command add_fit(CLI::App& app);
 Command add_synth_tracks(CLI::App& app);
+Command add_run(CLI::App& app);
 
 /// Refuses a spec whose run.time_step is too large (InputError at the key's origin), or with
 /// `force` warns on stderr and lets it run.

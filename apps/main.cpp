@@ -23,6 +23,7 @@ int run(int argc, char** argv) {
       {"analyze", pendular::cli::add_analyze(app)},
       {"fit", pendular::cli::add_fit(app)},
       {"synth-tracks", pendular::cli::add_synth_tracks(app)},
+      {"run", pendular::cli::add_run(app)},
   };
   try {
     app.parse(argc, argv);

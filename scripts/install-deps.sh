@@ -5,7 +5,7 @@ packages=(
   cmake ninja-build g++ clang clang-tidy libclang-rt-14-dev
   libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libgsl-dev
-  gnuplot-nox python3
+  gnuplot-nox python3 python3-vtk9 libomp-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,5 +1,7 @@
 # GSL (Debian libgsl-dev): linear regression and the optimisers of `pendular fit`.
 find_package(GSL REQUIRED)
+# OpenMP (GCC's libgomp; Debian libomp-14-dev for Clang): the many-particle engine's threads.
+find_package(OpenMP REQUIRED)
 
 configure_file(pendular/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pendular/version.hpp @ONLY)
 
@@ -10,6 +12,14 @@ add_library(pendular_core
   pendular/liquid/pair_model.cpp
   pendular/engine/simulation.cpp
   pendular/engine/invariant_monitor.cpp
+  pendular/engine/flow_simulation.cpp
+  pendular/engine/flow_checkpoint.cpp
+  pendular/neighbor/verlet_list.cpp
+  pendular/walls/wall.cpp
+  pendular/io/toml_reader.cpp
+  pendular/scenario/scenario_spec.cpp
+  pendular/scenario/scenario_setup.cpp
+  pendular/scenario/scenario_run.cpp
   pendular/io/options.cpp
   pendular/io/config.cpp
   pendular/io/atomic_file.cpp
@@ -18,6 +28,7 @@ add_library(pendular_core
   pendular/io/sweep_journal.cpp
   pendular/io/plot.cpp
   pendular/experiments/collision_spec.cpp
+  pendular/experiments/model_setup.cpp
   pendular/experiments/collision.cpp
   pendular/experiments/time_step_safety.cpp
   pendular/experiments/sweep.cpp
@@ -30,10 +41,12 @@ add_library(pendular_core
   pendular/io/analysis_plot.cpp
   pendular/io/track_writer.cpp
   pendular/io/fit_output.cpp
+  pendular/scenario/insertion.cpp
+  pendular/io/vtk_output.cpp
 )
 target_include_directories(pendular_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(pendular_core
-  PUBLIC fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC fmt::fmt nlohmann_json::nlohmann_json Threads::Threads OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus GSL::gsl pendular_warnings)

@@ -13,6 +13,9 @@ add_executable(pendular_tests
   test_properties.cpp
   test_track_analysis.cpp
   test_model_fit.cpp
+  test_flow_engine.cpp
+  test_insertion.cpp
+  test_vtk_output.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)
 target_compile_definitions(pendular_tests PRIVATE

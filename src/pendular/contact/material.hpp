@@ -16,11 +16,17 @@ struct Material {
 /// E* = [(1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j]^-1 (PHYSICS.md §2).
 double effective_modulus(const Material& a, const Material& b) noexcept;
 
+/// G* = [2(2 - nu_i)(1 + nu_i)/E_i + 2(2 - nu_j)(1 + nu_j)/E_j]^-1, the Mindlin shear modulus.
+double effective_shear_modulus(const Material& a, const Material& b) noexcept;
+
 /// Everything a dry contact law needs about the two materials of a pair.
 struct PairMaterial {
-  double effective_modulus = 0.0;  ///< E*, Pa
-  double restitution = 1.0;        ///< dry coefficient of restitution e_d of the pair
-  double damping_beta = 0.0;       ///< beta = ln e / sqrt(ln^2 e + pi^2) <= 0
+  double effective_modulus = 0.0;        ///< E*, Pa
+  double restitution = 1.0;              ///< dry coefficient of restitution e_d of the pair
+  double damping_beta = 0.0;             ///< beta = ln e / sqrt(ln^2 e + pi^2) <= 0
+  double effective_shear_modulus = 0.0;  ///< G*, Pa (Mindlin tangential stiffness)
+  double friction = 0.0;          ///< Coulomb coefficient mu of the solid contact (0: frictionless)
+  double rolling_friction = 0.0;  ///< mu_r of the constant-torque rolling resistance (0: none)
 };
 
 /// Symmetric table of PairMaterial for every pair of material indices.
@@ -31,14 +37,19 @@ class MaterialPairTable {
   MaterialPairTable(const std::vector<Material>& materials,
                     const std::vector<std::vector<double>>& restitution);
 
+  /// Sets the sliding and rolling friction of the material pair (a, b) and (b, a).
+  void set_friction(MaterialIndex a, MaterialIndex b, double friction, double rolling_friction);
+
   [[nodiscard]] const PairMaterial& of(MaterialIndex a, MaterialIndex b) const noexcept {
     return table_[a * count_ + b];
   }
   [[nodiscard]] std::size_t material_count() const noexcept { return count_; }
+  [[nodiscard]] const Material& material(MaterialIndex a) const noexcept { return materials_[a]; }
 
  private:
   std::size_t count_ = 0;
   std::vector<PairMaterial> table_;
+  std::vector<Material> materials_;
 };
 
 }  // namespace pendular

@@ -32,16 +32,17 @@ struct PairKeyHash {
 
 /// Per-pair history. Plain data; each contact or liquid model reads and writes its own fields.
 struct PairState {
-  bool in_contact = false;        ///< solids overlapped at the last evaluation
-  bool ever_touched = false;      ///< solids have overlapped at some time (Easo bridge formation)
-  bool bridge_formed = false;     ///< a liquid bridge joins the pair
-  double bridge_volume = 0.0;     ///< m^3 of liquid in the bridge
-  double liquid_from_low = 0.0;   ///< m^3 given to the bridge by the lower-id particle
-  double liquid_from_high = 0.0;  ///< m^3 given by the higher-id particle
-  bool rebounded = false;         ///< a hard-sphere rebound fired during the current encounter
-  double contact_spring_force = 0.0;  ///< N, elastic part of the last solid contact force
+  // Flags first, then doubles: 56 bytes, as one sits beside every neighbour-list candidate.
+  bool active = false;         ///< holds history (list slots; every map entry does)
+  bool in_contact = false;     ///< solids overlapped at the last evaluation
+  bool ever_touched = false;   ///< solids have overlapped at some time (Easo bridge formation)
+  bool bridge_formed = false;  ///< a liquid bridge joins the pair
+  bool rebounded = false;      ///< a hard-sphere rebound fired during the current encounter
   bool has_previous_margin = false;
-  double previous_margin = 0.0;  ///< gap - rebound gap at the last evaluation (Davis models)
+  double bridge_volume = 0.0;         ///< m^3 of liquid in the bridge
+  double contact_spring_force = 0.0;  ///< N, elastic part of the last solid contact force
+  double previous_margin = 0.0;       ///< gap - rebound gap at the last evaluation (Davis models)
+  Vec3 tangential_spring;             ///< m, Mindlin tangential displacement of the solid contact
 };
 
 class PairStateStore {

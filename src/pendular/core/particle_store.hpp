@@ -35,6 +35,14 @@ class ParticleStore {
   /// Zeroes the force and torque accumulators before a force evaluation.
   void clear_forces() noexcept;
 
+  /// Reorders every field so that new slot k holds old slot order[k] (spatial sorting); ids, and
+  /// so pair history, are unchanged.
+  void permute(const std::vector<std::uint32_t>& order);
+
+  /// The id the next added particle gets (checkpoints restore it).
+  [[nodiscard]] ParticleId next_id() const noexcept { return next_id_; }
+  void set_next_id(ParticleId next) noexcept { next_id_ = next; }
+
   std::vector<ParticleId> id;
   std::vector<Vec3> position;           ///< m
   std::vector<Vec3> velocity;           ///< m/s

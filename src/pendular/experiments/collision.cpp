@@ -9,6 +9,7 @@
 #include "pendular/core/error.hpp"
 #include "pendular/engine/invariant_monitor.hpp"
 #include "pendular/engine/simulation.hpp"
+#include "pendular/experiments/model_setup.hpp"
 #include "pendular/experiments/time_step_safety.hpp"
 #include "pendular/integrate/adaptive_step.hpp"
 #include "pendular/liquid/film.hpp"
@@ -30,22 +31,15 @@ struct Setup {
   double film_touch_gap;
 };
 
-/// Gives the chosen pair model the spec's parameters.
-void configure(AnyPairModel& model, const CollisionSpec& spec) {
-  std::visit(
-      [&](auto& m) {
-        using M = std::decay_t<decltype(m)>;
-        if constexpr (std::is_same_v<M, EasoModel> || std::is_same_v<M, WashinoModel>) {
-          m.params = spec.nase;
-        } else if constexpr (std::is_same_v<M, DavisOgModel>) {
-          m.liquid = spec.nase.liquid;
-          m.rebound_gap = spec.fixed_gap;
-        } else if constexpr (std::is_same_v<M, DavisPgtModel>) {
-          m.liquid = spec.nase.liquid;
-          m.rebound_gap = spec.glass_transition;
-        }
-      },
-      model);
+ModelSelection selection_of(const CollisionSpec& spec) {
+  ModelSelection s;
+  s.contact_law = spec.contact_law;
+  s.characteristic_velocity = spec.characteristic_velocity;
+  s.pair_model = spec.pair_model;
+  s.nase = spec.nase;
+  s.fixed_gap = spec.fixed_gap;
+  s.glass_transition = spec.glass_transition;
+  return s;
 }
 
 Setup make_setup(const CollisionSpec& spec) {
@@ -57,18 +51,9 @@ Setup make_setup(const CollisionSpec& spec) {
           0.0,
           0.0,
           0.0};
-  if (!make_contact_law(spec.contact_law, s.law)) {
-    throw InputError(fmt::format("unknown contact law '{}'; valid: {}", spec.contact_law,
-                                 fmt::join(contact_law_names(), ", ")));
-  }
-  if (auto* hooke = std::get_if<HookeContact>(&s.law)) {
-    hooke->characteristic_velocity = spec.characteristic_velocity;
-  }
-  if (!make_pair_model(spec.pair_model, s.model)) {
-    throw InputError(fmt::format("unknown model '{}'; valid: {}", spec.pair_model,
-                                 fmt::join(pair_model_names(), ", ")));
-  }
-  configure(s.model, spec);
+  const ModelSelection selection = selection_of(spec);
+  s.law = make_contact_law(selection);
+  s.model = make_pair_model(selection);
   const double r1 = spec.striker.radius;
   const double r2 = spec.target.radius;
   const double m1 = sphere_volume(r1) * spec.striker.material.density;

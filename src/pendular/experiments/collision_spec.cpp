@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "pendular/experiments/model_setup.hpp"
 #include "pendular/io/config.hpp"
 #include "pendular/liquid/film.hpp"
 
@@ -33,21 +34,14 @@ CollisionSpec collision_spec_from(const Config& c) {
   spec.striker = sphere_from(c, "sphere1");
   spec.target = sphere_from(c, "sphere2");
   spec.impact_speed = c.real("sphere1.speed");
-  spec.contact_law = c.text("contact.model");
   spec.restitution = c.real("contact.restitution");
-  spec.characteristic_velocity = c.real("contact.characteristic_velocity");
-  spec.pair_model = c.text("model.name");
-  LiquidProperties& liquid = spec.nase.liquid;
-  liquid.viscosity = c.real("liquid.viscosity");
-  liquid.surface_tension = c.real("liquid.surface_tension");
-  liquid.contact_angle = c.real("liquid.contact_angle") * pi / 180.0;
-  spec.nase.min_separation_ratio = c.real("model.min_separation_ratio");
-  spec.nase.max_separation_ratio = c.real("model.max_separation_ratio");
-  spec.nase.bridge_volume_fraction = c.real("model.bridge_volume_fraction");
-  spec.nase.capillary = c.boolean("model.capillary");
-  spec.fixed_gap.min_gap_ratio = c.real("model.min_gap_ratio");
-  if (c.has_value("model.min_gap")) spec.fixed_gap.min_gap = c.real("model.min_gap");
-  spec.glass_transition.glass_transition_pressure = c.real("model.glass_transition_pressure");
+  const ModelSelection models = model_selection_from(c);
+  spec.contact_law = models.contact_law;
+  spec.characteristic_velocity = models.characteristic_velocity;
+  spec.pair_model = models.pair_model;
+  spec.nase = models.nase;
+  spec.fixed_gap = models.fixed_gap;
+  spec.glass_transition = models.glass_transition;
 
   const double film_gap = spec.striker.film_thickness + spec.target.film_thickness;
   const bool davis = spec.pair_model.starts_with("davis");

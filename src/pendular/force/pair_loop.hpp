@@ -1,13 +1,15 @@
 #pragma once
-// The one pair loop: a template over the pair model and the contact law, so every force law is
-// inlined and nothing is dispatched per pair. Forces are accumulated into the particle store.
-// `velocity` is the integrator's estimate of the velocities at the time of the positions.
+// The few-body pair loop (all pairs, history in a map): a template over the pair model and the
+// contact law, so every force law is inlined and nothing is dispatched per pair. Forces are
+// accumulated into the particle store. `velocity` is the integrator's estimate of the velocities at
+// the time of the positions.
 #include <vector>
 
 #include "pendular/contact/contact_law.hpp"
 #include "pendular/contact/material.hpp"
 #include "pendular/core/pair_state_store.hpp"
 #include "pendular/core/particle_store.hpp"
+#include "pendular/force/pair_kernel.hpp"
 #include "pendular/force/pair_response.hpp"
 #include "pendular/liquid/pair_liquid.hpp"
 #include "pendular/neighbor/all_pairs.hpp"
@@ -31,20 +33,16 @@ void accumulate_pair_forces(const Model& model, const Law& law, ParticleStore& p
     if (!has_history && g.gap >= model.interaction_range(g, liquid)) continue;
 
     PairState& state = states.at(p.id[i], p.id[j]);
+    state.active = true;
+    Vec3 rolling_torque;
     const PairResponse r =
-        model.evaluate(law, g, materials.of(p.material[i], p.material[j]), state, liquid, dt);
-    // Repulsive positive: pushes i against n and j along n.
-    const Vec3 f = g.normal * r.normal_total();
-    p.force[i] -= f;
-    p.force[j] += f;
-    if (r.tangential != Vec3{}) {
-      p.force[i] += r.tangential;
-      p.force[j] -= r.tangential;
-      // i's arm points along n, j's against it, and j's force is opposite: same sign.
-      const Vec3 arm_cross_force = cross(g.normal, r.tangential);
-      p.torque[i] += arm_cross_force * g.lever_arm_i;
-      p.torque[j] += arm_cross_force * g.lever_arm_j;
-    }
+        evaluate_pair(model, law, g, materials.of(p.material[i], p.material[j]), state, liquid,
+                      angular_velocity[i] - angular_velocity[j], dt, rolling_torque);
+    const PairForces f = pair_forces(g, r, rolling_torque);
+    p.force[i] += f.on_i;
+    p.force[j] -= f.on_i;
+    p.torque[i] += f.torque_i;
+    p.torque[j] += f.torque_j;
     if (r.impulse != 0.0) {
       // An instantaneous rebound inside the step: change the velocities, and move the particles
       // as if they had had the new velocities since the impulse.

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <toml++/toml.h>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -150,6 +151,11 @@ Config Config::load(const std::filesystem::path& file) {
 }
 
 Config Config::parse(std::string_view text, const std::string& name) {
+  return parse(text, name, {});
+}
+
+Config Config::parse(std::string_view text, const std::string& name,
+                     std::span<const std::string> foreign) {
   Config c = defaults();
   c.source_name_ = name;
   toml::table root;
@@ -165,6 +171,8 @@ Config Config::parse(std::string_view text, const std::string& name) {
     for (const auto& [k, node] : table) {
       const std::string key =
           prefix.empty() ? std::string{k.str()} : prefix + "." + std::string{k.str()};
+      if (prefix.empty() && std::find(foreign.begin(), foreign.end(), key) != foreign.end())
+        continue;
       const ValueOrigin o = origin_of(node, name);
       if (const auto* sub = node.as_table()) {
         if (!is_table_prefix(key)) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -35,6 +36,10 @@ class Config {
   static Config load(const std::filesystem::path& file);
   /// Reads and validates TOML text; `name` stands for the file in messages.
   static Config parse(std::string_view text, const std::string& name);
+  /// As above, skipping the top-level keys and tables in `foreign` (a scenario file reads those
+  /// itself and leaves [contact], [model] and [liquid] to the option table).
+  static Config parse(std::string_view text, const std::string& name,
+                      std::span<const std::string> foreign);
 
   /// Applies "KEY=VALUE" (dotted key, VALUE in TOML syntax; bare words allowed for strings).
   void apply_override(std::string_view assignment);

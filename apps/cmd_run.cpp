@@ -1,0 +1,74 @@
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "pendular/scenario/scenario_run.hpp"
+#include "run_control.hpp"
+
+namespace pendular::cli {
+
+namespace {
+struct RunArgs {
+  std::string scenario;
+  std::vector<std::string> overrides;
+  bool restart = false;
+  bool force = false;
+  bool quiet = false;
+};
+
+int run_run(const RunArgs& a) {
+  const ScenarioSpec spec = load_scenario(a.scenario, a.overrides);
+  RunOptions options;
+  options.restart = a.restart;
+  options.force = a.force;
+  std::optional<ProgressBar> bar;
+  if (spec.output.progress && !a.quiet && ::isatty(STDERR_FILENO) != 0) {
+    bar.emplace("run", Clock::now());
+    options.progress = [&bar](std::uint64_t done, std::uint64_t total, std::uint64_t first) {
+      (*bar)(done, total, first);
+    };
+  }
+  interrupt_requested.store(false);
+  const InterruptGuard guard;
+  options.interrupt = &interrupt_requested;
+  const RunSummary s = run_scenario(spec, options);
+  if (!a.quiet) {
+    std::cout << fmt::format(
+        "{}: {} particles, steps {}..{} on {} thread(s): {:.3f} s stepping ({:.3g} "
+        "particle-steps/s), {:.3f} s output, {} neighbour builds, peak memory {:.1f} MB\n"
+        "outputs in {}\n",
+        spec.name, s.particles, s.first_step, s.first_step + s.steps, s.threads, s.wall_seconds,
+        s.particle_steps_per_second, s.output_seconds, s.neighbor_rebuilds,
+        static_cast<double>(s.peak_rss_bytes) / 1e6, s.directory.string());
+  }
+  if (s.interrupted) {
+    std::cerr << fmt::format(
+        "interrupted at step {}; the checkpoint is written: continue with "
+        "`pendular run {} --restart`\n",
+        s.first_step + s.steps, a.scenario);
+    return 130;  // the shell's code for SIGINT
+  }
+  return 0;
+}
+}  // namespace
+
+Command add_run(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* sub =
+      app.add_subcommand("run",
+                         "run a many-particle scenario (TOML): VTK frames + .pvd, CSV time series, "
+                         "checkpoints; --restart continues from the last checkpoint");
+  sub->add_option("scenario", args->scenario, "scenario file (see docs/scenarios.md)")->required();
+  sub->add_option("--set", args->overrides,
+                  "override a key: --set simulation.steps=1000 (repeatable)");
+  sub->add_flag("--restart", args->restart,
+                "continue from OUTPUT/checkpoint.bin (bit-identical to an uninterrupted run)");
+  sub->add_flag("--force", args->force, "accept a time step above the stable limit");
+  sub->add_flag("--quiet", args->quiet, "no progress bar or summary line");
+  return [args] { return run_run(*args); };
+}
+
+}  // namespace pendular::cli

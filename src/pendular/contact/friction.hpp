@@ -1,0 +1,53 @@
+#pragma once
+// Solid friction of a contact (the tangential and rolling slots of PHYSICS.md §2 for
+// many-particle work), as LIGGGHTS `tangential history` and `rolling_friction cdt`:
+//  - Mindlin: a tangential spring k_t = 8 G* sqrt(r_eff delta) on the accumulated sliding
+//    displacement, damped with the normal law's restitution, capped by Coulomb mu |F_n| (the
+//    displacement is then shortened so the spring holds exactly the Coulomb force);
+//  - rolling resistance: a constant torque mu_r |F_n| r_eff against the relative spin.
+#include <cmath>
+
+#include "pendular/contact/material.hpp"
+#include "pendular/contact/pair_geometry.hpp"
+
+namespace pendular {
+
+/// Tangential force on particle i (j gets the opposite) of a solid contact with overlap
+/// `overlap` > 0 and normal force `normal_force`; updates the stored displacement `spring`.
+inline Vec3 mindlin_tangential_force(const PairGeometry& g, const PairMaterial& m, double overlap,
+                                     double normal_force, Vec3& spring, double dt) noexcept {
+  // The contact plane turns with the pair: rotate the displacement into it, keeping its length.
+  const double along = dot(spring, g.normal);
+  if (along != 0.0) {
+    const double length = norm(spring);
+    spring -= g.normal * along;
+    const double projected = norm(spring);
+    if (projected > 0.0) spring *= length / projected;
+  }
+  spring += g.tangential_velocity * dt;
+  const double stiffness =
+      8.0 * m.effective_shear_modulus * std::sqrt(g.effective_radius * overlap);
+  Vec3 force = spring * -stiffness;
+  const double limit = m.friction * std::abs(normal_force);
+  const double squared = dot(force, force);
+  if (squared > limit * limit) {
+    const double scale = limit / std::sqrt(squared);
+    force *= scale;
+    spring *= scale;
+    return force;
+  }
+  // sqrt(5/6) and beta as in the Hertz normal damping, with the tangential stiffness.
+  const double damping =
+      -2.0 * std::sqrt(5.0 / 6.0) * m.damping_beta * std::sqrt(stiffness * g.effective_mass);
+  return force - g.tangential_velocity * damping;
+}
+
+/// Rolling-resistance torque on particle i (j gets the opposite) for relative spin w_i - w_j.
+inline Vec3 rolling_resistance_torque(const Vec3& relative_spin, const PairMaterial& m,
+                                      double effective_radius, double normal_force) noexcept {
+  const double spin = norm(relative_spin);
+  if (spin == 0.0) return {};
+  return relative_spin * (-m.rolling_friction * std::abs(normal_force) * effective_radius / spin);
+}
+
+}  // namespace pendular

@@ -1,0 +1,256 @@
+// Checkpoints of the many-particle engine: everything that determines the next step (particles
+// in slot order, forces included, the neighbour list with its history and reference positions,
+// wall contacts) in a little-endian binary file, so that a restarted run continues bit for bit.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <type_traits>
+
+#include "pendular/core/error.hpp"
+#include "pendular/engine/flow_simulation.hpp"
+#include "pendular/io/atomic_file.hpp"
+
+namespace pendular {
+
+namespace {
+
+constexpr std::string_view magic = "PENDULAR-CHECKPOINT\n";
+constexpr std::uint32_t format_version = 1;
+
+class Writer {
+ public:
+  template <class T>
+  void value(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* bytes = reinterpret_cast<const char*>(&v);
+    out_.append(bytes, sizeof(T));
+  }
+  template <class T>
+  void array(const std::vector<T>& v) {
+    value(static_cast<std::uint64_t>(v.size()));
+    if (!v.empty()) out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void text(std::string_view s) {
+    value(static_cast<std::uint64_t>(s.size()));
+    out_.append(s);
+  }
+  // Field by field: the struct's padding bytes are not part of the state.
+  void state(const PairState& s) {
+    for (const bool b : {s.active, s.in_contact, s.ever_touched, s.bridge_formed, s.rebounded,
+                         s.has_previous_margin})
+      value(static_cast<std::uint8_t>(b));
+    value(s.bridge_volume);
+    value(s.contact_spring_force);
+    value(s.previous_margin);
+    value(s.tangential_spring);
+  }
+  [[nodiscard]] const std::string& bytes() const noexcept { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  Reader(std::string bytes, std::string file) : in_(std::move(bytes)), file_(std::move(file)) {}
+  template <class T>
+  T value() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, in_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return v;
+  }
+  template <class T>
+  std::vector<T> array() {
+    const auto count = value<std::uint64_t>();
+    if (count > (in_.size() - at_) / sizeof(T)) corrupt();
+    std::vector<T> v(count);
+    if (count > 0) std::memcpy(v.data(), in_.data() + at_, count * sizeof(T));
+    at_ += count * sizeof(T);
+    return v;
+  }
+  std::string text() {
+    const auto count = value<std::uint64_t>();
+    need(count);
+    std::string s = in_.substr(at_, count);
+    at_ += count;
+    return s;
+  }
+  PairState state() {
+    PairState s;
+    for (bool* b : {&s.active, &s.in_contact, &s.ever_touched, &s.bridge_formed, &s.rebounded,
+                    &s.has_previous_margin})
+      *b = value<std::uint8_t>() != 0;
+    s.bridge_volume = value<double>();
+    s.contact_spring_force = value<double>();
+    s.previous_margin = value<double>();
+    s.tangential_spring = value<Vec3>();
+    return s;
+  }
+  [[noreturn]] void corrupt() const {
+    throw InputError(fmt::format("{}: error: checkpoint is truncated or corrupt", file_));
+  }
+  [[nodiscard]] bool at_end() const noexcept { return at_ == in_.size(); }
+  [[nodiscard]] std::string_view peek(std::size_t count) const {
+    return std::string_view{in_}.substr(at_, count);
+  }
+  void skip(std::size_t count) {
+    need(count);
+    at_ += count;
+  }
+
+ private:
+  void need(std::size_t count) const {
+    if (count > in_.size() - at_) corrupt();
+  }
+  std::string in_;
+  std::string file_;
+  std::size_t at_ = 0;
+};
+
+}  // namespace
+
+void FlowSimulation::save_checkpoint(const std::filesystem::path& file,
+                                     const std::string& tag) const {
+  Writer w;
+  w.text(magic);
+  w.value(format_version);
+  w.text(tag);
+  w.value(time_);
+  w.value(step_count_);
+  w.value(static_cast<std::uint64_t>(particles_.next_id()));
+  const ParticleStore& p = particles_;
+  w.array(p.id);
+  w.array(p.position);
+  w.array(p.velocity);
+  w.array(p.angular_velocity);
+  w.array(p.force);
+  w.array(p.torque);
+  w.array(p.radius);
+  w.array(p.mass);
+  w.array(p.inverse_mass);
+  w.array(p.inverse_inertia);
+  w.array(p.liquid_volume);
+  w.array(p.material);
+  const VerletList::Snapshot list = list_.snapshot();
+  w.array(list.pair_i);
+  w.array(list.pair_j);
+  w.array(list.pair_shift);
+  w.value(static_cast<std::uint64_t>(list.state.size()));
+  for (const PairState& s : list.state) w.state(s);
+  w.array(list.position_at_build);
+  for (const Vec3& s : list.shifts) w.value(s);
+  w.value(list.skin);
+  w.value(list.build_count);
+  w.value(reach_);
+  w.value(static_cast<std::uint64_t>(dropped_states_));
+  w.value(static_cast<std::uint64_t>(wall_states_.size()));
+  for (const auto& states : wall_states_) {
+    std::vector<std::pair<ParticleId, WallContactState>> sorted(states.begin(), states.end());
+    std::sort(sorted.begin(), sorted.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    w.value(static_cast<std::uint64_t>(sorted.size()));
+    for (const auto& [id, s] : sorted) {
+      w.value(id);
+      w.value(s.tangential_spring);
+      w.value(s.last_step);
+    }
+  }
+  w.text(magic);
+  write_file_atomically(file, w.bytes());
+}
+
+std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: error: cannot read checkpoint", name));
+  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  Reader r(std::move(bytes), name);
+  if (r.text() != magic) {
+    throw InputError(fmt::format("{}: error: not a pendular checkpoint", name));
+  }
+  if (const auto version = r.value<std::uint32_t>(); version != format_version) {
+    throw InputError(
+        fmt::format("{}: error: checkpoint format {} is not supported (this build "
+                    "reads format {})",
+                    name, version, format_version));
+  }
+  std::string tag = r.text();
+  const auto time = r.value<double>();
+  const auto steps = r.value<std::uint64_t>();
+  const auto next_id = r.value<std::uint64_t>();
+  ParticleStore p;
+  p.id = r.array<ParticleId>();
+  p.position = r.array<Vec3>();
+  p.velocity = r.array<Vec3>();
+  p.angular_velocity = r.array<Vec3>();
+  p.force = r.array<Vec3>();
+  p.torque = r.array<Vec3>();
+  p.radius = r.array<double>();
+  p.mass = r.array<double>();
+  p.inverse_mass = r.array<double>();
+  p.inverse_inertia = r.array<double>();
+  p.liquid_volume = r.array<double>();
+  p.material = r.array<MaterialIndex>();
+  p.set_next_id(next_id);
+  const std::size_t n = p.id.size();
+  for (const std::size_t size :
+       {p.position.size(), p.velocity.size(), p.angular_velocity.size(), p.force.size(),
+        p.torque.size(), p.radius.size(), p.mass.size(), p.inverse_mass.size(),
+        p.inverse_inertia.size(), p.liquid_volume.size(), p.material.size()})
+    if (size != n) r.corrupt();
+  for (const MaterialIndex m : p.material)
+    if (m >= materials_.material_count()) r.corrupt();
+  VerletList::Snapshot list;
+  list.pair_i = r.array<std::uint32_t>();
+  list.pair_j = r.array<std::uint32_t>();
+  list.pair_shift = r.array<std::uint8_t>();
+  const auto state_count = r.value<std::uint64_t>();
+  if (state_count != list.pair_i.size() || list.pair_j.size() != state_count ||
+      list.pair_shift.size() != state_count)
+    r.corrupt();
+  list.state.reserve(state_count);
+  for (std::uint64_t k = 0; k < state_count; ++k) list.state.push_back(r.state());
+  for (std::size_t k = 0; k < state_count; ++k)
+    if (list.pair_i[k] >= n || list.pair_j[k] >= n || list.pair_shift[k] >= 27) r.corrupt();
+  list.position_at_build = r.array<Vec3>();
+  for (Vec3& s : list.shifts) s = r.value<Vec3>();
+  list.skin = r.value<double>();
+  list.build_count = r.value<std::uint64_t>();
+  const auto reach = r.value<double>();
+  const auto dropped = r.value<std::uint64_t>();
+  if (r.value<std::uint64_t>() != walls_.size()) {
+    throw InputError(
+        fmt::format("{}: error: checkpoint has a different number of walls than the "
+                    "scenario ({}); restart with the scenario that wrote it",
+                    name, walls_.size()));
+  }
+  std::vector<std::unordered_map<ParticleId, WallContactState>> walls(walls_.size());
+  for (auto& states : walls) {
+    const auto count = r.value<std::uint64_t>();
+    for (std::uint64_t k = 0; k < count; ++k) {
+      const auto id = r.value<ParticleId>();
+      WallContactState s;
+      s.tangential_spring = r.value<Vec3>();
+      s.last_step = r.value<std::uint64_t>();
+      states.emplace(id, s);
+    }
+  }
+  if (r.text() != magic || !r.at_end()) r.corrupt();
+
+  particles_ = std::move(p);
+  list_.restore(std::move(list));
+  wall_states_ = std::move(walls);
+  time_ = time;
+  step_count_ = steps;
+  reach_ = reach;
+  dropped_states_ = dropped;
+  return tag;
+}
+
+}  // namespace pendular

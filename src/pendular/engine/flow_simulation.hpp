@@ -1,0 +1,102 @@
+#pragma once
+// The many-particle engine: the same particle store, pair kernel and models as the two-sphere
+// experiments, with a Verlet cell list (periodic boundaries), OpenMP threads, gravity and walls.
+// One step is velocity-Verlet as in `Simulation`: half kick, drift, (rebuild the list if a
+// particle moved more than half the skin), forces at the predicted velocities, half kick.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "pendular/contact/contact_law.hpp"
+#include "pendular/contact/material.hpp"
+#include "pendular/core/particle_store.hpp"
+#include "pendular/force/list_pair_loop.hpp"
+#include "pendular/liquid/pair_model.hpp"
+#include "pendular/neighbor/domain.hpp"
+#include "pendular/neighbor/verlet_list.hpp"
+#include "pendular/walls/wall.hpp"
+
+namespace pendular {
+
+struct FlowSettings {
+  Domain domain;
+  Vec3 gravity;            ///< m/s^2
+  double time_step = 0.0;  ///< s
+  double skin = 0.0;       ///< m, Verlet skin
+  int threads = 1;
+};
+
+/// History of one particle's contact with one wall.
+struct WallContactState {
+  Vec3 tangential_spring;       ///< m
+  std::uint64_t last_step = 0;  ///< step of the last evaluation in contact
+};
+
+/// Global quantities of the current state (the CSV time series).
+struct FlowStatistics {
+  double translational_energy = 0.0;  ///< J
+  double rotational_energy = 0.0;     ///< J
+  double potential_energy = 0.0;      ///< J, m g.x relative to the origin (gravity only)
+  double max_speed = 0.0;             ///< m/s
+  std::size_t contacts = 0;           ///< solid particle-particle contacts
+  std::size_t bridges = 0;            ///< liquid bridges
+  std::size_t wall_contacts = 0;
+  double film_liquid = 0.0;        ///< m^3 in films
+  double bridge_liquid = 0.0;      ///< m^3 in bridges
+  double mean_coordination = 0.0;  ///< (2 contacts-or-bridges) / particles
+};
+
+class FlowSimulation {
+ public:
+  FlowSimulation(ParticleStore particles, MaterialPairTable materials, AnyContactLaw law,
+                 AnyPairModel model, std::vector<Wall> walls, FlowSettings settings);
+
+  void step();
+
+  [[nodiscard]] const ParticleStore& particles() const noexcept { return particles_; }
+  [[nodiscard]] const VerletList& neighbors() const noexcept { return list_; }
+  [[nodiscard]] const std::vector<Wall>& walls() const noexcept { return walls_; }
+  [[nodiscard]] const FlowSettings& settings() const noexcept { return settings_; }
+  [[nodiscard]] double time() const noexcept { return time_; }
+  [[nodiscard]] std::uint64_t step_count() const noexcept { return step_count_; }
+  /// Largest gap (m) at which the pair model acts, as used for the neighbour cut-off.
+  [[nodiscard]] double reach() const noexcept { return reach_; }
+  [[nodiscard]] FlowStatistics statistics() const;
+  /// Solid contacts plus bridges of each particle (slot order).
+  [[nodiscard]] std::vector<std::uint32_t> coordination() const;
+  [[nodiscard]] std::size_t dropped_states() const noexcept { return dropped_states_; }
+
+  /// Writes the complete state atomically; `tag` is stored with it (the scenario fingerprint).
+  void save_checkpoint(const std::filesystem::path& file, const std::string& tag) const;
+  /// Restores a state written by save_checkpoint for the same set-up; returns its tag. Throws
+  /// InputError if the file is not a pendular checkpoint or does not fit this set-up.
+  std::string load_checkpoint(const std::filesystem::path& file);
+
+ private:
+  void compute_forces();
+  void compute_wall_forces();
+  void rebuild_if_needed();
+  [[nodiscard]] double compute_reach() const;
+
+  ParticleStore particles_;
+  MaterialPairTable materials_;
+  AnyContactLaw law_;
+  AnyPairModel model_;
+  std::vector<Wall> walls_;
+  std::vector<std::vector<PairMaterial>> wall_materials_;  ///< [wall][particle material]
+  std::vector<std::unordered_map<ParticleId, WallContactState>> wall_states_;
+  FlowSettings settings_;
+  VerletList list_;
+  ListLoopScratch scratch_;
+  std::vector<Vec3> velocity_estimate_;
+  std::vector<Vec3> angular_velocity_estimate_;
+  double reach_ = 0.0;
+  bool wet_ = false;
+  double time_ = 0.0;
+  std::uint64_t step_count_ = 0;
+  std::size_t dropped_states_ = 0;
+};
+
+}  // namespace pendular

@@ -1,0 +1,148 @@
+#pragma once
+// The many-particle pair loop over the Verlet list, threaded with OpenMP. Pairs are split
+// statically between threads; thread t adds its forces, torques and film changes to its own
+// buffers (thread 0 to the particle store), and the buffers are summed per particle in thread
+// order afterwards. No two threads write the same memory, and for a fixed thread count the
+// summation order is fixed, so runs (and restarts) are reproducible bit for bit; between thread
+// counts the sums differ by round-off only. Films are read as they were at the start of the
+// evaluation (no thread sees another's transfers of the same step); Davis rebounds are collected
+// and applied after the loop in pair order.
+#include <omp.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+#include "pendular/contact/contact_law.hpp"
+#include "pendular/contact/material.hpp"
+#include "pendular/core/particle_store.hpp"
+#include "pendular/force/pair_kernel.hpp"
+#include "pendular/neighbor/verlet_list.hpp"
+
+namespace pendular {
+
+/// Pair count from which the loop runs on several threads.
+inline constexpr std::size_t parallel_pair_threshold = 4096;
+
+/// Per-thread accumulators of the threads other than the first.
+struct ThreadAccumulators {
+  std::vector<Vec3> force;
+  std::vector<Vec3> torque;
+  std::vector<double> liquid;  ///< film changes (m^3)
+};
+
+/// A hard-sphere rebound found in the loop, applied after it.
+struct PendingImpulse {
+  std::size_t pair = 0;  ///< list index, for a fixed application order
+  std::uint32_t i = 0;
+  std::uint32_t j = 0;
+  Vec3 normal;
+  double impulse = 0.0;
+  double lead_time = 0.0;
+};
+
+struct ListLoopScratch {
+  std::vector<ThreadAccumulators> threads;            ///< index t - 1 for thread t >= 1
+  std::vector<double> liquid;                         ///< thread 0's film changes
+  std::vector<std::vector<PendingImpulse>> impulses;  ///< per thread
+};
+
+/// Adds every candidate pair's forces to the store. `reach` is the gap beyond which a pair
+/// without history is skipped without computing its geometry.
+template <class Model, ContactLaw Law>
+void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleStore& p,
+                                 const std::vector<Vec3>& velocity,
+                                 const std::vector<Vec3>& angular_velocity, VerletList& list,
+                                 const MaterialPairTable& materials, double dt, double reach,
+                                 bool wet, int thread_count, ListLoopScratch& scratch) {
+  const std::size_t n = p.size();
+  const std::size_t pairs = list.pair_count();
+  // Below a few thousand pairs a thread team costs more than it saves.
+  const int team = pairs >= parallel_pair_threshold ? std::max(1, thread_count) : 1;
+  scratch.threads.resize(static_cast<std::size_t>(team - 1));
+  scratch.impulses.resize(static_cast<std::size_t>(team));
+  if (wet) scratch.liquid.assign(n, 0.0);
+
+#pragma omp parallel num_threads(team)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    Vec3* force = p.force.data();
+    Vec3* torque = p.torque.data();
+    double* liquid_change = wet ? scratch.liquid.data() : nullptr;
+    if (t > 0) {
+      ThreadAccumulators& acc = scratch.threads[t - 1];
+      acc.force.assign(n, Vec3{});
+      acc.torque.assign(n, Vec3{});
+      if (wet) acc.liquid.assign(n, 0.0);
+      force = acc.force.data();
+      torque = acc.torque.data();
+      liquid_change = wet ? acc.liquid.data() : nullptr;
+    }
+    std::vector<PendingImpulse>& impulses = scratch.impulses[t];
+    impulses.clear();
+
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < pairs; ++k) {
+      PairState& state = list.state(k);
+      const std::uint32_t i = list.first(k);
+      const std::uint32_t j = list.second(k);
+      const Vec3 x_j = p.position[j] + list.shift(k);
+      if (!state.active) {
+        const Vec3 d = x_j - p.position[i];
+        const double limit = p.radius[i] + p.radius[j] + reach;
+        if (dot(d, d) >= limit * limit) continue;
+      }
+      const PairGeometry g =
+          make_pair_geometry(p.position[i], x_j, velocity[i], velocity[j], angular_velocity[i],
+                             angular_velocity[j], p.radius[i], p.radius[j], p.mass[i], p.mass[j]);
+      double film_i = p.liquid_volume[i];
+      double film_j = p.liquid_volume[j];
+      PairLiquid liquid{film_i, film_j};
+      if (!state.active && g.gap >= model.interaction_range(g, liquid)) continue;
+      state.active = true;
+      Vec3 rolling_torque;
+      const PairResponse r =
+          evaluate_pair(model, law, g, materials.of(p.material[i], p.material[j]), state, liquid,
+                        angular_velocity[i] - angular_velocity[j], dt, rolling_torque);
+      const PairForces f = pair_forces(g, r, rolling_torque);
+      force[i] += f.on_i;
+      force[j] -= f.on_i;
+      torque[i] += f.torque_i;
+      torque[j] += f.torque_j;
+      if (liquid_change != nullptr) {
+        liquid_change[i] += film_i - p.liquid_volume[i];
+        liquid_change[j] += film_j - p.liquid_volume[j];
+      }
+      if (r.impulse != 0.0) impulses.push_back({k, i, j, g.normal, r.impulse, r.impulse_lead_time});
+      if (r.finished) state = PairState{};
+    }
+
+    // Sum the other threads' buffers into the store, particle by particle in thread order.
+#pragma omp for schedule(static)
+    for (std::size_t q = 0; q < n; ++q) {
+      for (const ThreadAccumulators& acc : scratch.threads) {
+        p.force[q] += acc.force[q];
+        p.torque[q] += acc.torque[q];
+      }
+      if (wet) {
+        double change = scratch.liquid[q];
+        for (const ThreadAccumulators& acc : scratch.threads) change += acc.liquid[q];
+        p.liquid_volume[q] += change;
+      }
+    }
+  }
+
+  // Rebounds in pair order (threads hold contiguous, increasing ranges of pairs).
+  for (const std::vector<PendingImpulse>& list_of_thread : scratch.impulses) {
+    for (const PendingImpulse& e : list_of_thread) {
+      const Vec3 dv_i = e.normal * (-e.impulse * p.inverse_mass[e.i]);
+      const Vec3 dv_j = e.normal * (e.impulse * p.inverse_mass[e.j]);
+      p.velocity[e.i] += dv_i;
+      p.velocity[e.j] += dv_j;
+      p.position[e.i] += dv_i * e.lead_time;
+      p.position[e.j] += dv_j * e.lead_time;
+    }
+  }
+}
+
+}  // namespace pendular

@@ -1,0 +1,176 @@
+#include "pendular/io/toml_reader.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "pendular/core/error.hpp"
+
+namespace pendular {
+
+namespace {
+
+std::string location(const toml::source_region& s, const std::string& file) {
+  const std::string path = s.path ? std::string{*s.path} : file;
+  if (s.begin.line == 0) return path;
+  return fmt::format("{}:{}:{}", path, s.begin.line, s.begin.column);
+}
+
+std::optional<double> as_number(const toml::node& n) {
+  if (const auto* f = n.as_floating_point()) return f->get();
+  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+  return std::nullopt;
+}
+
+}  // namespace
+
+TomlTableReader::TomlTableReader(const toml::table* table, std::string file, std::string path)
+    : table_(table), file_(std::move(file)), path_(std::move(path)) {}
+
+std::string TomlTableReader::full_key(std::string_view key) const {
+  return path_.empty() ? std::string{key} : fmt::format("{}.{}", path_, key);
+}
+
+bool TomlTableReader::has(std::string_view key) const {
+  return table_ != nullptr && table_->get(key) != nullptr;
+}
+
+const toml::node* TomlTableReader::node(std::string_view key) {
+  read_.emplace(key);
+  return table_ == nullptr ? nullptr : table_->get(key);
+}
+
+std::string TomlTableReader::where(std::string_view key) const {
+  if (table_ != nullptr) {
+    if (const toml::node* n = table_->get(key)) return location(n->source(), file_);
+    return location(table_->source(), file_);
+  }
+  return file_;
+}
+
+void TomlTableReader::fail(std::string_view key, std::string_view what,
+                           std::string_view valid) const {
+  std::string message = fmt::format("{}: error: key '{}': {}", where(key), full_key(key), what);
+  if (!valid.empty()) message += fmt::format("; valid: {}", valid);
+  throw InputError(message);
+}
+
+double TomlTableReader::real(std::string_view key, std::optional<double> fallback,
+                             const Range& range, std::string_view unit) {
+  const std::string valid = fmt::format("{} {}", range.describe(), unit);
+  const toml::node* n = node(key);
+  if (n == nullptr) {
+    if (!fallback) fail(key, "is missing", valid);
+    return *fallback;
+  }
+  const auto v = as_number(*n);
+  if (!v) fail(key, "expected a number", valid);
+  if (!std::isfinite(*v)) fail(key, fmt::format("{} is not finite", *v), valid);
+  if (!range.contains(*v)) fail(key, fmt::format("{} is out of range", *v), valid);
+  return *v;
+}
+
+std::int64_t TomlTableReader::integer(std::string_view key, std::optional<std::int64_t> fallback,
+                                      const Range& range) {
+  const std::string valid = fmt::format("integer in {}", range.describe());
+  const toml::node* n = node(key);
+  if (n == nullptr) {
+    if (!fallback) fail(key, "is missing", valid);
+    return *fallback;
+  }
+  const auto* i = n->as_integer();
+  if (i == nullptr) fail(key, "expected an integer", valid);
+  if (!range.contains(static_cast<double>(i->get())))
+    fail(key, fmt::format("{} is out of range", i->get()), valid);
+  return i->get();
+}
+
+bool TomlTableReader::boolean(std::string_view key, std::optional<bool> fallback) {
+  const toml::node* n = node(key);
+  if (n == nullptr) {
+    if (!fallback) fail(key, "is missing", "true or false");
+    return *fallback;
+  }
+  const auto* b = n->as_boolean();
+  if (b == nullptr) fail(key, "expected true or false", "true or false");
+  return b->get();
+}
+
+std::string TomlTableReader::text(std::string_view key, std::optional<std::string> fallback,
+                                  const std::vector<std::string>& choices) {
+  const std::string valid = choices.empty() ? std::string{"a string"}
+                                            : fmt::format("one of {}", fmt::join(choices, ", "));
+  const toml::node* n = node(key);
+  if (n == nullptr) {
+    if (!fallback) fail(key, "is missing", valid);
+    return *fallback;
+  }
+  const auto* s = n->as_string();
+  if (s == nullptr) fail(key, "expected a string", valid);
+  std::string value{s->get()};
+  if (!choices.empty() && std::find(choices.begin(), choices.end(), value) == choices.end())
+    fail(key, fmt::format("unknown value \"{}\"", printable(value)), valid);
+  return value;
+}
+
+Vec3 TomlTableReader::vec3(std::string_view key, std::optional<Vec3> fallback,
+                           std::string_view unit) {
+  const std::string valid = fmt::format("an array of 3 finite numbers [x, y, z] in {}", unit);
+  const toml::node* n = node(key);
+  if (n == nullptr) {
+    if (!fallback) fail(key, "is missing", valid);
+    return *fallback;
+  }
+  const auto* a = n->as_array();
+  if (a == nullptr || a->size() != 3) fail(key, "expected 3 numbers", valid);
+  std::array<double, 3> c{};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto v = as_number(*a->get(k));
+    if (!v || !std::isfinite(*v))
+      fail(key, fmt::format("component {} is not a finite number", k), valid);
+    c[k] = *v;
+  }
+  return {c[0], c[1], c[2]};
+}
+
+std::array<bool, 3> TomlTableReader::bool3(std::string_view key, std::array<bool, 3> fallback) {
+  const toml::node* n = node(key);
+  if (n == nullptr) return fallback;
+  const auto* a = n->as_array();
+  constexpr std::string_view valid = "an array of 3 booleans [x, y, z]";
+  if (a == nullptr || a->size() != 3) fail(key, "expected 3 booleans", valid);
+  std::array<bool, 3> out{};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto* b = a->get(k)->as_boolean();
+    if (b == nullptr) fail(key, fmt::format("component {} is not a boolean", k), valid);
+    out[k] = b->get();
+  }
+  return out;
+}
+
+void TomlTableReader::finish() const {
+  if (table_ == nullptr) return;
+  for (const auto& [k, n] : *table_) {
+    if (read_.contains(k.str())) continue;
+    std::string hint;
+    std::size_t best = 4;
+    for (const std::string& known : read_) {
+      // A cheap "did you mean": the known key sharing the longest prefix.
+      std::size_t common = 0;
+      while (common < known.size() && common < k.str().size() && known[common] == k.str()[common])
+        ++common;
+      if (common >= best) {
+        best = common;
+        hint = known;
+      }
+    }
+    std::string what = "unknown key";
+    if (!hint.empty()) what += fmt::format(" (did you mean '{}'?)", hint);
+    throw InputError(fmt::format("{}: error: key '{}': {}; see docs/scenarios.md for the keys",
+                                 location(n.source(), file_), full_key(k.str()), what));
+  }
+}
+
+}  // namespace pendular

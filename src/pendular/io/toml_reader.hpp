@@ -1,0 +1,54 @@
+#pragma once
+// Typed, validated reads from one TOML table of a scenario file: each read names its key, unit
+// and valid range, errors point at file:line:col, and `finish()` rejects keys nobody read, so a
+// misspelt key never passes silently. (The flat option table in options.cpp serves the
+// two-sphere configs; scenarios have arrays of walls and insertion groups.)
+#include <toml++/toml.h>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pendular/core/vec3.hpp"
+#include "pendular/io/options.hpp"
+
+namespace pendular {
+
+class TomlTableReader {
+ public:
+  /// `path` names the table in messages: "simulation", "wall[2]". `table` may be null (absent).
+  TomlTableReader(const toml::table* table, std::string file, std::string path);
+
+  [[nodiscard]] bool has(std::string_view key) const;
+  double real(std::string_view key, std::optional<double> fallback, const Range& range,
+              std::string_view unit);
+  std::int64_t integer(std::string_view key, std::optional<std::int64_t> fallback,
+                       const Range& range);
+  bool boolean(std::string_view key, std::optional<bool> fallback);
+  std::string text(std::string_view key, std::optional<std::string> fallback,
+                   const std::vector<std::string>& choices = {});
+  Vec3 vec3(std::string_view key, std::optional<Vec3> fallback, std::string_view unit);
+  std::array<bool, 3> bool3(std::string_view key, std::array<bool, 3> fallback);
+
+  /// Throws InputError for every key of the table that no read asked for.
+  void finish() const;
+  /// "file:line:col" of the key's value (or of the table, or the file).
+  [[nodiscard]] std::string where(std::string_view key) const;
+  [[noreturn]] void fail(std::string_view key, std::string_view what,
+                         std::string_view valid = {}) const;
+
+ private:
+  const toml::node* node(std::string_view key);
+  [[nodiscard]] std::string full_key(std::string_view key) const;
+
+  const toml::table* table_;
+  std::string file_;
+  std::string path_;
+  std::set<std::string, std::less<>> read_;
+};
+
+}  // namespace pendular

@@ -1,0 +1,419 @@
+#include "pendular/io/vtk_output.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+
+#include "pendular/core/error.hpp"
+#include "pendular/io/atomic_file.hpp"
+
+namespace pendular {
+
+namespace {
+
+// Values are copied as they lie in memory; the header says which order that is, and VTK swaps on
+// reading if it must.
+constexpr std::string_view byte_order =
+    std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
+
+/// Standard base64 (RFC 4648, padded) of a byte stream fed in pieces: VTK's inline binary is one
+/// stream over the UInt64 byte-count header and the data, so the two must not be padded apart.
+class Base64Writer {
+ public:
+  explicit Base64Writer(fmt::memory_buffer& out) : out_(out) {}
+
+  void put(const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    std::size_t i = 0;
+    while (pending_size_ > 0 && pending_size_ < 3 && i < size)
+      pending_[pending_size_++] = bytes[i++];
+    if (pending_size_ == 3) {
+      emit(pending_[0], pending_[1], pending_[2]);
+      pending_size_ = 0;
+    }
+    for (; i + 3 <= size; i += 3) emit(bytes[i], bytes[i + 1], bytes[i + 2]);
+    for (; i < size; ++i) pending_[pending_size_++] = bytes[i];
+  }
+
+  void finish() {
+    if (pending_size_ == 0) return;
+    const unsigned char second = pending_size_ == 2 ? pending_[1] : 0;
+    const std::uint32_t v = triple(pending_[0], second, 0);
+    const char chars[4] = {alphabet[v >> 18U], alphabet[(v >> 12U) & 63U],
+                           pending_size_ == 2 ? alphabet[(v >> 6U) & 63U] : '=', '='};
+    out_.append(chars, chars + 4);
+    pending_size_ = 0;
+  }
+
+ private:
+  static constexpr char alphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+  static std::uint32_t triple(unsigned char a, unsigned char b, unsigned char c) {
+    return (std::uint32_t{a} << 16U) | (std::uint32_t{b} << 8U) | std::uint32_t{c};
+  }
+  void emit(unsigned char a, unsigned char b, unsigned char c) {
+    const std::uint32_t v = triple(a, b, c);
+    const char chars[4] = {alphabet[v >> 18U], alphabet[(v >> 12U) & 63U],
+                           alphabet[(v >> 6U) & 63U], alphabet[v & 63U]};
+    out_.append(chars, chars + 4);
+  }
+
+  fmt::memory_buffer& out_;
+  unsigned char pending_[3] = {0, 0, 0};
+  std::size_t pending_size_ = 0;
+};
+
+template <class T>
+constexpr std::string_view vtk_type_name() {
+  if constexpr (std::is_same_v<T, double>) return "Float64";
+  if constexpr (std::is_same_v<T, std::int64_t>) return "Int64";
+  if constexpr (std::is_same_v<T, std::uint64_t>) return "UInt64";
+  if constexpr (std::is_same_v<T, std::uint32_t>) return "UInt32";
+  if constexpr (std::is_same_v<T, std::uint8_t>) return "UInt8";
+}
+
+/// One <DataArray> in inline binary: base64 of (UInt64 byte count, raw values).
+template <class T>
+void data_array(fmt::memory_buffer& out, std::string_view name, int components,
+                std::span<const T> values) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  fmt::format_to(std::back_inserter(out), R"(        <DataArray type="{}" Name="{}")",
+                 vtk_type_name<T>(), name);
+  if (components != 1)
+    fmt::format_to(std::back_inserter(out), R"( NumberOfComponents="{}")", components);
+  fmt::format_to(std::back_inserter(out), R"( format="binary">)");
+  const std::uint64_t bytes = values.size() * sizeof(T);
+  Base64Writer base64(out);
+  base64.put(&bytes, sizeof bytes);
+  base64.put(values.data(), values.size() * sizeof(T));
+  base64.finish();
+  fmt::format_to(std::back_inserter(out), "</DataArray>\n");
+}
+
+template <class T>
+void data_array(fmt::memory_buffer& out, std::string_view name, const std::vector<T>& values,
+                int components = 1) {
+  data_array(out, name, components, std::span<const T>(values));
+}
+
+std::vector<double> flatten(std::span<const Vec3> v) {
+  std::vector<double> flat;
+  flat.reserve(3 * v.size());
+  for (const Vec3& p : v) {
+    flat.push_back(p.x);
+    flat.push_back(p.y);
+    flat.push_back(p.z);
+  }
+  return flat;
+}
+
+void check_lengths(const VtkFrame& f) {
+  const std::size_t n = f.id.size();
+  const auto check = [](std::size_t size, std::size_t expected, const char* what) {
+    if (size != expected) {
+      throw std::invalid_argument(
+          fmt::format("write_vtp: {} has {} entries, expected {}", what, size, expected));
+    }
+  };
+  check(f.position.size(), n, "position");
+  check(f.velocity.size(), n, "velocity");
+  check(f.angular_velocity.size(), n, "angular_velocity");
+  check(f.radius.size(), n, "radius");
+  check(f.liquid_volume.size(), n, "liquid_volume");
+  check(f.coordination.size(), n, "coordination");
+  check(f.line_bridge_volume.size(), f.lines.size(), "line_bridge_volume");
+  check(f.line_normal_force.size(), f.lines.size(), "line_normal_force");
+  for (std::size_t k = 0; k < f.lines.size(); ++k) {
+    const VtkLine& line = f.lines[k];
+    if (line.a >= n || line.b >= n) {
+      throw std::invalid_argument(
+          fmt::format("write_vtp: line {} joins points {} and {}, but the frame has {} points", k,
+                      line.a, line.b, n));
+    }
+  }
+}
+
+}  // namespace
+
+void write_vtp(const std::filesystem::path& file, const VtkFrame& frame) {
+  check_lengths(frame);
+  const std::size_t n = frame.id.size();
+  const std::size_t lines = frame.lines.size();
+
+  // Reserve for the whole file (no regrowth of ~35 MB at 1e5 particles): raw bytes per point (84
+  // point data, 24 position, 16 vertex cell, 17 cell data) and per line (16 + 8 cell, 17 cell
+  // data), 4/3 for base64, plus the XML.
+  fmt::memory_buffer out;
+  out.reserve((n * 141 + lines * 41) * 4 / 3 + 4096);
+  const auto text = [&out](std::string_view s) { out.append(s.data(), s.data() + s.size()); };
+
+  text("<?xml version=\"1.0\"?>\n");
+  fmt::format_to(std::back_inserter(out),
+                 "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"{}\" "
+                 "header_type=\"UInt64\">\n",
+                 byte_order);
+  text("  <PolyData>\n");
+  fmt::format_to(std::back_inserter(out),
+                 "    <Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\" NumberOfLines=\"{1}\" "
+                 "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
+                 n, lines);
+
+  text("      <PointData Scalars=\"diameter\" Vectors=\"velocity\">\n");
+  data_array(out, "id", 1, frame.id);
+  data_array(out, "velocity", flatten(frame.velocity), 3);
+  data_array(out, "angular_velocity", flatten(frame.angular_velocity), 3);
+  data_array(out, "radius", 1, frame.radius);
+  std::vector<double> diameter(frame.radius.begin(), frame.radius.end());
+  for (double& d : diameter) d *= 2.0;
+  data_array(out, "diameter", diameter);
+  data_array(out, "liquid_volume", 1, frame.liquid_volume);
+  data_array(out, "coordination", 1, frame.coordination);
+  text("      </PointData>\n");
+
+  // One value per cell, verts (0) first, then lines.
+  std::vector<std::uint8_t> kind(n + lines, 0);
+  std::vector<double> bridge_volume(n + lines, 0.0);
+  std::vector<double> normal_force(n + lines, 0.0);
+  for (std::size_t k = 0; k < lines; ++k) {
+    kind[n + k] = frame.lines[k].kind;
+    bridge_volume[n + k] = frame.line_bridge_volume[k];
+    normal_force[n + k] = frame.line_normal_force[k];
+  }
+  text("      <CellData>\n");
+  data_array(out, "kind", kind);
+  data_array(out, "bridge_volume", bridge_volume);
+  data_array(out, "normal_force", normal_force);
+  text("      </CellData>\n");
+
+  text("      <Points>\n");
+  data_array(out, "Points", flatten(frame.position), 3);
+  text("      </Points>\n");
+
+  // Cell arrays as VTK writes them (Int64 = vtkIdType): offsets are the end of each cell.
+  std::vector<std::int64_t> connectivity(n);
+  std::vector<std::int64_t> offsets(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    connectivity[i] = static_cast<std::int64_t>(i);
+    offsets[i] = static_cast<std::int64_t>(i + 1);
+  }
+  text("      <Verts>\n");
+  data_array(out, "connectivity", connectivity);
+  data_array(out, "offsets", offsets);
+  text("      </Verts>\n");
+
+  connectivity.resize(2 * lines);
+  offsets.resize(lines);
+  for (std::size_t k = 0; k < lines; ++k) {
+    connectivity[2 * k] = frame.lines[k].a;
+    connectivity[2 * k + 1] = frame.lines[k].b;
+    offsets[k] = static_cast<std::int64_t>(2 * (k + 1));
+  }
+  text("      <Lines>\n");
+  data_array(out, "connectivity", connectivity);
+  data_array(out, "offsets", offsets);
+  text("      </Lines>\n");
+
+  text("    </Piece>\n  </PolyData>\n</VTKFile>\n");
+  write_file_atomically(file, std::string_view(out.data(), out.size()));
+}
+
+// ---- .pvd -------------------------------------------------------------------------------------
+
+namespace {
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char ch : s) {
+    switch (ch) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += ch;
+    }
+  }
+  return out;
+}
+
+/// Reads the <DataSet .../> entries of a .pvd. Not a general XML parser: enough for the files
+/// this class and ParaView write (attributes in either quote, comments, the five named entities).
+class PvdParser {
+ public:
+  PvdParser(const std::filesystem::path& file, std::string text)
+      : file_(file), text_(std::move(text)) {}
+
+  std::vector<PvdEntry> entries() {
+    if (text_.find("<Collection") == std::string::npos) fail(0, "not a ParaView collection (.pvd)");
+    std::vector<PvdEntry> out;
+    for (pos_ = text_.find('<'); pos_ != std::string::npos; pos_ = text_.find('<', pos_)) {
+      const std::string_view rest = std::string_view(text_).substr(pos_);
+      if (rest.starts_with("<!--")) {
+        const std::size_t end = text_.find("-->", pos_);
+        if (end == std::string::npos) fail(pos_, "unterminated comment");
+        pos_ = end + 3;
+      } else if (rest.starts_with("<DataSet") && rest.size() > 8 &&
+                 (is_space(rest[8]) || rest[8] == '/' || rest[8] == '>')) {
+        out.push_back(data_set());
+      } else {
+        ++pos_;
+      }
+    }
+    return out;
+  }
+
+ private:
+  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+  [[noreturn]] void fail(std::size_t at, std::string_view what) const {
+    const auto line =
+        1 + std::count(text_.begin(), text_.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+    throw InputError(fmt::format("{}:{}: error: {} (delete the file to start a new index)",
+                                 file_.string(), line, what));
+  }
+
+  PvdEntry data_set() {
+    const std::size_t start = pos_;
+    pos_ += 8;
+    std::optional<std::string> time_text;
+    std::optional<std::string> file;
+    for (;;) {
+      while (pos_ < text_.size() && is_space(text_[pos_])) ++pos_;
+      if (pos_ >= text_.size()) fail(start, "unterminated <DataSet");
+      if (text_[pos_] == '/' || text_[pos_] == '>') break;
+      const std::size_t eq = text_.find('=', pos_);
+      if (eq == std::string::npos) fail(pos_, "attribute without a value in <DataSet");
+      std::string name = text_.substr(pos_, eq - pos_);
+      while (!name.empty() && is_space(name.back())) name.pop_back();
+      pos_ = eq + 1;
+      while (pos_ < text_.size() && is_space(text_[pos_])) ++pos_;
+      if (pos_ >= text_.size() || (text_[pos_] != '"' && text_[pos_] != '\'')) {
+        fail(pos_, "attribute value without quotes in <DataSet");
+      }
+      const std::size_t close = text_.find(text_[pos_], pos_ + 1);
+      if (close == std::string::npos) fail(pos_, "unterminated attribute value in <DataSet");
+      std::string value =
+          unescape(std::string_view(text_).substr(pos_ + 1, close - pos_ - 1), pos_);
+      pos_ = close + 1;
+      if (name == "timestep") {
+        time_text = std::move(value);
+      } else if (name == "file") {
+        file = std::move(value);
+      }
+    }
+    if (!time_text || !file) fail(start, "<DataSet> without timestep or file");
+    double time = 0.0;
+    const char* end = time_text->data() + time_text->size();
+    const auto [ptr, ec] = std::from_chars(time_text->data(), end, time);
+    if (ec != std::errc{} || ptr != end || !std::isfinite(time)) {
+      fail(start, fmt::format("timestep \"{}\" is not a finite number", printable(*time_text)));
+    }
+    return {time, std::move(*file)};
+  }
+
+  std::string unescape(std::string_view s, std::size_t at) const {
+    static constexpr std::pair<std::string_view, char> entities[] = {
+        {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&apos;", '\''}};
+    std::string out;
+    for (std::size_t i = 0; i < s.size();) {
+      if (s[i] != '&') {
+        out += s[i++];
+        continue;
+      }
+      const auto* hit = std::find_if(std::begin(entities), std::end(entities), [&](const auto& e) {
+        return s.substr(i).starts_with(e.first);
+      });
+      if (hit == std::end(entities)) fail(at, "unsupported character reference in an attribute");
+      out += hit->second;
+      i += hit->first.size();
+    }
+    return out;
+  }
+
+  const std::filesystem::path& file_;
+  std::string text_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+PvdIndex::PvdIndex(std::filesystem::path pvd_file) : file_(std::move(pvd_file)) {}
+
+void PvdIndex::load_existing(double up_to_time) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file_, ec) && !ec) {
+    entries_.clear();
+    return;
+  }
+  std::ifstream in(file_, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in || ec) {
+    throw InputError(fmt::format("{}: error: cannot read the .pvd index", file_.string()));
+  }
+  std::vector<PvdEntry> all = PvdParser(file_, std::move(text).str()).entries();
+  entries_.clear();
+  for (PvdEntry& e : all) {
+    if (e.time <= up_to_time) entries_.push_back(std::move(e));
+  }
+}
+
+void PvdIndex::add(double time, const std::string& relative_file) {
+  if (!std::isfinite(time)) {
+    throw std::invalid_argument(fmt::format("PvdIndex::add: time {} is not finite", time));
+  }
+  if (std::any_of(relative_file.begin(), relative_file.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20; })) {
+    // XML 1.0 cannot hold these at all, escaped or not.
+    throw std::invalid_argument(fmt::format(
+        "PvdIndex::add: file name \"{}\" has control characters", printable(relative_file)));
+  }
+  const auto same = std::find_if(entries_.begin(), entries_.end(),
+                                 [&](const PvdEntry& e) { return e.file == relative_file; });
+  if (same != entries_.end()) entries_.erase(same);
+  entries_.push_back({time, relative_file});
+  write();
+}
+
+void PvdIndex::write() const {
+  fmt::memory_buffer out;
+  fmt::format_to(std::back_inserter(out),
+                 "<?xml version=\"1.0\"?>\n"
+                 "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"{}\">\n"
+                 "  <Collection>\n",
+                 byte_order);
+  // fmt's "{}" for a double is the shortest text that reads back to the same value.
+  for (const PvdEntry& e : entries_) {
+    fmt::format_to(std::back_inserter(out),
+                   "    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n", e.time,
+                   xml_escape(e.file));
+  }
+  fmt::format_to(std::back_inserter(out), "  </Collection>\n</VTKFile>\n");
+  write_file_atomically(file_, std::string_view(out.data(), out.size()));
+}
+
+}  // namespace pendular

@@ -1,0 +1,90 @@
+#pragma once
+// VTK XML output of many-particle frames for ParaView: one PolyData file (.vtp) per frame, with
+// the particle centres as points (one vertex cell each, so ParaView draws them) and the pairs
+// (contacts, liquid bridges) as line cells; and a .pvd collection that indexes the frames by
+// time. Arrays are inline base64 binary (uncompressed, UInt64 headers): about a third larger
+// than raw, far smaller and faster than ASCII, and still one self-contained text file.
+//
+// Cell data covers the vertex cells too, since VTK orders a PolyData's cells verts first, then
+// lines, and a cell array needs one value per cell: vertex cells carry kind 0 and zero bridge
+// volume and force (in ParaView, Threshold kind >= 1 leaves the lines alone).
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "pendular/core/particle_store.hpp"
+#include "pendular/core/vec3.hpp"
+
+namespace pendular {
+
+/// A pair drawn as a line between two points (indices into the frame's particle arrays).
+struct VtkLine {
+  static constexpr std::uint8_t solid_contact = 1;
+  static constexpr std::uint8_t liquid_bridge = 2;
+  static constexpr std::uint8_t contact_and_bridge = 3;
+
+  std::uint32_t a = 0;
+  std::uint32_t b = 0;
+  std::uint8_t kind = 0;  ///< solid_contact, liquid_bridge or contact_and_bridge
+};
+
+/// One frame as views of the caller's arrays; every particle array has the length of `id`, and
+/// the two line arrays the length of `lines`.
+struct VtkFrame {
+  std::span<const ParticleId> id;
+  std::span<const Vec3> position;               ///< m
+  std::span<const Vec3> velocity;               ///< m/s
+  std::span<const Vec3> angular_velocity;       ///< rad/s
+  std::span<const double> radius;               ///< m
+  std::span<const double> liquid_volume;        ///< m^3 (film)
+  std::span<const std::uint32_t> coordination;  ///< solid contacts + bridges per particle
+  std::span<const VtkLine> lines;
+  std::span<const double> line_bridge_volume;  ///< m^3 per line (0 for pure contacts)
+  std::span<const double> line_normal_force;   ///< N per line
+};
+
+/// Writes `frame` as one VTK XML PolyData file, atomically (write_file_atomically). Point data:
+/// id (UInt64), velocity, angular_velocity, radius, diameter (the active scalars: a Glyph of the
+/// default sphere, radius 0.5, scaled by it has the particle's size), liquid_volume, coordination
+/// (UInt32). Cell data: kind (UInt8), bridge_volume, normal_force. Doubles are Float64, bit-exact.
+/// Throws std::invalid_argument if the array lengths disagree or a line names a missing point,
+/// RuntimeFailure if the file cannot be written. An empty frame gives a valid, empty file.
+void write_vtp(const std::filesystem::path& file, const VtkFrame& frame);
+
+/// One frame of a .pvd collection: its time and its file, relative to the .pvd's directory.
+struct PvdEntry {
+  double time = 0.0;
+  std::string file;
+};
+
+/// The .pvd time index (a ParaView "Collection"), rewritten atomically after every add, so that
+/// ParaView can open a run while it is still going and a crash leaves the index intact.
+class PvdIndex {
+ public:
+  explicit PvdIndex(std::filesystem::path pvd_file);
+
+  /// Replaces the entries by those of the existing file (a restarted run) with time <=
+  /// `up_to_time`; the frames after it will be written again. A missing file gives no entries;
+  /// an unreadable or malformed one throws InputError naming file and line.
+  void load_existing(double up_to_time);
+
+  /// Appends (time, relative_file) and rewrites the .pvd. An entry for the same file is replaced,
+  /// so a restart that rewrites a frame does not list it twice. Throws std::invalid_argument for
+  /// a non-finite time, RuntimeFailure if the file cannot be written.
+  void add(double time, const std::string& relative_file);
+
+  [[nodiscard]] std::size_t size() const noexcept { return entries_.size(); }
+  [[nodiscard]] const std::vector<PvdEntry>& entries() const noexcept { return entries_; }
+  [[nodiscard]] const std::filesystem::path& path() const noexcept { return file_; }
+
+ private:
+  void write() const;
+
+  std::filesystem::path file_;
+  std::vector<PvdEntry> entries_;
+};
+
+}  // namespace pendular

@@ -1,0 +1,215 @@
+#include "pendular/neighbor/verlet_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "pendular/liquid/bridge.hpp"
+
+namespace pendular {
+
+namespace {
+
+/// Index of the image shift (sx, sy, sz) in {-1, 0, 1}^3.
+constexpr std::uint8_t shift_code(int sx, int sy, int sz) noexcept {
+  return static_cast<std::uint8_t>((sx + 1) + 3 * (sy + 1) + 9 * (sz + 1));
+}
+
+struct CellGrid {
+  std::array<int, 3> count{1, 1, 1};
+  std::array<double, 3> width{1, 1, 1};
+  [[nodiscard]] std::size_t size() const noexcept {
+    return static_cast<std::size_t>(count[0]) * static_cast<std::size_t>(count[1]) *
+           static_cast<std::size_t>(count[2]);
+  }
+  [[nodiscard]] std::uint32_t index(int cx, int cy, int cz) const noexcept {
+    return static_cast<std::uint32_t>(cx + count[0] * (cy + count[1] * cz));
+  }
+};
+
+CellGrid make_grid(const Domain& domain, double cell_size, std::size_t particles) {
+  CellGrid grid;
+  const Vec3 length = domain.length();
+  // Enough cells for O(1) work per particle, but not so many that a mostly empty box (a hopper
+  // above its outlet) spends its time on empty cells.
+  const double max_cells = 4.0 * static_cast<double>(particles) + 64.0;
+  double size = cell_size;
+  for (int attempt = 0; attempt < 64; ++attempt) {
+    double total = 1.0;
+    for (int a = 0; a < 3; ++a) {
+      const double cells = std::max(1.0, std::floor(component(length, a) / size));
+      total *= cells;
+    }
+    if (total <= max_cells) break;
+    size *= 1.25;
+  }
+  for (int a = 0; a < 3; ++a) {
+    const auto ua = static_cast<std::size_t>(a);
+    const double l = component(length, a);
+    grid.count[ua] = static_cast<int>(std::max(1.0, std::floor(l / size)));
+    grid.width[ua] = l / grid.count[ua];
+  }
+  return grid;
+}
+
+int cell_coordinate(double x, double lo, double width, int count) noexcept {
+  const double c = std::floor((x - lo) / width);
+  // Particles outside a closed face (escaped through it) sit in the boundary cell; clamping is
+  // monotone, so neighbours stay within one cell of each other.
+  if (!(c >= 0.0)) return 0;  // also catches NaN, which the invariant checks report
+  return c >= count ? count - 1 : static_cast<int>(c);
+}
+
+}  // namespace
+
+bool VerletList::needs_rebuild(const ParticleStore& p, int threads) const noexcept {
+  if (build_count_ == 0 || position_at_build_.size() != p.size()) return true;
+  const double limit = 0.25 * skin_ * skin_;  // (skin/2)^2
+  const std::size_t n = p.size();
+  bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(threads) if (n >= 8192)
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 d = p.position[k] - position_at_build_[k];
+    moved = moved || dot(d, d) > limit;
+  }
+  return moved;
+}
+
+RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double reach, double skin) {
+  RebuildReport report;
+  skin_ = skin;
+  ++build_count_;
+  const std::size_t n = p.size();
+
+  // History keyed by ids before the slots change.
+  std::unordered_map<PairKey, PairState, PairKeyHash> carried;
+  for (std::size_t k = 0; k < state_.size(); ++k) {
+    if (state_[k].active)
+      carried.emplace(PairKey::of(p.id[pair_i_[k]], p.id[pair_j_[k]]), state_[k]);
+  }
+
+  for (Vec3& x : p.position) wrap_into_domain(x, domain);
+
+  double max_radius = 0.0;
+  for (const double r : p.radius) max_radius = std::max(max_radius, r);
+  const double cutoff_extra = reach + skin;
+  const CellGrid grid = make_grid(domain, 2.0 * max_radius + cutoff_extra, n);
+
+  // Counting sort by cell: particles of a cell become contiguous, cells in x-fastest order.
+  cell_of_.resize(n);
+  cell_start_.assign(grid.size() + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3& x = p.position[k];
+    const std::uint32_t c =
+        grid.index(cell_coordinate(x.x, domain.lo.x, grid.width[0], grid.count[0]),
+                   cell_coordinate(x.y, domain.lo.y, grid.width[1], grid.count[1]),
+                   cell_coordinate(x.z, domain.lo.z, grid.width[2], grid.count[2]));
+    cell_of_[k] = c;
+    ++cell_start_[c + 1];
+  }
+  for (std::size_t c = 0; c < grid.size(); ++c) cell_start_[c + 1] += cell_start_[c];
+  std::vector<std::uint32_t> order(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) order[fill[cell_of_[k]]++] = static_cast<std::uint32_t>(k);
+  }
+  p.permute(order);
+
+  const Vec3 length = domain.length();
+  for (int sz = -1; sz <= 1; ++sz)
+    for (int sy = -1; sy <= 1; ++sy)
+      for (int sx = -1; sx <= 1; ++sx)
+        shifts_[shift_code(sx, sy, sz)] = Vec3{sx * length.x, sy * length.y, sz * length.z};
+
+  pair_i_.clear();
+  pair_j_.clear();
+  pair_shift_.clear();
+  for (int cz = 0; cz < grid.count[2]; ++cz) {
+    for (int cy = 0; cy < grid.count[1]; ++cy) {
+      for (int cx = 0; cx < grid.count[0]; ++cx) {
+        const std::uint32_t home = grid.index(cx, cy, cz);
+        for (std::uint32_t i = cell_start_[home]; i < cell_start_[home + 1]; ++i) {
+          const Vec3 xi = p.position[i];
+          const double ri = p.radius[i];
+          for (int dz = -1; dz <= 1; ++dz) {
+            for (int dy = -1; dy <= 1; ++dy) {
+              for (int dx = -1; dx <= 1; ++dx) {
+                std::array<int, 3> c{cx + dx, cy + dy, cz + dz};
+                std::array<int, 3> s{0, 0, 0};
+                bool outside = false;
+                for (std::size_t a = 0; a < 3; ++a) {
+                  if (c[a] >= 0 && c[a] < grid.count[a]) continue;
+                  if (!domain.periodic[a]) {
+                    outside = true;
+                    break;
+                  }
+                  // Across a periodic face: the other side's particles, shifted by one length.
+                  s[a] = c[a] < 0 ? -1 : 1;
+                  c[a] -= s[a] * grid.count[a];
+                }
+                if (outside) continue;
+                const std::uint8_t code = shift_code(s[0], s[1], s[2]);
+                const Vec3 shift = shifts_[code];
+                const std::uint32_t other = grid.index(c[0], c[1], c[2]);
+                for (std::uint32_t j = cell_start_[other]; j < cell_start_[other + 1]; ++j) {
+                  if (j <= i) continue;  // each pair once; a particle's own images are too far
+                  const Vec3 d = p.position[j] + shift - xi;
+                  const double cut = ri + p.radius[j] + cutoff_extra;
+                  if (dot(d, d) >= cut * cut) continue;
+                  pair_i_.push_back(i);
+                  pair_j_.push_back(j);
+                  pair_shift_.push_back(code);
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+
+  state_.assign(pair_i_.size(), PairState{});
+  if (!carried.empty()) {
+    for (std::size_t k = 0; k < pair_i_.size(); ++k) {
+      const auto it = carried.find(PairKey::of(p.id[pair_i_[k]], p.id[pair_j_[k]]));
+      if (it == carried.end()) continue;
+      state_[k] = it->second;
+      carried.erase(it);
+    }
+  }
+  if (!carried.empty()) {
+    // A history whose pair moved beyond the cut-off cannot act any more (the reach bounds every
+    // model's range); give its bridge liquid back so the liquid balance stays exact.
+    std::unordered_map<ParticleId, std::size_t> slot_of;
+    for (std::size_t k = 0; k < n; ++k) slot_of.emplace(p.id[k], k);
+    for (const auto& [key, state] : carried) {
+      ++report.dropped_states;
+      if (!state.bridge_formed) continue;
+      PairState returned = state;
+      const std::size_t low = slot_of.at(key.low);
+      const std::size_t high = slot_of.at(key.high);
+      PairLiquid liquid{p.liquid_volume[low], p.liquid_volume[high]};
+      report.returned_liquid += returned.bridge_volume;
+      rupture_bridge(returned, liquid, p.radius[low], p.radius[high]);
+    }
+  }
+  position_at_build_ = p.position;
+  return report;
+}
+
+VerletList::Snapshot VerletList::snapshot() const {
+  return {pair_i_, pair_j_, pair_shift_, state_, position_at_build_, shifts_, skin_, build_count_};
+}
+
+void VerletList::restore(Snapshot s) {
+  pair_i_ = std::move(s.pair_i);
+  pair_j_ = std::move(s.pair_j);
+  pair_shift_ = std::move(s.pair_shift);
+  state_ = std::move(s.state);
+  position_at_build_ = std::move(s.position_at_build);
+  shifts_ = s.shifts;
+  skin_ = s.skin;
+  build_count_ = s.build_count;
+}
+
+}  // namespace pendular

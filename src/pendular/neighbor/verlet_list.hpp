@@ -1,0 +1,71 @@
+#pragma once
+// Candidate pairs of the many-particle engine: a cell list with a Verlet skin. A pair is a
+// candidate while its centres are closer than r_i + r_j + reach + skin, where `reach` is the
+// largest gap at which the pair model can act (wet bridges, films); the list is rebuilt when some
+// particle has moved more than half the skin since the last build, so no interacting pair can be
+// missing in between. On every rebuild the particles are sorted by cell (memory locality) and the
+// pair history, stored beside each candidate for a hash-free inner loop, is carried over by the
+// particles' ids.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "pendular/core/pair_state_store.hpp"
+#include "pendular/core/particle_store.hpp"
+#include "pendular/neighbor/domain.hpp"
+
+namespace pendular {
+
+/// What a rebuild did, for statistics and the liquid balance.
+struct RebuildReport {
+  std::size_t dropped_states = 0;  ///< histories whose pair left the cut-off (should stay 0)
+  double returned_liquid = 0.0;    ///< m^3 of bridge liquid given back to films by those
+};
+
+class VerletList {
+ public:
+  /// True if a particle moved more than half the skin since the last build (or never built).
+  [[nodiscard]] bool needs_rebuild(const ParticleStore& particles, int threads) const noexcept;
+
+  /// Wraps periodic coordinates, sorts the particles by cell, and finds every candidate pair
+  /// (i < j by slot). `reach` is the model's largest interaction gap, `skin` the Verlet skin (m).
+  RebuildReport build(ParticleStore& particles, const Domain& domain, double reach, double skin);
+
+  [[nodiscard]] std::size_t pair_count() const noexcept { return pair_i_.size(); }
+  [[nodiscard]] std::uint32_t first(std::size_t k) const noexcept { return pair_i_[k]; }
+  [[nodiscard]] std::uint32_t second(std::size_t k) const noexcept { return pair_j_[k]; }
+  /// Image shift to add to the second particle's position (zero unless across a periodic face).
+  [[nodiscard]] const Vec3& shift(std::size_t k) const noexcept { return shifts_[pair_shift_[k]]; }
+  [[nodiscard]] PairState& state(std::size_t k) noexcept { return state_[k]; }
+  [[nodiscard]] const PairState& state(std::size_t k) const noexcept { return state_[k]; }
+  [[nodiscard]] std::uint64_t build_count() const noexcept { return build_count_; }
+  [[nodiscard]] double skin() const noexcept { return skin_; }
+
+  /// Raw arrays, for checkpoints (a restored list continues bit-identically).
+  struct Snapshot {
+    std::vector<std::uint32_t> pair_i, pair_j;
+    std::vector<std::uint8_t> pair_shift;
+    std::vector<PairState> state;
+    std::vector<Vec3> position_at_build;
+    std::array<Vec3, 27> shifts{};
+    double skin = 0.0;
+    std::uint64_t build_count = 0;
+  };
+  [[nodiscard]] Snapshot snapshot() const;
+  void restore(Snapshot s);
+
+ private:
+  std::vector<std::uint32_t> pair_i_;
+  std::vector<std::uint32_t> pair_j_;
+  std::vector<std::uint8_t> pair_shift_;  ///< index into shifts_
+  std::vector<PairState> state_;
+  std::vector<Vec3> position_at_build_;
+  std::array<Vec3, 27> shifts_{};
+  double skin_ = 0.0;
+  std::uint64_t build_count_ = 0;
+  // Scratch kept between builds to avoid reallocation.
+  std::vector<std::uint32_t> cell_start_;
+  std::vector<std::uint32_t> cell_of_;
+};
+
+}  // namespace pendular

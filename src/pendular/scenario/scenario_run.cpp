@@ -1,0 +1,230 @@
+#include "pendular/scenario/scenario_run.hpp"
+
+#include <fmt/format.h>
+#include <sys/resource.h>
+
+#include <unistd.h>
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "pendular/core/error.hpp"
+#include "pendular/io/atomic_file.hpp"
+#include "pendular/io/vtk_output.hpp"
+#include "pendular/scenario/scenario_setup.hpp"
+
+namespace pendular {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+
+std::size_t resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages = 0;
+  std::size_t resident = 0;
+  statm >> pages >> resident;
+  return resident * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+}
+
+std::size_t peak_resident_bytes() {
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  return static_cast<std::size_t>(usage.ru_maxrss) * 1024;  // Linux reports KiB
+}
+
+constexpr std::string_view series_header =
+    "time,kinetic_energy,translational_energy,rotational_energy,potential_energy,max_speed,"
+    "contacts,bridges,wall_contacts,film_liquid,bridge_liquid,total_liquid,mean_coordination\n";
+
+std::string series_row(double t, const FlowStatistics& s) {
+  return fmt::format(
+      "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.12g},{:.12g},{:.15g},"
+      "{:.6g}\n",
+      t, s.translational_energy + s.rotational_energy, s.translational_energy, s.rotational_energy,
+      s.potential_energy, s.max_speed, s.contacts, s.bridges, s.wall_contacts, s.film_liquid,
+      s.bridge_liquid, s.film_liquid + s.bridge_liquid, s.mean_coordination);
+}
+
+/// The rows of an earlier run's series up to time t (a restart rewrites what came after).
+std::string series_up_to(const fs::path& file, double t) {
+  std::ifstream in(file);
+  std::string rows;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (header) {
+      header = false;
+      continue;
+    }
+    if (line.empty()) continue;
+    // Rows are written with 9 digits; compare with the same rounding.
+    const double row_time = std::stod(line.substr(0, line.find(',')));
+    if (row_time > std::stod(fmt::format("{:.9g}", t))) break;
+    rows += line + '\n';
+  }
+  return rows;
+}
+
+void write_frame(const FlowSimulation& sim, const fs::path& file) {
+  const ParticleStore& p = sim.particles();
+  const VerletList& list = sim.neighbors();
+  std::vector<VtkLine> lines;
+  std::vector<double> bridge_volume;
+  std::vector<double> normal_force;
+  for (std::size_t k = 0; k < list.pair_count(); ++k) {
+    const PairState& s = list.state(k);
+    if (!s.active || !(s.in_contact || s.bridge_formed)) continue;
+    const std::uint8_t kind = s.in_contact && s.bridge_formed ? VtkLine::contact_and_bridge
+                              : s.in_contact                  ? VtkLine::solid_contact
+                                                              : VtkLine::liquid_bridge;
+    lines.push_back({list.first(k), list.second(k), kind});
+    bridge_volume.push_back(s.bridge_volume);
+    normal_force.push_back(s.contact_spring_force);
+  }
+  const std::vector<std::uint32_t> z = sim.coordination();
+  VtkFrame f;
+  f.id = p.id;
+  f.position = p.position;
+  f.velocity = p.velocity;
+  f.angular_velocity = p.angular_velocity;
+  f.radius = p.radius;
+  f.liquid_volume = p.liquid_volume;
+  f.coordination = z;
+  f.lines = lines;
+  f.line_bridge_volume = bridge_volume;
+  f.line_normal_force = normal_force;
+  write_vtp(file, f);
+}
+
+std::uint64_t steps_per(double interval, double dt) {
+  if (interval <= 0.0) return 0;
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
+}
+
+}  // namespace
+
+RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
+  RunSummary summary;
+  summary.rss_before_setup_bytes = resident_bytes();
+  const fs::path dir = spec.output.directory;
+  summary.directory = dir;
+  create_output_directory(dir);
+  const fs::path checkpoint = dir / checkpoint_file_name;
+  const fs::path series_file = dir / series_file_name;
+
+  FlowSimulation sim = make_flow_simulation(spec, options.force);
+  std::string series;
+  PvdIndex pvd(dir / pvd_file_name);
+  if (options.restart) {
+    std::error_code ec;
+    if (!fs::exists(checkpoint, ec)) {
+      throw InputError(
+          fmt::format("{}: error: --restart: no checkpoint in {} (run without "
+                      "--restart to start from t = 0)",
+                      spec.source.string(), dir.string()));
+    }
+    const std::string tag = sim.load_checkpoint(checkpoint);
+    if (tag != spec.fingerprint) {
+      throw InputError(fmt::format(
+          "{}: error: --restart: the checkpoint in {} was written by a scenario with different "
+          "physics (fingerprint {} against {}); only simulation.steps/duration/threads and "
+          "[output] may change between a run and its restart",
+          spec.source.string(), dir.string(), tag, spec.fingerprint));
+    }
+    series = series_up_to(series_file, sim.time());
+    pvd.load_existing(sim.time());
+  }
+  write_file_atomically(dir / "scenario.toml", spec.effective_toml);
+
+  const double dt = spec.time_step;
+  const std::uint64_t vtk_every = steps_per(spec.output.vtk_interval, dt);
+  const std::uint64_t series_every = steps_per(spec.output.series_interval, dt);
+  const std::uint64_t checkpoint_every = steps_per(spec.output.checkpoint_interval, dt);
+  summary.particles = sim.particles().size();
+  summary.threads = sim.settings().threads;
+  summary.first_step = sim.step_count();
+  const std::uint64_t total = spec.steps;
+
+  auto output_seconds = Clock::duration::zero();
+  const auto write_outputs = [&](bool final_step) {
+    const auto start = Clock::now();
+    const std::uint64_t step = sim.step_count();
+    const bool on_series = series_every > 0 && step % series_every == 0;
+    if (on_series || (final_step && series_every > 0 && !on_series))
+      series += series_row(sim.time(), sim.statistics());
+    if ((vtk_every > 0 && step % vtk_every == 0) || (final_step && vtk_every > 0)) {
+      const std::string name = fmt::format("particles_{:010}.vtp", step);
+      write_frame(sim, dir / name);
+      pvd.add(sim.time(), name);
+    }
+    const bool on_checkpoint = checkpoint_every > 0 && step % checkpoint_every == 0 && step > 0;
+    if (on_checkpoint || final_step || on_series) {
+      if (series_every > 0) write_file_atomically(series_file, std::string{series_header} + series);
+    }
+    if (on_checkpoint || final_step) sim.save_checkpoint(checkpoint, spec.fingerprint);
+    output_seconds += Clock::now() - start;
+  };
+
+  if (sim.step_count() == 0) write_outputs(total == 0);
+  auto loop_time = Clock::duration::zero();
+  while (sim.step_count() < total) {
+    const auto start = Clock::now();
+    sim.step();
+    loop_time += Clock::now() - start;
+    const bool interrupted = options.interrupt != nullptr && options.interrupt->load();
+    const bool last = sim.step_count() == total || interrupted;
+    write_outputs(last);
+    if (options.progress) options.progress(sim.step_count(), total, summary.first_step);
+    if (interrupted) {
+      summary.interrupted = true;
+      break;
+    }
+  }
+
+  summary.steps = sim.step_count() - summary.first_step;
+  summary.wall_seconds = std::chrono::duration<double>(loop_time).count();
+  summary.output_seconds = std::chrono::duration<double>(output_seconds).count();
+  summary.particle_steps_per_second =
+      summary.wall_seconds > 0.0 ? static_cast<double>(summary.steps) *
+                                       static_cast<double>(summary.particles) / summary.wall_seconds
+                                 : 0.0;
+  summary.neighbor_rebuilds = sim.neighbors().build_count();
+  summary.dropped_states = sim.dropped_states();
+  summary.peak_rss_bytes = peak_resident_bytes();
+
+  const FlowStatistics s = sim.statistics();
+  nlohmann::json j;
+  j["scenario"] = spec.name;
+  j["particles"] = summary.particles;
+  j["first_step"] = summary.first_step;
+  j["steps"] = summary.steps;
+  j["step_count"] = sim.step_count();
+  j["time"] = sim.time();
+  j["time_step"] = dt;
+  j["threads"] = summary.threads;
+  j["wall_seconds"] = summary.wall_seconds;
+  j["output_seconds"] = summary.output_seconds;
+  j["particle_steps_per_second"] = summary.particle_steps_per_second;
+  j["particle_steps_per_second_per_thread"] =
+      summary.particle_steps_per_second / static_cast<double>(summary.threads);
+  j["neighbor_rebuilds"] = summary.neighbor_rebuilds;
+  j["dropped_pair_states"] = summary.dropped_states;
+  j["candidate_pairs"] = sim.neighbors().pair_count();
+  j["peak_rss_bytes"] = summary.peak_rss_bytes;
+  j["rss_before_setup_bytes"] = summary.rss_before_setup_bytes;
+  j["interrupted"] = summary.interrupted;
+  j["final"] = {{"kinetic_energy", s.translational_energy + s.rotational_energy},
+                {"contacts", s.contacts},
+                {"bridges", s.bridges},
+                {"wall_contacts", s.wall_contacts},
+                {"film_liquid", s.film_liquid},
+                {"bridge_liquid", s.bridge_liquid},
+                {"mean_coordination", s.mean_coordination}};
+  write_file_atomically(dir / summary_file_name, j.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace pendular

@@ -1,0 +1,46 @@
+#pragma once
+// `pendular run`: a scenario from t = 0 (or from its last checkpoint) to the end, writing the
+// VTK frames with their .pvd index, the CSV time series of global quantities, checkpoints and a
+// summary, every file atomically, so that an interrupted run loses nothing and resumes.
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "pendular/scenario/scenario_spec.hpp"
+
+namespace pendular {
+
+struct RunOptions {
+  bool restart = false;  ///< continue from OUTPUT/checkpoint.bin
+  bool force = false;    ///< run with an unsafe time step
+  std::function<void(std::uint64_t done, std::uint64_t total, std::uint64_t first)> progress;
+  const std::atomic<bool>* interrupt = nullptr;  ///< once set, stop after a checkpoint
+};
+
+struct RunSummary {
+  std::size_t particles = 0;
+  std::uint64_t first_step = 0;  ///< step the run started from (0, or the checkpoint's)
+  std::uint64_t steps = 0;       ///< steps done by this run
+  int threads = 1;
+  double wall_seconds = 0.0;  ///< in the step loop, outputs excluded
+  double output_seconds = 0.0;
+  double particle_steps_per_second = 0.0;
+  std::uint64_t neighbor_rebuilds = 0;
+  std::size_t dropped_states = 0;
+  std::size_t peak_rss_bytes = 0;
+  std::size_t rss_before_setup_bytes = 0;
+  bool interrupted = false;
+  std::filesystem::path directory;
+};
+
+RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options);
+
+/// File names inside the output directory.
+inline constexpr const char* checkpoint_file_name = "checkpoint.bin";
+inline constexpr const char* series_file_name = "series.csv";
+inline constexpr const char* pvd_file_name = "particles.pvd";
+inline constexpr const char* summary_file_name = "summary.json";
+
+}  // namespace pendular

@@ -1,0 +1,193 @@
+#include "pendular/scenario/scenario_setup.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "pendular/core/constants.hpp"
+#include "pendular/core/error.hpp"
+#include "pendular/experiments/time_step_safety.hpp"
+#include "pendular/liquid/film.hpp"
+
+namespace pendular {
+
+namespace {
+
+double film_volume_of(const InsertionGroup& g, double radius) {
+  if (g.film_thickness > 0.0) {
+    if (g.film_thickness >= radius) {
+      throw InputError(
+          fmt::format("{}: error: key 'film_thickness': a film of {} m is not "
+                      "thinner than a particle of radius {} m",
+                      g.where, g.film_thickness, radius));
+    }
+    return film_volume(radius, g.film_thickness);
+  }
+  return g.liquid_content * sphere_volume(radius);
+}
+
+std::vector<InsertedSphere> spheres_of(const InsertionGroup& g,
+                                       std::span<const InsertedSphere> existing,
+                                       std::vector<Vec3>& velocities) {
+  velocities.clear();
+  std::vector<InsertedSphere> spheres;
+  try {
+    switch (g.method) {
+      case InsertionGroup::Method::lattice: {
+        spheres = insert_lattice(g.region, g.radii, g.count, g.gap_fraction, g.seed);
+        // Neighbours are 2 r_max (1 + gap_fraction) apart along each lattice axis, so moving
+        // every centre by at most r_max gap_fraction per axis cannot make them overlap; the
+        // jitter breaks the lattice's symmetry before the particles meet.
+        const double amplitude = g.jitter * g.radii.max_possible_radius() * g.gap_fraction;
+        std::mt19937_64 rng(g.seed ^ 0x5DEECE66DULL);
+        for (InsertedSphere& s : spheres) {
+          s.position += Vec3{uniform01(rng) * 2.0 - 1.0, uniform01(rng) * 2.0 - 1.0,
+                             uniform01(rng) * 2.0 - 1.0} *
+                        amplitude;
+        }
+        break;
+      }
+      case InsertionGroup::Method::random:
+        spheres = insert_random(g.region, g.radii, g.count, existing, g.seed);
+        break;
+      case InsertionGroup::Method::file:
+        for (const SphereFileRow& row : read_sphere_file(g.file)) {
+          spheres.push_back({row.position, row.radius});
+          velocities.push_back(row.velocity);
+        }
+        break;
+    }
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: in this [[insert]] group: {}", g.where, e.what()));
+  }
+  velocities.resize(spheres.size());
+  for (Vec3& v : velocities) v += g.velocity;
+  return spheres;
+}
+
+/// The time-step limits of the stiffest pair: the two smallest particles at the fastest speed
+/// the scenario is likely to reach (falling through the box, the walls, the inserted velocity).
+void check_time_step(const ScenarioSpec& spec, const ParticleStore& p, bool force) {
+  if (p.empty()) return;
+  std::size_t smallest = 0;
+  double max_liquid = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (p.radius[k] < p.radius[smallest]) smallest = k;
+    max_liquid = std::max(max_liquid, p.liquid_volume[k] / sphere_volume(p.radius[k]));
+  }
+  double speed = std::sqrt(2.0 * norm(spec.gravity) * norm(spec.domain.length()));
+  for (std::size_t k = 0; k < p.size(); ++k) speed = std::max(speed, norm(p.velocity[k]));
+  for (const Wall& w : spec.walls) {
+    if (const auto* c = std::get_if<CylinderWall>(&w.shape)) {
+      speed = std::max(speed, std::abs(c->angular_velocity) * c->radius + norm(c->velocity));
+    } else {
+      speed = std::max(speed, norm(std::get<PlaneWall>(w.shape).velocity));
+    }
+  }
+  CollisionSpec pair;
+  pair.striker.radius = pair.target.radius = p.radius[smallest];
+  pair.striker.material = pair.target.material = spec.material;
+  pair.striker.film_thickness = pair.target.film_thickness =
+      film_thickness_from_liquid_content(p.radius[smallest], max_liquid);
+  pair.impact_speed = std::max(speed, 0.01);
+  pair.contact_law = spec.models.contact_law;
+  pair.characteristic_velocity = spec.models.characteristic_velocity;
+  pair.restitution = spec.restitution;
+  pair.pair_model = spec.models.pair_model;
+  pair.nase = spec.models.nase;
+  pair.fixed_gap = spec.models.fixed_gap;
+  pair.glass_transition = spec.models.glass_transition;
+  const TimeStepReport report = time_step_report(pair);
+  if (const auto problem = report.problem(spec.time_step); problem && !force) {
+    throw InputError(fmt::format(
+        "{}: error: key 'simulation.time_step': {} (smallest particle r = {} m at {:.3g} m/s); "
+        "set simulation.allow_unsafe_time_step = true or pass --force to run anyway",
+        spec.source.string(), *problem, p.radius[smallest], pair.impact_speed));
+  }
+}
+
+}  // namespace
+
+int scenario_threads(const ScenarioSpec& spec) {
+  return spec.threads > 0 ? spec.threads : std::max(1, omp_get_max_threads());
+}
+
+FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force) {
+  ParticleStore particles;
+  std::vector<InsertedSphere> placed;
+  std::vector<Vec3> velocities;
+  for (const InsertionGroup& g : spec.groups) {
+    const std::vector<InsertedSphere> spheres = spheres_of(g, placed, velocities);
+    for (std::size_t k = 0; k < spheres.size(); ++k) {
+      ParticleInit init;
+      init.position = spheres[k].position;
+      init.velocity = velocities[k];
+      init.radius = spheres[k].radius;
+      init.density = spec.material.density;
+      init.liquid_volume = film_volume_of(g, spheres[k].radius);
+      particles.add(init);
+    }
+    placed.insert(placed.end(), spheres.begin(), spheres.end());
+  }
+  if (particles.empty()) {
+    throw InputError(
+        fmt::format("{}: error: the [[insert]] groups placed no particle", spec.source.string()));
+  }
+
+  double max_radius = 0.0;
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    max_radius = std::max(max_radius, particles.radius[k]);
+    for (int a = 0; a < 3; ++a) {
+      if (spec.domain.periodic[static_cast<std::size_t>(a)]) continue;
+      const double x = component(particles.position[k], a);
+      if (x < component(spec.domain.lo, a) || x > component(spec.domain.hi, a)) {
+        throw InputError(fmt::format(
+            "{}: error: particle {} at ({}, {}, {}) m lies outside the domain [domain.lo, "
+            "domain.hi] along {}",
+            spec.source.string(), k, particles.position[k].x, particles.position[k].y,
+            particles.position[k].z, "xyz"[a]));
+      }
+    }
+  }
+  const bool davis = spec.models.pair_model.starts_with("davis");
+  if (davis) {
+    for (std::size_t k = 0; k < particles.size(); ++k) {
+      if (particles.liquid_volume[k] <= 0.0) {
+        throw InputError(fmt::format(
+            "{}: error: model {} acts only through the liquid films and has no solid contact; "
+            "give every [[insert]] group a liquid_content or film_thickness",
+            spec.source.string(), spec.models.pair_model));
+      }
+    }
+  }
+
+  MaterialPairTable materials({spec.material}, {{spec.restitution}});
+  materials.set_friction(0, 0, spec.friction, spec.rolling_friction);
+  FlowSettings settings;
+  settings.domain = spec.domain;
+  settings.gravity = spec.gravity;
+  settings.time_step = spec.time_step;
+  settings.skin = spec.skin.value_or(0.2 * max_radius);
+  settings.threads = scenario_threads(spec);
+
+  check_time_step(spec, particles, force || spec.allow_unsafe_time_step);
+
+  FlowSimulation sim(std::move(particles), std::move(materials), make_contact_law(spec.models),
+                     make_pair_model(spec.models), spec.walls, settings);
+  // Minimum images must be unique: no pair may see two images of the other within the cut-off.
+  const double cutoff = 2.0 * max_radius + sim.reach() + settings.skin;
+  for (int a = 0; a < 3; ++a) {
+    if (!spec.domain.periodic[static_cast<std::size_t>(a)]) continue;
+    if (component(spec.domain.length(), a) <= 2.0 * cutoff) {
+      throw InputError(fmt::format(
+          "{}: error: key 'domain.hi': the periodic length along {} ({} m) must exceed twice the "
+          "neighbour cut-off 2 r_max + reach + skin = {} m",
+          spec.source.string(), "xyz"[a], component(spec.domain.length(), a), cutoff));
+    }
+  }
+  return sim;
+}
+
+}  // namespace pendular

@@ -1,0 +1,17 @@
+#pragma once
+// From a scenario spec to a running engine: insert the particle groups, give them their liquid,
+// mix the materials, and check what the engine needs (particles inside the box, periodic lengths
+// above twice the cut-off, a stable time step).
+#include "pendular/engine/flow_simulation.hpp"
+#include "pendular/scenario/scenario_spec.hpp"
+
+namespace pendular {
+
+/// Threads the scenario runs on: simulation.threads, or all cores for 0.
+int scenario_threads(const ScenarioSpec& spec);
+
+/// Builds the engine at t = 0. `force` runs with a time step above the stable limit (otherwise
+/// InputError naming the limit).
+FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force = false);
+
+}  // namespace pendular

@@ -1,0 +1,356 @@
+#include "pendular/scenario/scenario_spec.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "pendular/core/error.hpp"
+#include "pendular/io/config.hpp"
+#include "pendular/io/toml_reader.hpp"
+#include "pendular/liquid/film.hpp"
+
+namespace pendular {
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+const Range positive{0.0, inf, false, true};
+const Range non_negative{0.0, inf, true, true};
+const Range any_real{};
+
+/// Tables the option table owns; everything else at the top level is the scenario's.
+const std::vector<std::string> model_tables{"contact", "model", "liquid"};
+
+std::string read_text(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    throw InputError(
+        fmt::format("{}: error: cannot read scenario file: {}", file.string(),
+                    std::filesystem::exists(file, ec) ? "not a regular file" : "no such file"));
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+toml::table parse_toml(std::string_view text, const std::string& name) {
+  try {
+    return toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: error: invalid TOML: {}", name, e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+}
+
+/// KEY=VALUE into the TOML tree (tables created as needed); VALUE is TOML, or a bare string.
+void apply_override(toml::table& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError(
+        fmt::format("--set {}: error: expected KEY=VALUE, e.g. --set simulation.steps=1000",
+                    printable(assignment)));
+  }
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  const std::string origin = "--set " + assignment;
+  toml::table snippet;
+  try {
+    snippet = toml::parse("v = " + value, origin);
+  } catch (const toml::parse_error&) {
+    snippet = parse_toml("v = \"" + value + "\"", origin);
+  }
+  toml::table* table = &root;
+  std::string_view rest = key;
+  for (auto dot = rest.find('.'); dot != std::string_view::npos; dot = rest.find('.')) {
+    const std::string part{rest.substr(0, dot)};
+    rest.remove_prefix(dot + 1);
+    toml::node* next = table->get(part);
+    if (next == nullptr) {
+      table->insert(part, toml::table{});
+      next = table->get(part);
+    }
+    table = next->as_table();
+    if (table == nullptr) {
+      throw InputError(
+          fmt::format("{}: error: key '{}': '{}' is not a table", origin, printable(key), part));
+    }
+  }
+  table->insert_or_assign(std::string{rest}, *snippet.get("v"));
+}
+
+std::string fingerprint_of(toml::table root) {
+  // The run length, threads and outputs may change between a checkpoint and its restart.
+  root.erase("output");
+  if (auto* sim = root.get_as<toml::table>("simulation")) {
+    for (const char* key : {"steps", "duration", "threads", "allow_unsafe_time_step"})
+      sim->erase(key);
+  }
+  std::ostringstream text;
+  text << toml::toml_formatter{root};
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
+  for (const char c : text.str()) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+InsertionRegion read_region(TomlTableReader& r) {
+  InsertionRegion region;
+  const std::string kind = r.text("region", "box", {"box", "cylinder"});
+  if (kind == "box") {
+    region.kind = InsertionRegion::Kind::box;
+    region.lo = r.vec3("lo", std::nullopt, "m");
+    region.hi = r.vec3("hi", std::nullopt, "m");
+  } else {
+    region.kind = InsertionRegion::Kind::cylinder;
+    region.base_center = r.vec3("base_center", std::nullopt, "m");
+    region.axis = r.vec3("axis", Vec3{0, 0, 1}, "-");
+    region.radius = r.real("radius", std::nullopt, positive, "m");
+    region.height = r.real("height", std::nullopt, positive, "m");
+  }
+  try {
+    region.validate();
+  } catch (const InputError& e) {
+    r.fail("region", e.what());
+  }
+  return region;
+}
+
+RadiusDistribution read_radii(TomlTableReader& r) {
+  RadiusDistribution d;
+  const std::string kind =
+      r.text("radius_distribution", "monodisperse", {"monodisperse", "uniform", "log_normal"});
+  if (kind == "monodisperse") {
+    d.kind = RadiusDistribution::Kind::monodisperse;
+    d.radius = r.real("radius", std::nullopt, positive, "m");
+  } else if (kind == "uniform") {
+    d.kind = RadiusDistribution::Kind::uniform;
+    d.min_radius = r.real("min_radius", std::nullopt, positive, "m");
+    d.max_radius = r.real("max_radius", std::nullopt, positive, "m");
+  } else {
+    d.kind = RadiusDistribution::Kind::log_normal;
+    d.median_radius = r.real("median_radius", std::nullopt, positive, "m");
+    d.sigma = r.real("sigma", std::nullopt, {0.0, 2.0}, "-");
+    d.min_radius = r.real("min_radius", 0.0, non_negative, "m");
+    d.max_radius = r.real("max_radius", 0.0, non_negative, "m");
+  }
+  try {
+    d.validate();
+  } catch (const InputError& e) {
+    r.fail("radius_distribution", e.what());
+  }
+  return d;
+}
+
+InsertionGroup read_group(TomlTableReader& r, const std::filesystem::path& base,
+                          std::size_t index) {
+  InsertionGroup g;
+  g.where = r.where("method");
+  const std::string method = r.text("method", std::nullopt, {"lattice", "random", "file"});
+  if (method == "file") {
+    g.method = InsertionGroup::Method::file;
+    g.file = r.text("file", std::nullopt);
+    if (g.file.is_relative()) g.file = base / g.file;
+  } else {
+    g.method =
+        method == "lattice" ? InsertionGroup::Method::lattice : InsertionGroup::Method::random;
+    g.region = read_region(r);
+    g.radii = read_radii(r);
+    const bool random = g.method == InsertionGroup::Method::random;
+    g.count = static_cast<std::size_t>(
+        r.integer("count", random ? std::nullopt : std::optional<std::int64_t>{0},
+                  {random ? 1.0 : 0.0, 1e8}));
+    if (!random) {
+      g.gap_fraction = r.real("gap_fraction", 0.05, {0.0, 10.0}, "-");
+      g.jitter = r.real("jitter", 0.5, {0.0, 1.0}, "- (of r_max * gap_fraction)");
+    }
+    g.seed = static_cast<std::uint64_t>(
+        r.integer("seed", static_cast<std::int64_t>(index + 1), {0.0, 9.2e18}));
+  }
+  g.velocity = r.vec3("velocity", Vec3{}, "m/s");
+  if (r.has("liquid_content") && r.has("film_thickness"))
+    r.fail("film_thickness", "give either liquid_content or film_thickness, not both");
+  g.liquid_content = r.real("liquid_content", 0.0, {0.0, 1.0}, "- (liquid volume / solid volume)");
+  g.film_thickness = r.real("film_thickness", 0.0, {0.0, 1.0, true, false}, "m");
+  return g;
+}
+
+Wall read_wall(TomlTableReader& r, std::size_t index, const ScenarioSpec& s) {
+  Wall w;
+  w.name = r.text("name", fmt::format("wall[{}]", index));
+  const std::string type = r.text("type", std::nullopt, {"plane", "cylinder"});
+  if (type == "plane") {
+    PlaneWall p;
+    p.point = r.vec3("point", std::nullopt, "m");
+    const Vec3 normal = r.vec3("normal", std::nullopt, "-");
+    if (norm(normal) == 0.0) r.fail("normal", "must not be the zero vector");
+    p.normal = normal * (1.0 / norm(normal));
+    p.velocity = r.vec3("velocity", Vec3{}, "m/s");
+    p.angular_velocity = r.vec3("angular_velocity", Vec3{}, "rad/s");
+    w.shape = p;
+  } else {
+    CylinderWall c;
+    c.axis_point = r.vec3("axis_point", std::nullopt, "m");
+    const Vec3 axis = r.vec3("axis", Vec3{0, 0, 1}, "-");
+    if (norm(axis) == 0.0) r.fail("axis", "must not be the zero vector");
+    c.axis = axis * (1.0 / norm(axis));
+    c.radius = r.real("radius", std::nullopt, positive, "m");
+    c.inside = r.boolean("inside", true);
+    c.angular_velocity = r.real("angular_velocity", 0.0, any_real, "rad/s");
+    c.velocity = r.vec3("velocity", Vec3{}, "m/s");
+    w.shape = c;
+  }
+  w.material.density = s.material.density;
+  w.material.youngs_modulus =
+      r.real("youngs_modulus", s.material.youngs_modulus, {0.0, 1e13, false, true}, "Pa");
+  w.material.poisson_ratio =
+      r.real("poisson_ratio", s.material.poisson_ratio, {0.0, 0.5, true, false}, "-");
+  w.restitution = r.real("restitution", s.restitution, {0.0, 1.0, false, true}, "-");
+  w.friction = r.real("friction", s.friction, {0.0, 10.0}, "-");
+  w.rolling_friction = r.real("rolling_friction", s.rolling_friction, {0.0, 1.0}, "-");
+  r.finish();
+  return w;
+}
+
+}  // namespace
+
+ScenarioSpec parse_scenario(std::string_view text, const std::string& name,
+                            const std::vector<std::string>& overrides) {
+  toml::table root = parse_toml(text, name);
+  std::vector<std::string> model_overrides;
+  for (const std::string& o : overrides) {
+    const std::string head = o.substr(0, o.find_first_of(".="));
+    if (std::find(model_tables.begin(), model_tables.end(), head) != model_tables.end()) {
+      model_overrides.push_back(o);
+    } else {
+      apply_override(root, o);
+    }
+  }
+
+  ScenarioSpec s;
+  s.source = name;
+  const std::filesystem::path base = std::filesystem::path(name).parent_path();
+
+  // [contact], [model], [liquid]: the option table, exactly as for two-sphere configs.
+  std::vector<std::string> foreign;
+  for (const auto& [k, node] : root) {
+    if (std::find(model_tables.begin(), model_tables.end(), k.str()) == model_tables.end())
+      foreign.emplace_back(k.str());
+  }
+  Config models = Config::parse(text, name, foreign);
+  for (const std::string& o : model_overrides) models.apply_override(o);
+  models.validate();
+  s.models = model_selection_from(models);
+
+  TomlTableReader top(&root, name, "");
+  s.name = top.text("name", std::filesystem::path(name).stem().string());
+
+  TomlTableReader dom(root.get_as<toml::table>("domain"), name, "domain");
+  if (!root.contains("domain"))
+    top.fail("domain", "the [domain] table is missing", "lo, hi, periodic");
+  s.domain.lo = dom.vec3("lo", std::nullopt, "m");
+  s.domain.hi = dom.vec3("hi", std::nullopt, "m");
+  s.domain.periodic = dom.bool3("periodic", {false, false, false});
+  const Vec3 length = s.domain.length();
+  if (!(length.x > 0.0 && length.y > 0.0 && length.z > 0.0))
+    dom.fail("hi", "must exceed lo in x, y and z", "hi > lo componentwise");
+  dom.finish();
+
+  TomlTableReader par(root.get_as<toml::table>("particles"), name, "particles");
+  s.material.density = par.real("density", 2500.0, {0.0, 1e5, false, true}, "kg/m^3");
+  s.material.youngs_modulus = par.real("youngs_modulus", 1e7, {0.0, 1e13, false, true}, "Pa");
+  s.material.poisson_ratio = par.real("poisson_ratio", 0.3, {0.0, 0.5, true, false}, "-");
+  if (par.has("restitution") && models.is_explicit("contact.restitution"))
+    par.fail("restitution", "given both here and as contact.restitution; give one");
+  s.restitution =
+      par.real("restitution", models.real("contact.restitution"), {0.0, 1.0, false, true}, "-");
+  s.friction = par.real("friction", 0.0, {0.0, 10.0}, "-");
+  s.rolling_friction = par.real("rolling_friction", 0.0, {0.0, 1.0}, "-");
+  par.finish();
+
+  TomlTableReader sim(root.get_as<toml::table>("simulation"), name, "simulation");
+  s.time_step = sim.real("time_step", 1e-6, {0.0, 1.0, false, true}, "s");
+  if (sim.has("steps") == sim.has("duration"))
+    sim.fail(sim.has("steps") ? "duration" : "steps", "give exactly one of steps and duration");
+  if (sim.has("steps")) {
+    s.steps = static_cast<std::uint64_t>(sim.integer("steps", std::nullopt, {1.0, 1e15}));
+  } else {
+    const double duration = sim.real("duration", std::nullopt, positive, "s");
+    s.steps = static_cast<std::uint64_t>(std::llround(std::ceil(duration / s.time_step - 1e-9)));
+  }
+  s.gravity = sim.vec3("gravity", Vec3{0.0, 0.0, -9.81}, "m/s^2");
+  if (sim.has("skin")) s.skin = sim.real("skin", std::nullopt, positive, "m");
+  s.threads = static_cast<int>(sim.integer("threads", 0, {0.0, 1024.0}));
+  s.allow_unsafe_time_step = sim.boolean("allow_unsafe_time_step", false);
+  sim.finish();
+
+  const double duration = static_cast<double>(s.steps) * s.time_step;
+  TomlTableReader out(root.get_as<toml::table>("output"), name, "output");
+  s.output.directory = out.text("directory", s.name + "-output");
+  s.output.vtk_interval = out.real("vtk_interval", duration / 20.0, non_negative, "s");
+  s.output.series_interval = out.real("series_interval", duration / 200.0, non_negative, "s");
+  s.output.checkpoint_interval =
+      out.real("checkpoint_interval", duration / 10.0, non_negative, "s");
+  s.output.progress = out.boolean("progress", true);
+  out.finish();
+
+  if (const toml::node* walls = root.get("wall")) {
+    const auto* array = walls->as_array();
+    if (array == nullptr || !array->is_array_of_tables())
+      top.fail("wall", "expected [[wall]] tables");
+    for (std::size_t k = 0; k < array->size(); ++k) {
+      TomlTableReader r(array->get(k)->as_table(), name, fmt::format("wall[{}]", k));
+      s.walls.push_back(read_wall(r, k, s));
+    }
+  }
+  if (const toml::node* groups = root.get("insert")) {
+    const auto* array = groups->as_array();
+    if (array == nullptr || !array->is_array_of_tables())
+      top.fail("insert", "expected [[insert]] tables");
+    for (std::size_t k = 0; k < array->size(); ++k) {
+      TomlTableReader r(array->get(k)->as_table(), name, fmt::format("insert[{}]", k));
+      s.groups.push_back(read_group(r, base, k));
+      r.finish();
+    }
+  }
+  if (s.groups.empty()) top.fail("insert", "a scenario needs at least one [[insert]] group");
+  const std::vector<std::string> known{"name", "domain", "particles", "simulation", "output",
+                                       "wall", "insert", "contact",   "model",      "liquid"};
+  for (const auto& [k, node] : root) {
+    if (std::find(known.begin(), known.end(), k.str()) != known.end()) continue;
+    throw InputError(fmt::format(
+        "{}:{}:{}: error: key '{}': unknown key; a scenario has the tables {}", name,
+        node.source().begin.line, node.source().begin.column, printable(k.str()),
+        "domain, particles, contact, model, liquid, simulation, output, [[wall]], [[insert]]"));
+  }
+
+  std::ostringstream effective;
+  effective << toml::toml_formatter{root};
+  s.effective_toml = effective.str();
+  s.fingerprint = fingerprint_of(root);
+  return s;
+}
+
+ScenarioSpec load_scenario(const std::filesystem::path& file,
+                           const std::vector<std::string>& overrides) {
+  return parse_scenario(read_text(file), file.string(), overrides);
+}
+
+bool is_scenario_file(const std::filesystem::path& file) {
+  try {
+    const toml::table root = toml::parse(read_text(file), file.string());
+    return root.contains("domain") || root.contains("insert");
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace pendular

@@ -1,0 +1,55 @@
+#pragma once
+// Walls: infinite planes and cylinders that move (translate) and rotate (about their own normal
+// or axis), touching particles through the dry contact law, Mindlin friction and rolling
+// resistance. A wall acts as a sphere of infinite radius and mass: r_eff = r, m_eff = m.
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "pendular/contact/material.hpp"
+#include "pendular/core/vec3.hpp"
+
+namespace pendular {
+
+struct PlaneWall {
+  Vec3 point;             ///< m, a point of the plane at t = 0
+  Vec3 normal{0, 0, 1};   ///< unit, pointing to the side where the particles are
+  Vec3 velocity;          ///< m/s, translation of the plane
+  Vec3 angular_velocity;  ///< rad/s, spin of the surface about `point` (a turntable); the plane
+                          ///< itself stays put, only its surface velocity changes
+};
+
+struct CylinderWall {
+  Vec3 axis_point;                ///< m, a point of the axis at t = 0
+  Vec3 axis{0, 0, 1};             ///< unit axis direction
+  double radius = 0.0;            ///< m
+  bool inside = true;             ///< particles inside (a drum, a silo) or outside (a post)
+  double angular_velocity = 0.0;  ///< rad/s about `axis` (right-handed): a rotating drum
+  Vec3 velocity;                  ///< m/s, translation of the cylinder
+};
+
+using WallShape = std::variant<PlaneWall, CylinderWall>;
+
+struct Wall {
+  std::string name;  ///< for messages and outputs: "wall[0]" or the user's name
+  WallShape shape;
+  Material material;         ///< the wall's solid (E, nu; density unused)
+  double restitution = 0.5;  ///< dry restitution against the particles
+  double friction = 0.0;
+  double rolling_friction = 0.0;
+};
+
+/// Where a particle meets a wall at time t.
+struct WallContactGeometry {
+  double gap = 0.0;    ///< surface separation (negative in overlap), m
+  Vec3 normal;         ///< unit, from the particle's centre towards the wall
+  Vec3 wall_velocity;  ///< velocity of the wall's surface at the contact point, m/s
+  Vec3 wall_spin;      ///< angular velocity of the wall, rad/s (rolling resistance)
+};
+
+/// Distance and contact frame of a sphere (centre x, radius r) and the wall at time t; nullopt
+/// when the centre is on the axis of a cylinder (no defined normal).
+std::optional<WallContactGeometry> wall_contact(const WallShape& wall, const Vec3& x, double r,
+                                                double t) noexcept;
+
+}  // namespace pendular
