@@ -44,6 +44,9 @@ add_library(pendular_core
   pendular/scenario/insertion.cpp
   pendular/io/vtk_output.cpp
 )
+# Nothing reads errno after a math call; without it sqrt is one instruction and can be shared
+# between the force laws of a pair.
+target_compile_options(pendular_core PUBLIC -fno-math-errno)
 target_include_directories(pendular_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/generated)

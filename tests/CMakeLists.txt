@@ -14,6 +14,7 @@ add_executable(pendular_tests
   test_track_analysis.cpp
   test_model_fit.cpp
   test_flow_engine.cpp
+  test_cli_run.cpp
   test_insertion.cpp
   test_vtk_output.cpp
 )

@@ -2,8 +2,9 @@
 // Solid friction of a contact (the tangential and rolling slots of PHYSICS.md §2 for
 // many-particle work), as LIGGGHTS `tangential history` and `rolling_friction cdt`:
 //  - Mindlin: a tangential spring k_t = 8 G* sqrt(r_eff delta) on the accumulated sliding
-//    displacement, damped with the normal law's restitution, capped by Coulomb mu |F_n| (the
-//    displacement is then shortened so the spring holds exactly the Coulomb force);
+//    displacement (kept in the contact plane), damped with the normal law's restitution, capped by
+//    Coulomb mu |F_n| (the displacement is then shortened so the spring holds exactly the Coulomb
+//    force);
 //  - rolling resistance: a constant torque mu_r |F_n| r_eff against the relative spin.
 #include <cmath>
 
@@ -16,14 +17,9 @@ namespace pendular {
 /// `overlap` > 0 and normal force `normal_force`; updates the stored displacement `spring`.
 inline Vec3 mindlin_tangential_force(const PairGeometry& g, const PairMaterial& m, double overlap,
                                      double normal_force, Vec3& spring, double dt) noexcept {
-  // The contact plane turns with the pair: rotate the displacement into it, keeping its length.
-  const double along = dot(spring, g.normal);
-  if (along != 0.0) {
-    const double length = norm(spring);
-    spring -= g.normal * along;
-    const double projected = norm(spring);
-    if (projected > 0.0) spring *= length / projected;
-  }
+  // The contact plane turns with the pair: drop the displacement's normal component (as LAMMPS
+  // gran/hertz/history; the length it loses is second order in the rotation per step).
+  spring -= g.normal * dot(spring, g.normal);
   spring += g.tangential_velocity * dt;
   const double stiffness =
       8.0 * m.effective_shear_modulus * std::sqrt(g.effective_radius * overlap);

@@ -38,10 +38,11 @@ inline PairGeometry make_pair_geometry(const Vec3& x_i, const Vec3& x_j, const V
   g.approach_speed = dot(g.relative_velocity, g.normal);
   g.radius_i = r_i;
   g.radius_j = r_j;
-  g.effective_radius = r_i * r_j / (r_i + r_j);
+  const double inverse_radius_sum = 1.0 / (r_i + r_j);  // one division for four quantities
+  g.effective_radius = r_i * r_j * inverse_radius_sum;
   g.effective_mass = m_i * m_j / (m_i + m_j);
-  g.lever_arm_i = g.distance * r_i / (r_i + r_j);
-  g.lever_arm_j = g.distance * r_j / (r_i + r_j);
+  g.lever_arm_i = g.distance * r_i * inverse_radius_sum;
+  g.lever_arm_j = g.distance * r_j * inverse_radius_sum;
   g.tangential_velocity = g.relative_velocity - g.normal * g.approach_speed;
   return g;
 }

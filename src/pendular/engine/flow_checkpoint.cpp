@@ -20,22 +20,24 @@ namespace {
 constexpr std::string_view magic = "PENDULAR-CHECKPOINT\n";
 constexpr std::uint32_t format_version = 1;
 
-class Writer {
+}  // namespace
+
+class CheckpointWriter {
  public:
+  explicit CheckpointWriter(const ByteSink& sink) : sink_(sink) {}
   template <class T>
   void value(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    const auto* bytes = reinterpret_cast<const char*>(&v);
-    out_.append(bytes, sizeof(T));
+    sink_(reinterpret_cast<const char*>(&v), sizeof(T));
   }
   template <class T>
   void array(const std::vector<T>& v) {
     value(static_cast<std::uint64_t>(v.size()));
-    if (!v.empty()) out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) sink_(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void text(std::string_view s) {
     value(static_cast<std::uint64_t>(s.size()));
-    out_.append(s);
+    sink_(s.data(), s.size());
   }
   // Field by field: the struct's padding bytes are not part of the state.
   void state(const PairState& s) {
@@ -47,11 +49,12 @@ class Writer {
     value(s.previous_margin);
     value(s.tangential_spring);
   }
-  [[nodiscard]] const std::string& bytes() const noexcept { return out_; }
 
  private:
-  std::string out_;
+  const ByteSink& sink_;
 };
+
+namespace {
 
 class Reader {
  public:
@@ -117,7 +120,11 @@ class Reader {
 
 void FlowSimulation::save_checkpoint(const std::filesystem::path& file,
                                      const std::string& tag) const {
-  Writer w;
+  write_file_atomically(
+      file, [&](const ByteSink& sink) { write_checkpoint(CheckpointWriter(sink), tag); });
+}
+
+void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& tag) const {
   w.text(magic);
   w.value(format_version);
   w.text(tag);
@@ -137,7 +144,7 @@ void FlowSimulation::save_checkpoint(const std::filesystem::path& file,
   w.array(p.inverse_inertia);
   w.array(p.liquid_volume);
   w.array(p.material);
-  const VerletList::Snapshot list = list_.snapshot();
+  const VerletList::Snapshot& list = list_.snapshot();
   w.array(list.pair_i);
   w.array(list.pair_j);
   w.array(list.pair_shift);
@@ -162,7 +169,6 @@ void FlowSimulation::save_checkpoint(const std::filesystem::path& file,
     }
   }
   w.text(magic);
-  write_file_atomically(file, w.bytes());
 }
 
 std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {

@@ -20,6 +20,8 @@
 
 namespace pendular {
 
+class CheckpointWriter;  // checkpoint serialisation (flow_checkpoint.cpp)
+
 struct FlowSettings {
   Domain domain;
   Vec3 gravity;            ///< m/s^2
@@ -75,6 +77,7 @@ class FlowSimulation {
   std::string load_checkpoint(const std::filesystem::path& file);
 
  private:
+  void write_checkpoint(CheckpointWriter&& w, const std::string& tag) const;
   void compute_forces();
   void compute_wall_forces();
   void rebuild_if_needed();

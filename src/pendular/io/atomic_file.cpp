@@ -21,6 +21,12 @@ void create_output_directory(const std::filesystem::path& directory) {
 }
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
+  write_file_atomically(path,
+                        [&](const ByteSink& sink) { sink(contents.data(), contents.size()); });
+}
+
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(const ByteSink&)>& produce) {
   const std::filesystem::path tmp =
       path.parent_path() / fmt::format(".{}.tmp.{}", path.filename().string(), ::getpid());
   const auto fail = [&](const char* what) {
@@ -35,7 +41,17 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   }
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) fail("create output file");
-  const bool written = std::fwrite(contents.data(), 1, contents.size(), f) == contents.size();
+  bool written = true;
+  try {
+    produce([&](const char* data, std::size_t size) {
+      written = written && std::fwrite(data, 1, size, f) == size;
+    });
+  } catch (...) {
+    std::fclose(f);
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw;
+  }
   const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
   if (std::fclose(f) != 0 || !written || !flushed) fail("write output file");
   std::error_code ec;

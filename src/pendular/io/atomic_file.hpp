@@ -1,7 +1,9 @@
 #pragma once
 // Outputs are written to a temporary file beside the target and renamed into place, so a reader
 // (or a crash) never sees a half-written file.
+#include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <string_view>
 
 namespace pendular {
@@ -11,5 +13,13 @@ void create_output_directory(const std::filesystem::path& directory);
 
 /// Writes `contents` to `path` atomically; throws RuntimeFailure naming the path on failure.
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
+
+/// Appends bytes to the file being written.
+using ByteSink = std::function<void(const char* data, std::size_t size)>;
+
+/// As above for large outputs (checkpoints): `produce` streams the contents into the sink, so
+/// they never exist in memory as a whole; the file appears only once complete.
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(const ByteSink&)>& produce);
 
 }  // namespace pendular

@@ -63,13 +63,13 @@ int cell_coordinate(double x, double lo, double width, int count) noexcept {
 }  // namespace
 
 bool VerletList::needs_rebuild(const ParticleStore& p, int threads) const noexcept {
-  if (build_count_ == 0 || position_at_build_.size() != p.size()) return true;
-  const double limit = 0.25 * skin_ * skin_;  // (skin/2)^2
+  if (d_.build_count == 0 || d_.position_at_build.size() != p.size()) return true;
+  const double limit = 0.25 * d_.skin * d_.skin;  // (skin/2)^2
   const std::size_t n = p.size();
   bool moved = false;
 #pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(threads) if (n >= 8192)
   for (std::size_t k = 0; k < n; ++k) {
-    const Vec3 d = p.position[k] - position_at_build_[k];
+    const Vec3 d = p.position[k] - d_.position_at_build[k];
     moved = moved || dot(d, d) > limit;
   }
   return moved;
@@ -77,15 +77,15 @@ bool VerletList::needs_rebuild(const ParticleStore& p, int threads) const noexce
 
 RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double reach, double skin) {
   RebuildReport report;
-  skin_ = skin;
-  ++build_count_;
+  d_.skin = skin;
+  ++d_.build_count;
   const std::size_t n = p.size();
 
   // History keyed by ids before the slots change.
   std::unordered_map<PairKey, PairState, PairKeyHash> carried;
-  for (std::size_t k = 0; k < state_.size(); ++k) {
-    if (state_[k].active)
-      carried.emplace(PairKey::of(p.id[pair_i_[k]], p.id[pair_j_[k]]), state_[k]);
+  for (std::size_t k = 0; k < d_.state.size(); ++k) {
+    if (d_.state[k].active)
+      carried.emplace(PairKey::of(p.id[d_.pair_i[k]], p.id[d_.pair_j[k]]), d_.state[k]);
   }
 
   for (Vec3& x : p.position) wrap_into_domain(x, domain);
@@ -119,11 +119,11 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
   for (int sz = -1; sz <= 1; ++sz)
     for (int sy = -1; sy <= 1; ++sy)
       for (int sx = -1; sx <= 1; ++sx)
-        shifts_[shift_code(sx, sy, sz)] = Vec3{sx * length.x, sy * length.y, sz * length.z};
+        d_.shifts[shift_code(sx, sy, sz)] = Vec3{sx * length.x, sy * length.y, sz * length.z};
 
-  pair_i_.clear();
-  pair_j_.clear();
-  pair_shift_.clear();
+  d_.pair_i.clear();
+  d_.pair_j.clear();
+  d_.pair_shift.clear();
   for (int cz = 0; cz < grid.count[2]; ++cz) {
     for (int cy = 0; cy < grid.count[1]; ++cy) {
       for (int cx = 0; cx < grid.count[0]; ++cx) {
@@ -149,16 +149,16 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
                 }
                 if (outside) continue;
                 const std::uint8_t code = shift_code(s[0], s[1], s[2]);
-                const Vec3 shift = shifts_[code];
+                const Vec3 shift = d_.shifts[code];
                 const std::uint32_t other = grid.index(c[0], c[1], c[2]);
                 for (std::uint32_t j = cell_start_[other]; j < cell_start_[other + 1]; ++j) {
                   if (j <= i) continue;  // each pair once; a particle's own images are too far
                   const Vec3 d = p.position[j] + shift - xi;
                   const double cut = ri + p.radius[j] + cutoff_extra;
                   if (dot(d, d) >= cut * cut) continue;
-                  pair_i_.push_back(i);
-                  pair_j_.push_back(j);
-                  pair_shift_.push_back(code);
+                  d_.pair_i.push_back(i);
+                  d_.pair_j.push_back(j);
+                  d_.pair_shift.push_back(code);
                 }
               }
             }
@@ -168,12 +168,12 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
     }
   }
 
-  state_.assign(pair_i_.size(), PairState{});
+  d_.state.assign(d_.pair_i.size(), PairState{});
   if (!carried.empty()) {
-    for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-      const auto it = carried.find(PairKey::of(p.id[pair_i_[k]], p.id[pair_j_[k]]));
+    for (std::size_t k = 0; k < d_.pair_i.size(); ++k) {
+      const auto it = carried.find(PairKey::of(p.id[d_.pair_i[k]], p.id[d_.pair_j[k]]));
       if (it == carried.end()) continue;
-      state_[k] = it->second;
+      d_.state[k] = it->second;
       carried.erase(it);
     }
   }
@@ -193,23 +193,8 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
       rupture_bridge(returned, liquid, p.radius[low], p.radius[high]);
     }
   }
-  position_at_build_ = p.position;
+  d_.position_at_build = p.position;
   return report;
-}
-
-VerletList::Snapshot VerletList::snapshot() const {
-  return {pair_i_, pair_j_, pair_shift_, state_, position_at_build_, shifts_, skin_, build_count_};
-}
-
-void VerletList::restore(Snapshot s) {
-  pair_i_ = std::move(s.pair_i);
-  pair_j_ = std::move(s.pair_j);
-  pair_shift_ = std::move(s.pair_shift);
-  state_ = std::move(s.state);
-  position_at_build_ = std::move(s.position_at_build);
-  shifts_ = s.shifts;
-  skin_ = s.skin;
-  build_count_ = s.build_count;
 }
 
 }  // namespace pendular

@@ -8,6 +8,7 @@
 // particles' ids.
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "pendular/core/pair_state_store.hpp"
@@ -31,38 +32,33 @@ class VerletList {
   /// (i < j by slot). `reach` is the model's largest interaction gap, `skin` the Verlet skin (m).
   RebuildReport build(ParticleStore& particles, const Domain& domain, double reach, double skin);
 
-  [[nodiscard]] std::size_t pair_count() const noexcept { return pair_i_.size(); }
-  [[nodiscard]] std::uint32_t first(std::size_t k) const noexcept { return pair_i_[k]; }
-  [[nodiscard]] std::uint32_t second(std::size_t k) const noexcept { return pair_j_[k]; }
+  [[nodiscard]] std::size_t pair_count() const noexcept { return d_.pair_i.size(); }
+  [[nodiscard]] std::uint32_t first(std::size_t k) const noexcept { return d_.pair_i[k]; }
+  [[nodiscard]] std::uint32_t second(std::size_t k) const noexcept { return d_.pair_j[k]; }
   /// Image shift to add to the second particle's position (zero unless across a periodic face).
-  [[nodiscard]] const Vec3& shift(std::size_t k) const noexcept { return shifts_[pair_shift_[k]]; }
-  [[nodiscard]] PairState& state(std::size_t k) noexcept { return state_[k]; }
-  [[nodiscard]] const PairState& state(std::size_t k) const noexcept { return state_[k]; }
-  [[nodiscard]] std::uint64_t build_count() const noexcept { return build_count_; }
-  [[nodiscard]] double skin() const noexcept { return skin_; }
+  [[nodiscard]] const Vec3& shift(std::size_t k) const noexcept {
+    return d_.shifts[d_.pair_shift[k]];
+  }
+  [[nodiscard]] PairState& state(std::size_t k) noexcept { return d_.state[k]; }
+  [[nodiscard]] const PairState& state(std::size_t k) const noexcept { return d_.state[k]; }
+  [[nodiscard]] std::uint64_t build_count() const noexcept { return d_.build_count; }
+  [[nodiscard]] double skin() const noexcept { return d_.skin; }
 
-  /// Raw arrays, for checkpoints (a restored list continues bit-identically).
+  /// The list's arrays, for checkpoints (a restored list continues bit-identically).
   struct Snapshot {
     std::vector<std::uint32_t> pair_i, pair_j;
-    std::vector<std::uint8_t> pair_shift;
+    std::vector<std::uint8_t> pair_shift;  ///< index into shifts
     std::vector<PairState> state;
     std::vector<Vec3> position_at_build;
     std::array<Vec3, 27> shifts{};
     double skin = 0.0;
     std::uint64_t build_count = 0;
   };
-  [[nodiscard]] Snapshot snapshot() const;
-  void restore(Snapshot s);
+  [[nodiscard]] const Snapshot& snapshot() const noexcept { return d_; }
+  void restore(Snapshot s) { d_ = std::move(s); }
 
  private:
-  std::vector<std::uint32_t> pair_i_;
-  std::vector<std::uint32_t> pair_j_;
-  std::vector<std::uint8_t> pair_shift_;  ///< index into shifts_
-  std::vector<PairState> state_;
-  std::vector<Vec3> position_at_build_;
-  std::array<Vec3, 27> shifts_{};
-  double skin_ = 0.0;
-  std::uint64_t build_count_ = 0;
+  Snapshot d_;
   // Scratch kept between builds to avoid reallocation.
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> cell_of_;

@@ -1,6 +1,7 @@
 #include "pendular/scenario/scenario_run.hpp"
 
 #include <fmt/format.h>
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <unistd.h>
@@ -27,6 +28,23 @@ std::size_t resident_bytes() {
   std::size_t resident = 0;
   statm >> pages >> resident;
   return resident * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+}
+
+/// Returns freed set-up memory (sphere-file parsing, insertion grids) to the system and restarts
+/// the kernel's peak-RSS counter, so that the run's own peak can be read afterwards.
+void start_run_peak() {
+  ::malloc_trim(0);
+  std::ofstream("/proc/self/clear_refs") << "5";
+}
+
+/// VmHWM of /proc/self/status: the peak RSS since start_run_peak().
+std::size_t run_peak_resident_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;  // kB
+  }
+  return 0;
 }
 
 std::size_t peak_resident_bytes() {
@@ -138,6 +156,8 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     pvd.load_existing(sim.time());
   }
   write_file_atomically(dir / "scenario.toml", spec.effective_toml);
+  start_run_peak();
+  summary.rss_after_setup_bytes = resident_bytes();
 
   const double dt = spec.time_step;
   const std::uint64_t vtk_every = steps_per(spec.output.vtk_interval, dt);
@@ -194,6 +214,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   summary.neighbor_rebuilds = sim.neighbors().build_count();
   summary.dropped_states = sim.dropped_states();
   summary.peak_rss_bytes = peak_resident_bytes();
+  summary.run_peak_rss_bytes = run_peak_resident_bytes();
 
   const FlowStatistics s = sim.statistics();
   nlohmann::json j;
@@ -215,6 +236,12 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   j["candidate_pairs"] = sim.neighbors().pair_count();
   j["peak_rss_bytes"] = summary.peak_rss_bytes;
   j["rss_before_setup_bytes"] = summary.rss_before_setup_bytes;
+  j["rss_after_setup_bytes"] = summary.rss_after_setup_bytes;
+  j["run_peak_rss_bytes"] = summary.run_peak_rss_bytes;
+  j["run_peak_bytes_per_particle"] =
+      summary.particles > 0
+          ? static_cast<double>(summary.run_peak_rss_bytes) / static_cast<double>(summary.particles)
+          : 0.0;
   j["interrupted"] = summary.interrupted;
   j["final"] = {{"kinetic_energy", s.translational_energy + s.rotational_energy},
                 {"contacts", s.contacts},

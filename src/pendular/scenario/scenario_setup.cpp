@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
@@ -100,7 +102,14 @@ void check_time_step(const ScenarioSpec& spec, const ParticleStore& p, bool forc
   pair.fixed_gap = spec.models.fixed_gap;
   pair.glass_transition = spec.models.glass_transition;
   const TimeStepReport report = time_step_report(pair);
-  if (const auto problem = report.problem(spec.time_step); problem && !force) {
+  if (auto problem = report.problem(spec.time_step); problem && !force) {
+    // The two-sphere wording names run.time_step; a scenario's key is simulation.time_step.
+    for (const auto& [from, to] :
+         {std::pair<std::string, std::string>{"run.time_step", "simulation.time_step"},
+          {" (or --force to run anyway)", ""}}) {
+      if (const auto at = problem->find(from); at != std::string::npos)
+        problem->replace(at, from.size(), to);
+    }
     throw InputError(fmt::format(
         "{}: error: key 'simulation.time_step': {} (smallest particle r = {} m at {:.3g} m/s); "
         "set simulation.allow_unsafe_time_step = true or pass --force to run anyway",

@@ -1,0 +1,175 @@
+// `pendular run` and `pendular check` on scenario files: outputs, a restart that reproduces an
+// uninterrupted run byte for byte, the VTK frames read back by VTK itself, and clear errors for
+// bad scenarios.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace pendular {
+namespace {
+
+using testing::run_pendular;
+using testing::TempFile;
+
+/// A small wet bed: 324 particles poured onto a floor in a periodic column.
+std::string small_bed(const std::string& model = "easo") {
+  return R"(name = "small-bed"
+[domain]
+lo = [0.0, 0.0, -0.001]
+hi = [0.007, 0.007, 0.012]
+periodic = [true, true, false]
+[particles]
+restitution = 0.5
+friction = 0.5
+rolling_friction = 0.02
+[model]
+name = ")" +
+         model + R"("
+[liquid]
+viscosity = 0.05
+surface_tension = 0.02
+[simulation]
+time_step = 2e-6
+steps = 400
+[output]
+vtk_interval = 2e-4
+series_interval = 1e-4
+checkpoint_interval = 2e-4
+progress = false
+[[wall]]
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+friction = 0.3
+[[insert]]
+method = "lattice"
+lo = [0.0, 0.0, 0.0]
+hi = [0.007, 0.007, 0.01]
+radius = 0.0005
+gap_fraction = 0.1
+liquid_content = 0.01
+velocity = [0.0, 0.0, -0.3]
+)";
+}
+
+/// `run SCENARIO --set output.directory="OUT" --quiet`.
+std::string fmt_args(const std::filesystem::path& scenario, const std::filesystem::path& out) {
+  return "run " + scenario.string() + " --quiet --set 'output.directory=\"" + out.string() + "\"'";
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(CliRun, WritesFramesSeriesCheckpointAndSummary) {
+  TempFile scenario("bed.toml", small_bed());
+  const auto out = scenario.dir() / "out";
+  const auto r = run_pendular(fmt_args(scenario.path(), out));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"particles.pvd", "series.csv", "checkpoint.bin", "summary.json",
+                        "scenario.toml", "particles_0000000000.vtp", "particles_0000000400.vtp"})
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(summary["particles"], 324);  // 6 x 6 x 9 lattice
+  EXPECT_EQ(summary["steps"], 400);
+  // The bed is wet: bridges exist and the liquid is all accounted for (films + bridges).
+  std::ifstream series(out / "series.csv");
+  std::string header;
+  std::getline(series, header);
+  EXPECT_EQ(header.rfind("time,kinetic_energy", 0), 0u) << header;
+  std::string line;
+  std::vector<double> total_liquid;
+  std::size_t max_bridges = 0;
+  while (std::getline(series, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    ASSERT_EQ(cells.size(), 13u) << line;
+    max_bridges = std::max<std::size_t>(max_bridges, std::stoul(cells[7]));
+    total_liquid.push_back(std::stod(cells[11]));
+  }
+  EXPECT_EQ(total_liquid.size(), 9u);  // every 50 steps from 0 to 400
+  EXPECT_GT(max_bridges, 0u);
+  for (const double v : total_liquid) EXPECT_NEAR(v / total_liquid.front(), 1.0, 1e-12);
+  // VTK's own reader (python3-vtk9) opens the last frame.
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = python + " " + PENDULAR_SOURCE_DIR "/tests/read_vtp.py " +
+                          (out / "particles_0000000400.vtp").string() + " > /dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+}
+
+TEST(CliRun, RestartReproducesTheUninterruptedRunByteForByte) {
+  TempFile scenario("bed.toml", small_bed());
+  const auto straight = scenario.dir() / "straight";
+  const auto split = scenario.dir() / "split";
+  ASSERT_EQ(run_pendular(fmt_args(scenario.path(), straight)).exit_code, 0);
+  const auto first = run_pendular(fmt_args(scenario.path(), split) + " --set simulation.steps=200");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const auto resumed = run_pendular(fmt_args(scenario.path(), split) + " --restart");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_EQ(slurp(straight / "checkpoint.bin"), slurp(split / "checkpoint.bin"));
+  EXPECT_EQ(slurp(straight / "series.csv"), slurp(split / "series.csv"));
+  EXPECT_EQ(slurp(straight / "particles.pvd"), slurp(split / "particles.pvd"));
+  EXPECT_EQ(slurp(straight / "particles_0000000400.vtp"),
+            slurp(split / "particles_0000000400.vtp"));
+  // Changed physics cannot continue the checkpoint.
+  const auto changed =
+      run_pendular(fmt_args(scenario.path(), split) + " --restart --set particles.friction=0.1");
+  EXPECT_EQ(changed.exit_code, 2);
+  EXPECT_NE(changed.output.find("different physics"), std::string::npos) << changed.output;
+}
+
+struct BadScenario {
+  std::string name;
+  std::string from;  ///< text to replace in the small bed
+  std::string to;
+  std::string expected;  ///< part of the message
+};
+
+class CliRunBadInput : public ::testing::TestWithParam<BadScenario> {};
+
+TEST_P(CliRunBadInput, IsRefusedWithFileKeyAndRange) {
+  const BadScenario& c = GetParam();
+  std::string text = small_bed();
+  const auto at = text.find(c.from);
+  ASSERT_NE(at, std::string::npos) << c.from;
+  text.replace(at, c.from.size(), c.to);
+  TempFile scenario("bad.toml", text);
+  for (const char* command : {"check", "run"}) {
+    const auto r = run_pendular(std::string{command} + " " + scenario.path().string());
+    EXPECT_EQ(r.exit_code, 2) << command << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << command << ": " << r.output;
+    EXPECT_NE(r.output.find("bad.toml"), std::string::npos) << r.output;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenarios, CliRunBadInput,
+    ::testing::Values(
+        BadScenario{"negative_viscosity", "viscosity = 0.05", "viscosity = -1.0",
+                    "liquid.viscosity"},
+        BadScenario{"missing_domain_hi", "hi = [0.007, 0.007, 0.012]", "",
+                    "key 'domain.hi': is missing"},
+        BadScenario{"nan_in_vector", "lo = [0.0, 0.0, -0.001]", "lo = [nan, 0.0, -0.001]",
+                    "not a finite number"},
+        BadScenario{"misspelt_wall_key", "friction = 0.3", "fricton = 0.3", "wall[0].fricton"},
+        BadScenario{"unknown_table", "[output]", "[outptu]", "outptu"},
+        BadScenario{"unstable_time_step", "time_step = 2e-6", "time_step = 1e-3", "time_step"},
+        BadScenario{"film_thicker_than_particle", "liquid_content = 0.01", "film_thickness = 0.002",
+                    "not thinner"},
+        BadScenario{"periodic_box_too_small", "hi = [0.007, 0.007, 0.012]",
+                    "hi = [0.0015, 0.0015, 0.012]", "periodic length"},
+        BadScenario{"both_steps_and_duration", "steps = 400", "steps = 400\nduration = 1.0",
+                    "exactly one of steps and duration"}),
+    [](const auto& test) { return test.param.name; });
+
+}  // namespace
+}  // namespace pendular
