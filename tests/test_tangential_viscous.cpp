@@ -19,7 +19,7 @@ Totals totals(const ParticleStore& p) {
   for (std::size_t k = 0; k < p.size(); ++k) {
     t.momentum += p.velocity[k] * p.mass[k];
     t.angular_momentum += cross(p.position[k], p.velocity[k]) * p.mass[k] +
-                          p.angular_velocity[k] * (1.0 / p.inverse_inertia[k]);
+                          p.angular_velocity[k] * (1.0 / p.inverse_inertia(k));
   }
   return t;
 }

@@ -32,17 +32,22 @@ struct PairKeyHash {
 
 /// Per-pair history. Plain data; each contact or liquid model reads and writes its own fields.
 struct PairState {
-  // Flags first, then doubles: 56 bytes, as one sits beside every neighbour-list candidate.
+  // Flags first, then doubles: 48 bytes, as one sits beside every neighbour-list candidate.
   bool active = false;         ///< holds history (list slots; every map entry does)
   bool in_contact = false;     ///< solids overlapped at the last evaluation
   bool ever_touched = false;   ///< solids have overlapped at some time (Easo bridge formation)
   bool bridge_formed = false;  ///< a liquid bridge joins the pair
   bool rebounded = false;      ///< a hard-sphere rebound fired during the current encounter
   bool has_previous_margin = false;
-  double bridge_volume = 0.0;         ///< m^3 of liquid in the bridge
-  double contact_spring_force = 0.0;  ///< N, elastic part of the last solid contact force
-  double previous_margin = 0.0;       ///< gap - rebound gap at the last evaluation (Davis models)
-  Vec3 tangential_spring;             ///< m, Mindlin tangential displacement of the solid contact
+  double bridge_volume = 0.0;  ///< m^3 of liquid in the bridge
+  // One model-specific slot (no model uses both): easo/washino keep the elastic part of the last
+  // solid contact force (N, for the agglomerate bound), the Davis models gap - rebound gap at the
+  // last evaluation (m).
+  union {
+    double contact_spring_force = 0.0;
+    double previous_margin;
+  };
+  Vec3 tangential_spring;  ///< m, Mindlin tangential displacement of the solid contact
 };
 
 class PairStateStore {

@@ -39,21 +39,26 @@ class ParticleStore {
   /// so pair history, are unchanged.
   void permute(const std::vector<std::uint32_t>& order);
 
+  /// 1/I of a solid sphere, I = 2/5 m r^2 (1/(kg m^2)); derived, not stored: 8 bytes less per
+  /// particle, one division per use.
+  [[nodiscard]] double inverse_inertia(std::size_t k) const noexcept {
+    return 2.5 * inverse_mass[k] / (radius[k] * radius[k]);
+  }
+
   /// The id the next added particle gets (checkpoints restore it).
   [[nodiscard]] ParticleId next_id() const noexcept { return next_id_; }
   void set_next_id(ParticleId next) noexcept { next_id_ = next; }
 
   std::vector<ParticleId> id;
-  std::vector<Vec3> position;           ///< m
-  std::vector<Vec3> velocity;           ///< m/s
-  std::vector<Vec3> angular_velocity;   ///< rad/s
-  std::vector<Vec3> force;              ///< N, accumulated by the pair loop
-  std::vector<Vec3> torque;             ///< N m
-  std::vector<double> radius;           ///< m
-  std::vector<double> mass;             ///< kg
-  std::vector<double> inverse_mass;     ///< 1/kg, precomputed for the integrator
-  std::vector<double> inverse_inertia;  ///< 1/(kg m^2), solid sphere I = 2/5 m r^2
-  std::vector<double> liquid_volume;    ///< m^3 in the particle's film
+  std::vector<Vec3> position;          ///< m
+  std::vector<Vec3> velocity;          ///< m/s
+  std::vector<Vec3> angular_velocity;  ///< rad/s
+  std::vector<Vec3> force;             ///< N, accumulated by the pair loop
+  std::vector<Vec3> torque;            ///< N m
+  std::vector<double> radius;          ///< m
+  std::vector<double> mass;            ///< kg
+  std::vector<double> inverse_mass;    ///< 1/kg, precomputed for the integrator
+  std::vector<double> liquid_volume;   ///< m^3 in the particle's film
   std::vector<MaterialIndex> material;
 
  private:

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -18,7 +19,7 @@ namespace pendular {
 namespace {
 
 constexpr std::string_view magic = "PENDULAR-CHECKPOINT\n";
-constexpr std::uint32_t format_version = 1;
+constexpr std::uint32_t format_version = 2;
 
 }  // namespace
 
@@ -45,8 +46,9 @@ class CheckpointWriter {
                          s.has_previous_margin})
       value(static_cast<std::uint8_t>(b));
     value(s.bridge_volume);
-    value(s.contact_spring_force);
-    value(s.previous_margin);
+    double model_slot = 0.0;  // the union's bytes, whichever member the model uses
+    std::memcpy(&model_slot, &s.contact_spring_force, sizeof model_slot);
+    value(model_slot);
     value(s.tangential_spring);
   }
 
@@ -90,8 +92,8 @@ class Reader {
                     &s.has_previous_margin})
       *b = value<std::uint8_t>() != 0;
     s.bridge_volume = value<double>();
-    s.contact_spring_force = value<double>();
-    s.previous_margin = value<double>();
+    const auto model_slot = value<double>();
+    std::memcpy(&s.contact_spring_force, &model_slot, sizeof model_slot);
     s.tangential_spring = value<Vec3>();
     return s;
   }
@@ -141,7 +143,6 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
   w.array(p.radius);
   w.array(p.mass);
   w.array(p.inverse_mass);
-  w.array(p.inverse_inertia);
   w.array(p.liquid_volume);
   w.array(p.material);
   const VerletList::Snapshot& list = list_.snapshot();
@@ -151,6 +152,7 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
   w.value(static_cast<std::uint64_t>(list.state.size()));
   for (const PairState& s : list.state) w.state(s);
   w.array(list.position_at_build);
+  w.value(list.build_origin);
   for (const Vec3& s : list.shifts) w.value(s);
   w.value(list.skin);
   w.value(list.build_count);
@@ -200,15 +202,13 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   p.radius = r.array<double>();
   p.mass = r.array<double>();
   p.inverse_mass = r.array<double>();
-  p.inverse_inertia = r.array<double>();
   p.liquid_volume = r.array<double>();
   p.material = r.array<MaterialIndex>();
   p.set_next_id(next_id);
   const std::size_t n = p.id.size();
-  for (const std::size_t size :
-       {p.position.size(), p.velocity.size(), p.angular_velocity.size(), p.force.size(),
-        p.torque.size(), p.radius.size(), p.mass.size(), p.inverse_mass.size(),
-        p.inverse_inertia.size(), p.liquid_volume.size(), p.material.size()})
+  for (const std::size_t size : {p.position.size(), p.velocity.size(), p.angular_velocity.size(),
+                                 p.force.size(), p.torque.size(), p.radius.size(), p.mass.size(),
+                                 p.inverse_mass.size(), p.liquid_volume.size(), p.material.size()})
     if (size != n) r.corrupt();
   for (const MaterialIndex m : p.material)
     if (m >= materials_.material_count()) r.corrupt();
@@ -224,7 +224,8 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   for (std::uint64_t k = 0; k < state_count; ++k) list.state.push_back(r.state());
   for (std::size_t k = 0; k < state_count; ++k)
     if (list.pair_i[k] >= n || list.pair_j[k] >= n || list.pair_shift[k] >= 27) r.corrupt();
-  list.position_at_build = r.array<Vec3>();
+  list.position_at_build = r.array<std::array<float, 3>>();
+  list.build_origin = r.value<Vec3>();
   for (Vec3& s : list.shifts) s = r.value<Vec3>();
   list.skin = r.value<double>();
   list.build_count = r.value<std::uint64_t>();
@@ -250,6 +251,8 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   if (r.text() != magic || !r.at_end()) r.corrupt();
 
   particles_ = std::move(p);
+  velocity_estimate_.resize(n);  // recomputed at the start of the next step
+  angular_velocity_estimate_.resize(n);
   list_.restore(std::move(list));
   wall_states_ = std::move(walls);
   time_ = time;

@@ -69,6 +69,8 @@ class FlowSimulation {
   /// Solid contacts plus bridges of each particle (slot order).
   [[nodiscard]] std::vector<std::uint32_t> coordination() const;
   [[nodiscard]] std::size_t dropped_states() const noexcept { return dropped_states_; }
+  /// Elastic (spring) part of the solid normal force of list pair k now, N; 0 without overlap.
+  [[nodiscard]] double elastic_contact_force(std::size_t k) const;
 
   /// Writes the complete state atomically; `tag` is stored with it (the scenario fingerprint).
   void save_checkpoint(const std::filesystem::path& file, const std::string& tag) const;
@@ -78,9 +80,17 @@ class FlowSimulation {
 
  private:
   void write_checkpoint(CheckpointWriter&& w, const std::string& tag) const;
-  void compute_forces();
-  void compute_wall_forces();
-  void rebuild_if_needed();
+  struct CreatedWallContact {
+    std::size_t wall = 0;
+    ParticleId id = 0;
+    WallContactState state;
+  };
+  void rebuild();
+  void start_force_evaluation(std::size_t k) noexcept;
+  /// Pair and wall forces; with `closing_kick` also the step's second half kick.
+  void compute_forces(bool closing_kick);
+  template <ContactLaw Law>
+  void add_wall_forces(std::size_t k, const Law& law, std::vector<CreatedWallContact>& created);
   [[nodiscard]] double compute_reach() const;
 
   ParticleStore particles_;
@@ -93,6 +103,7 @@ class FlowSimulation {
   FlowSettings settings_;
   VerletList list_;
   ListLoopScratch scratch_;
+  std::vector<std::vector<CreatedWallContact>> created_;  ///< per thread, this evaluation
   std::vector<Vec3> velocity_estimate_;
   std::vector<Vec3> angular_velocity_estimate_;
   double reach_ = 0.0;

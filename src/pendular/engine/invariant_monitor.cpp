@@ -23,7 +23,7 @@ double kinetic_energy_of(const ParticleStore& p) {
   double e = 0.0;
   for (std::size_t k = 0; k < p.size(); ++k) {
     e += 0.5 * p.mass[k] * dot(p.velocity[k], p.velocity[k]) +
-         0.5 / p.inverse_inertia[k] * dot(p.angular_velocity[k], p.angular_velocity[k]);
+         0.5 / p.inverse_inertia(k) * dot(p.angular_velocity[k], p.angular_velocity[k]);
   }
   return e;
 }

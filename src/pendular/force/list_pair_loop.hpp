@@ -21,8 +21,9 @@
 
 namespace pendular {
 
-/// Pair count from which the loop runs on several threads.
+/// Pair and particle counts from which the loops run on several threads.
 inline constexpr std::size_t parallel_pair_threshold = 4096;
+inline constexpr std::size_t parallel_particle_threshold = 8192;
 
 /// Per-thread accumulators of the threads other than the first.
 struct ThreadAccumulators {
@@ -48,17 +49,22 @@ struct ListLoopScratch {
 };
 
 /// Adds every candidate pair's forces to the store. `reach` is the gap beyond which a pair
-/// without history is skipped without computing its geometry.
-template <class Model, ContactLaw Law>
+/// without history is skipped without computing its geometry. `finish(q, t)` runs once per
+/// particle q, on thread t, after all pair forces on q are summed (walls, the closing half kick:
+/// one pass over the particles instead of three).
+template <class Model, ContactLaw Law, class Finish>
 void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleStore& p,
                                  const std::vector<Vec3>& velocity,
                                  const std::vector<Vec3>& angular_velocity, VerletList& list,
                                  const MaterialPairTable& materials, double dt, double reach,
-                                 bool wet, int thread_count, ListLoopScratch& scratch) {
+                                 bool wet, int thread_count, ListLoopScratch& scratch,
+                                 Finish&& finish) {
   const std::size_t n = p.size();
   const std::size_t pairs = list.pair_count();
-  // Below a few thousand pairs a thread team costs more than it saves.
-  const int team = pairs >= parallel_pair_threshold ? std::max(1, thread_count) : 1;
+  // Below a few thousand pairs or particles a thread team costs more than it saves.
+  const int team = pairs >= parallel_pair_threshold || n >= parallel_particle_threshold
+                       ? std::max(1, thread_count)
+                       : 1;
   scratch.threads.resize(static_cast<std::size_t>(team - 1));
   scratch.impulses.resize(static_cast<std::size_t>(team));
   if (wet) scratch.liquid.assign(n, 0.0);
@@ -129,10 +135,12 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
         for (const ThreadAccumulators& acc : scratch.threads) change += acc.liquid[q];
         p.liquid_volume[q] += change;
       }
+      finish(q, t);
     }
   }
 
-  // Rebounds in pair order (threads hold contiguous, increasing ranges of pairs).
+  // Rebounds in pair order (threads hold contiguous, increasing ranges of pairs). They change
+  // velocities after `finish`: an impulse is a jump, not a force of the step.
   for (const std::vector<PendingImpulse>& list_of_thread : scratch.impulses) {
     for (const PendingImpulse& e : list_of_thread) {
       const Vec3 dv_i = e.normal * (-e.impulse * p.inverse_mass[e.i]);

@@ -15,7 +15,7 @@ inline void half_kick(ParticleStore& p, double dt) noexcept {
   const double h = 0.5 * dt;
   for (std::size_t k = 0; k < p.size(); ++k) {
     p.velocity[k] += p.force[k] * (h * p.inverse_mass[k]);
-    p.angular_velocity[k] += p.torque[k] * (h * p.inverse_inertia[k]);
+    p.angular_velocity[k] += p.torque[k] * (h * p.inverse_inertia(k));
   }
 }
 
@@ -33,7 +33,7 @@ inline void predict_velocity(const ParticleStore& p, double dt, std::vector<Vec3
   const double h = 0.5 * dt;
   for (std::size_t k = 0; k < p.size(); ++k) {
     velocity[k] = p.velocity[k] + p.force[k] * (h * p.inverse_mass[k]);
-    angular_velocity[k] = p.angular_velocity[k] + p.torque[k] * (h * p.inverse_inertia[k]);
+    angular_velocity[k] = p.angular_velocity[k] + p.torque[k] * (h * p.inverse_inertia(k));
   }
 }
 

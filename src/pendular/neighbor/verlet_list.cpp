@@ -32,7 +32,7 @@ CellGrid make_grid(const Domain& domain, double cell_size, std::size_t particles
   const Vec3 length = domain.length();
   // Enough cells for O(1) work per particle, but not so many that a mostly empty box (a hopper
   // above its outlet) spends its time on empty cells.
-  const double max_cells = 4.0 * static_cast<double>(particles) + 64.0;
+  const double max_cells = 2.0 * static_cast<double>(particles) + 64.0;
   double size = cell_size;
   for (int attempt = 0; attempt < 64; ++attempt) {
     double total = 1.0;
@@ -63,15 +63,11 @@ int cell_coordinate(double x, double lo, double width, int count) noexcept {
 }  // namespace
 
 bool VerletList::needs_rebuild(const ParticleStore& p, int threads) const noexcept {
-  if (d_.build_count == 0 || d_.position_at_build.size() != p.size()) return true;
-  const double limit = 0.25 * d_.skin * d_.skin;  // (skin/2)^2
+  if (!built_for(p.size())) return true;
   const std::size_t n = p.size();
   bool moved = false;
 #pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(threads) if (n >= 8192)
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec3 d = p.position[k] - d_.position_at_build[k];
-    moved = moved || dot(d, d) > limit;
-  }
+  for (std::size_t k = 0; k < n; ++k) moved = moved || moved_too_far(k, p.position[k]);
   return moved;
 }
 
@@ -96,24 +92,26 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
   const CellGrid grid = make_grid(domain, 2.0 * max_radius + cutoff_extra, n);
 
   // Counting sort by cell: particles of a cell become contiguous, cells in x-fastest order.
-  cell_of_.resize(n);
-  cell_start_.assign(grid.size() + 1, 0);
+  // Cell arrays live only while building: nothing per cell stays in memory between builds.
+  std::vector<std::uint32_t> cell_of(n);
+  std::vector<std::uint32_t> cell_start(grid.size() + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
     const Vec3& x = p.position[k];
     const std::uint32_t c =
         grid.index(cell_coordinate(x.x, domain.lo.x, grid.width[0], grid.count[0]),
                    cell_coordinate(x.y, domain.lo.y, grid.width[1], grid.count[1]),
                    cell_coordinate(x.z, domain.lo.z, grid.width[2], grid.count[2]));
-    cell_of_[k] = c;
-    ++cell_start_[c + 1];
+    cell_of[k] = c;
+    ++cell_start[c + 1];
   }
-  for (std::size_t c = 0; c < grid.size(); ++c) cell_start_[c + 1] += cell_start_[c];
+  for (std::size_t c = 0; c < grid.size(); ++c) cell_start[c + 1] += cell_start[c];
   std::vector<std::uint32_t> order(n);
   {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t k = 0; k < n; ++k) order[fill[cell_of_[k]]++] = static_cast<std::uint32_t>(k);
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) order[fill[cell_of[k]]++] = static_cast<std::uint32_t>(k);
   }
   p.permute(order);
+  report.order = std::move(order);
 
   const Vec3 length = domain.length();
   for (int sz = -1; sz <= 1; ++sz)
@@ -121,14 +119,19 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
       for (int sx = -1; sx <= 1; ++sx)
         d_.shifts[shift_code(sx, sy, sz)] = Vec3{sx * length.x, sy * length.y, sz * length.z};
 
-  d_.pair_i.clear();
-  d_.pair_j.clear();
+  // The last build's count, with room to grow, avoids both regrowth and doubling slack.
+  const std::size_t expected = d_.pair_i.size() + d_.pair_i.size() / 8 + 16;
+  for (auto* v : {&d_.pair_i, &d_.pair_j}) {
+    v->clear();
+    v->reserve(expected);
+  }
   d_.pair_shift.clear();
+  d_.pair_shift.reserve(expected);
   for (int cz = 0; cz < grid.count[2]; ++cz) {
     for (int cy = 0; cy < grid.count[1]; ++cy) {
       for (int cx = 0; cx < grid.count[0]; ++cx) {
         const std::uint32_t home = grid.index(cx, cy, cz);
-        for (std::uint32_t i = cell_start_[home]; i < cell_start_[home + 1]; ++i) {
+        for (std::uint32_t i = cell_start[home]; i < cell_start[home + 1]; ++i) {
           const Vec3 xi = p.position[i];
           const double ri = p.radius[i];
           for (int dz = -1; dz <= 1; ++dz) {
@@ -151,7 +154,7 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
                 const std::uint8_t code = shift_code(s[0], s[1], s[2]);
                 const Vec3 shift = d_.shifts[code];
                 const std::uint32_t other = grid.index(c[0], c[1], c[2]);
-                for (std::uint32_t j = cell_start_[other]; j < cell_start_[other + 1]; ++j) {
+                for (std::uint32_t j = cell_start[other]; j < cell_start[other + 1]; ++j) {
                   if (j <= i) continue;  // each pair once; a particle's own images are too far
                   const Vec3 d = p.position[j] + shift - xi;
                   const double cut = ri + p.radius[j] + cutoff_extra;
@@ -168,7 +171,10 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
     }
   }
 
+  for (auto* v : {&d_.pair_i, &d_.pair_j}) v->shrink_to_fit();
+  d_.pair_shift.shrink_to_fit();
   d_.state.assign(d_.pair_i.size(), PairState{});
+  d_.state.shrink_to_fit();
   if (!carried.empty()) {
     for (std::size_t k = 0; k < d_.pair_i.size(); ++k) {
       const auto it = carried.find(PairKey::of(p.id[d_.pair_i[k]], p.id[d_.pair_j[k]]));
@@ -193,7 +199,15 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
       rupture_bridge(returned, liquid, p.radius[low], p.radius[high]);
     }
   }
-  d_.position_at_build = p.position;
+  d_.build_origin = n > 0 ? p.position[0] : Vec3{};
+  d_.position_at_build.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 x = p.position[k] - d_.build_origin;
+    d_.position_at_build[k] = {static_cast<float>(x.x), static_cast<float>(x.y),
+                               static_cast<float>(x.z)};
+  }
+  d_.position_at_build.shrink_to_fit();
+
   return report;
 }
 

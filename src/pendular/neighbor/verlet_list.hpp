@@ -19,14 +19,28 @@ namespace pendular {
 
 /// What a rebuild did, for statistics and the liquid balance.
 struct RebuildReport {
-  std::size_t dropped_states = 0;  ///< histories whose pair left the cut-off (should stay 0)
-  double returned_liquid = 0.0;    ///< m^3 of bridge liquid given back to films by those
+  std::size_t dropped_states = 0;    ///< histories whose pair left the cut-off (should stay 0)
+  double returned_liquid = 0.0;      ///< m^3 of bridge liquid given back to films by those
+  std::vector<std::uint32_t> order;  ///< new slot k holds the old slot order[k]
 };
 
 class VerletList {
  public:
   /// True if a particle moved more than half the skin since the last build (or never built).
   [[nodiscard]] bool needs_rebuild(const ParticleStore& particles, int threads) const noexcept;
+
+  /// True if particle k, now at x, moved more than half the skin since the last build.
+  [[nodiscard]] bool moved_too_far(std::size_t k, const Vec3& x) const noexcept {
+    const Vec3 r = x - d_.build_origin;
+    const std::array<float, 3>& x0 = d_.position_at_build[k];
+    const Vec3 d{r.x - static_cast<double>(x0[0]), r.y - static_cast<double>(x0[1]),
+                 r.z - static_cast<double>(x0[2])};
+    return dot(d, d) > 0.25 * d_.skin * d_.skin;
+  }
+  /// True if the list was built for `n` particles (else it must be built before use).
+  [[nodiscard]] bool built_for(std::size_t n) const noexcept {
+    return d_.build_count > 0 && d_.position_at_build.size() == n;
+  }
 
   /// Wraps periodic coordinates, sorts the particles by cell, and finds every candidate pair
   /// (i < j by slot). `reach` is the model's largest interaction gap, `skin` the Verlet skin (m).
@@ -49,7 +63,10 @@ class VerletList {
     std::vector<std::uint32_t> pair_i, pair_j;
     std::vector<std::uint8_t> pair_shift;  ///< index into shifts
     std::vector<PairState> state;
-    std::vector<Vec3> position_at_build;
+    /// Positions at the build relative to the first particle's, in float: the skin test needs
+    /// micrometres, not the 16 digits of a double (12 bytes per particle instead of 24).
+    std::vector<std::array<float, 3>> position_at_build;
+    Vec3 build_origin;
     std::array<Vec3, 27> shifts{};
     double skin = 0.0;
     std::uint64_t build_count = 0;
@@ -59,9 +76,6 @@ class VerletList {
 
  private:
   Snapshot d_;
-  // Scratch kept between builds to avoid reallocation.
-  std::vector<std::uint32_t> cell_start_;
-  std::vector<std::uint32_t> cell_of_;
 };
 
 }  // namespace pendular

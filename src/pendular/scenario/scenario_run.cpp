@@ -100,7 +100,7 @@ void write_frame(const FlowSimulation& sim, const fs::path& file) {
                                                               : VtkLine::liquid_bridge;
     lines.push_back({list.first(k), list.second(k), kind});
     bridge_volume.push_back(s.bridge_volume);
-    normal_force.push_back(s.contact_spring_force);
+    normal_force.push_back(sim.elastic_contact_force(k));
   }
   const std::vector<std::uint32_t> z = sim.coordination();
   VtkFrame f;
