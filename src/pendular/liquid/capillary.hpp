@@ -19,7 +19,7 @@ inline double soulie_capillary_force(double gap, double r_i, double r_j, double 
   const double r2 = std::max(r_i, r_j);
   const double v_star = bridge_volume / (r2 * r2 * r2);
   const double log_v = std::log(v_star);
-  const double a = -1.1 * std::pow(v_star, -0.53);
+  const double a = -1.1 * std::exp(-0.53 * log_v);  // v*^-0.53, sharing the logarithm
   const double b = (-0.148 * log_v - 0.96) * contact_angle * contact_angle - 0.0082 * log_v + 0.48;
   const double c = 0.0018 * log_v + 0.078;
   const double h = std::max(gap, 0.0);

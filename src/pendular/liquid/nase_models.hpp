@@ -44,6 +44,16 @@ struct NaseBridgeModel {
                     (params.max_separation_ratio - 1.0) * (g.radius_i + g.radius_j));
   }
 
+  /// gap < rupture_distance(g, V) without the cube root: (1 + theta/2)^3 V against gap^3, as the
+  /// pair loop asks this of every bridge every step.
+  [[nodiscard]] bool within_rupture_distance(const PairGeometry& g,
+                                             double bridge_volume) const noexcept {
+    if (g.gap >= (params.max_separation_ratio - 1.0) * (g.radius_i + g.radius_j)) return false;
+    if (g.gap <= 0.0) return true;
+    const double s = 1.0 + 0.5 * params.liquid.contact_angle;
+    return g.gap * g.gap * g.gap < s * s * s * bridge_volume;
+  }
+
   /// Bridge volume a new bridge would take from the two films.
   [[nodiscard]] double candidate_share_i(const PairGeometry& g, double film_i) const noexcept {
     if constexpr (Onset == BridgeOnset::first_solid_contact) {
@@ -125,10 +135,10 @@ struct NaseBridgeModel {
       if constexpr (Onset == BridgeOnset::first_solid_contact) {
         forms = state.in_contact;
       } else {
-        forms = g.gap < rupture_distance(g, from_i + from_j);
+        forms = within_rupture_distance(g, from_i + from_j);
       }
       if (forms) form_bridge(state, liquid, from_i, from_j);
-    } else if (g.gap > rupture_distance(g, state.bridge_volume)) {
+    } else if (!within_rupture_distance(g, state.bridge_volume)) {
       rupture_bridge(state, liquid, g.radius_i, g.radius_j);
     }
     if (state.bridge_formed && state.bridge_volume >= min_active_bridge_volume) {
