@@ -19,6 +19,8 @@ concept ContactLaw = requires(const L law, const PairGeometry& g, const PairMate
   { L::summary } -> std::convertible_to<std::string_view>;
   { law.normal_force(g, m, 1e-6) }
   noexcept->std::same_as<double>;
+  { law.normal_force_parts(g, m, 1e-6) }
+  noexcept->std::same_as<NormalForceParts>;
 };
 
 using AnyContactLaw = std::variant<HertzContact, HookeContact>;

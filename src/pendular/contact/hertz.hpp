@@ -17,13 +17,20 @@ struct HertzContact {
   /// Normal force on the pair (N, repulsive positive) at overlap `overlap` > 0.
   [[nodiscard]] double normal_force(const PairGeometry& g, const PairMaterial& m,
                                     double overlap) const noexcept {
+    return normal_force_parts(g, m, overlap).total();
+  }
+
+  /// The same, split into the spring and the damping part (one evaluation for models that
+  /// need the elastic part too).
+  [[nodiscard]] NormalForceParts normal_force_parts(const PairGeometry& g, const PairMaterial& m,
+                                                    double overlap) const noexcept {
     const double root = std::sqrt(g.effective_radius * overlap);
     const double stiffness_sn = 2.0 * m.effective_modulus * root;
     const double spring_kn = 4.0 / 3.0 * m.effective_modulus * root;
     // sqrt(5/6): the Hertz spring's effective stiffness relative to S_n (Tsuji et al. 1992).
     const double damping_gn =
         -2.0 * std::sqrt(5.0 / 6.0) * m.damping_beta * std::sqrt(stiffness_sn * g.effective_mass);
-    return spring_kn * overlap + damping_gn * g.approach_speed;
+    return {spring_kn * overlap, damping_gn * g.approach_speed};
   }
 };
 

@@ -28,9 +28,14 @@ struct HookeContact {
 
   [[nodiscard]] double normal_force(const PairGeometry& g, const PairMaterial& m,
                                     double overlap) const noexcept {
+    return normal_force_parts(g, m, overlap).total();
+  }
+
+  [[nodiscard]] NormalForceParts normal_force_parts(const PairGeometry& g, const PairMaterial& m,
+                                                    double overlap) const noexcept {
     const double kn = stiffness(g, m);
     const double damping_gn = -2.0 * m.damping_beta * std::sqrt(kn * g.effective_mass);
-    return kn * overlap + damping_gn * g.approach_speed;
+    return {kn * overlap, damping_gn * g.approach_speed};
   }
 };
 

@@ -29,6 +29,13 @@ struct PairMaterial {
   double rolling_friction = 0.0;  ///< mu_r of the constant-torque rolling resistance (0: none)
 };
 
+/// A solid normal force split into its elastic and damping parts (N, repulsive positive).
+struct NormalForceParts {
+  double spring = 0.0;
+  double damping = 0.0;
+  [[nodiscard]] double total() const noexcept { return spring + damping; }
+};
+
 /// Symmetric table of PairMaterial for every pair of material indices.
 class MaterialPairTable {
  public:

@@ -121,12 +121,10 @@ struct NaseBridgeModel {
     state.in_contact = g.gap < 0.0;
     if (state.in_contact) {
       state.ever_touched = true;
-      r.contact = law.normal_force(g, m, -g.gap);
-    }
-    if (state.in_contact) {
-      PairGeometry at_rest = g;  // the spring part alone bounds the stored elastic energy
-      at_rest.approach_speed = 0.0;
-      state.contact_spring_force = law.normal_force(at_rest, m, -g.gap);
+      // The spring part alone bounds the stored elastic energy (provably_bound).
+      const NormalForceParts f = law.normal_force_parts(g, m, -g.gap);
+      r.contact = f.total();
+      state.contact_spring_force = f.spring;
     }
     if (!state.bridge_formed) {
       const double from_i = candidate_share_i(g, liquid.film_i);
