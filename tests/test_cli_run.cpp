@@ -127,6 +127,22 @@ TEST(CliRun, RestartReproducesTheUninterruptedRunByteForByte) {
   EXPECT_NE(changed.output.find("different physics"), std::string::npos) << changed.output;
 }
 
+TEST(CliRun, ShippedScenariosPassCheckAndRunBriefly) {
+  std::size_t found = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(PENDULAR_SOURCE_DIR "/examples/scenarios")) {
+    if (entry.path().extension() != ".toml") continue;
+    ++found;
+    const auto checked = run_pendular("check " + entry.path().string());
+    EXPECT_EQ(checked.exit_code, 0) << entry.path() << ": " << checked.output;
+    TempFile marker("x", "");
+    const auto ran =
+        run_pendular(fmt_args(entry.path(), marker.dir() / "out") + " --set simulation.steps=20");
+    EXPECT_EQ(ran.exit_code, 0) << entry.path() << ": " << ran.output;
+  }
+  EXPECT_GT(found, 0u);
+}
+
 struct BadScenario {
   std::string name;
   std::string from;  ///< text to replace in the small bed

@@ -83,6 +83,9 @@ void apply_override(toml::table& root, const std::string& assignment) {
     }
   }
   table->insert_or_assign(std::string{rest}, *snippet.get("v"));
+  // The run length is one choice: setting steps replaces a duration and the reverse.
+  if (key == "simulation.steps") table->erase("duration");
+  if (key == "simulation.duration") table->erase("steps");
 }
 
 std::string fingerprint_of(toml::table root) {
