@@ -143,6 +143,30 @@ TEST(CliRun, ShippedScenariosPassCheckAndRunBriefly) {
   EXPECT_GT(found, 0u);
 }
 
+TEST(CliRun, InterruptedRunKeepsACheckpointAndItsRestartMatchesAStraightRun) {
+  // Ctrl-C (SIGINT) part-way: exit 130 with a checkpoint; the restart, run to a fixed step,
+  // equals an uninterrupted run to that step byte for byte.
+  TempFile scenario("bed.toml", small_bed());
+  const auto split = scenario.dir() / "split";
+  const auto interrupted = testing::run_command(
+      "timeout --preserve-status -s INT 1 " + std::string{PENDULAR_BINARY} + " " +
+      fmt_args(scenario.path(), split) + " --set simulation.steps=10000000");
+  ASSERT_EQ(interrupted.exit_code, 130) << interrupted.output;
+  EXPECT_NE(interrupted.output.find("--restart"), std::string::npos) << interrupted.output;
+  const auto summary = nlohmann::json::parse(slurp(split / "summary.json"));
+  EXPECT_TRUE(summary["interrupted"].get<bool>());
+  const auto stopped_at = summary["step_count"].get<std::uint64_t>();
+  ASSERT_GT(stopped_at, 0u);
+  const std::string target = " --set simulation.steps=" + std::to_string(stopped_at + 77);
+  const auto resumed = run_pendular(fmt_args(scenario.path(), split) + " --restart" + target);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  const auto straight = scenario.dir() / "straight";
+  ASSERT_EQ(run_pendular(fmt_args(scenario.path(), straight) + target).exit_code, 0);
+  EXPECT_EQ(slurp(straight / "checkpoint.bin"), slurp(split / "checkpoint.bin"));
+  EXPECT_EQ(slurp(straight / "series.csv"), slurp(split / "series.csv"));
+  EXPECT_EQ(slurp(straight / "particles.pvd"), slurp(split / "particles.pvd"));
+}
+
 struct BadScenario {
   std::string name;
   std::string from;  ///< text to replace in the small bed

@@ -37,15 +37,20 @@ struct CommandResult {
   std::string output;  ///< stdout and stderr together
 };
 
-/// Runs `pendular ARGS` through the shell, capturing output and exit status.
-inline CommandResult run_pendular(const std::string& args) {
-  const std::string cmd = std::string{PENDULAR_BINARY} + " " + args + " 2>&1";
+/// Runs a shell command line, capturing stdout and stderr and the exit status.
+inline CommandResult run_command(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   FILE* pipe = ::popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
   while (std::fgets(buf.data(), static_cast<int>(buf.size()), pipe) != nullptr) out += buf.data();
   const int status = ::pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+/// Runs `pendular ARGS` through the shell, capturing output and exit status.
+inline CommandResult run_pendular(const std::string& args) {
+  return run_command(std::string{PENDULAR_BINARY} + " " + args);
 }
 
 }  // namespace pendular::testing

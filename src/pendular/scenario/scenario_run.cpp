@@ -169,36 +169,43 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   const std::uint64_t total = spec.steps;
 
   auto output_seconds = Clock::duration::zero();
-  const auto write_outputs = [&](bool final_step) {
+  // An interrupted run writes what an uninterrupted one would have written at this step plus
+  // the checkpoint, so that its restart reproduces the uninterrupted outputs exactly.
+  enum class OutputPoint { regular, end_of_run, interrupted };
+  const auto write_outputs = [&](OutputPoint point) {
     const auto start = Clock::now();
     const std::uint64_t step = sim.step_count();
-    const bool on_series = series_every > 0 && step % series_every == 0;
-    if (on_series || (final_step && series_every > 0 && !on_series))
-      series += series_row(sim.time(), sim.statistics());
-    if ((vtk_every > 0 && step % vtk_every == 0) || (final_step && vtk_every > 0)) {
+    const bool end = point == OutputPoint::end_of_run;
+    const bool stop = point != OutputPoint::regular;
+    const bool on_series = series_every > 0 && (step % series_every == 0 || end);
+    if (on_series) series += series_row(sim.time(), sim.statistics());
+    if (vtk_every > 0 && (step % vtk_every == 0 || end)) {
       const std::string name = fmt::format("particles_{:010}.vtp", step);
       write_frame(sim, dir / name);
       pvd.add(sim.time(), name);
     }
-    const bool on_checkpoint = checkpoint_every > 0 && step % checkpoint_every == 0 && step > 0;
-    if (on_checkpoint || final_step || on_series) {
-      if (series_every > 0) write_file_atomically(series_file, std::string{series_header} + series);
-    }
-    if (on_checkpoint || final_step) sim.save_checkpoint(checkpoint, spec.fingerprint);
+    const bool on_checkpoint =
+        stop || (checkpoint_every > 0 && step % checkpoint_every == 0 && step > 0);
+    if ((on_checkpoint || on_series) && series_every > 0)
+      write_file_atomically(series_file, std::string{series_header} + series);
+    if (on_checkpoint) sim.save_checkpoint(checkpoint, spec.fingerprint);
     output_seconds += Clock::now() - start;
   };
 
-  if (sim.step_count() == 0) write_outputs(total == 0);
+  if (sim.step_count() == 0)
+    write_outputs(total == 0 ? OutputPoint::end_of_run : OutputPoint::regular);
   auto loop_time = Clock::duration::zero();
   while (sim.step_count() < total) {
     const auto start = Clock::now();
     sim.step();
     loop_time += Clock::now() - start;
     const bool interrupted = options.interrupt != nullptr && options.interrupt->load();
-    const bool last = sim.step_count() == total || interrupted;
-    write_outputs(last);
+    const bool end = sim.step_count() == total;
+    write_outputs(end           ? OutputPoint::end_of_run
+                  : interrupted ? OutputPoint::interrupted
+                                : OutputPoint::regular);
     if (options.progress) options.progress(sim.step_count(), total, summary.first_step);
-    if (interrupted) {
+    if (interrupted && !end) {
       summary.interrupted = true;
       break;
     }
