@@ -314,8 +314,8 @@ TEST(InsertValidation, BadArgumentsNameTheProblem) {
 
 TEST(InsertSphereFile, RoundTripIsBitwiseExact) {
   const std::vector<SphereFileRow> rows = {
-      {{1.0 / 3.0, -0.0, 6.02214076e23}, 1e-3 / 7.0, {0.1, -2.5e-300, 4.9e-324}},
-      {{-1e-17, 0.1 + 0.2, std::nextafter(1.0, 2.0)}, 0.5, {0.0, 0.0, -1.0}},
+      {{1.0 / 3.0, -0.0, 6.02214076e23}, 1e-3 / 7.0, {0.1, -2.5e-300, 4.9e-324}, std::nullopt},
+      {{-1e-17, 0.1 + 0.2, std::nextafter(1.0, 2.0)}, 0.5, {0.0, 0.0, -1.0}, std::nullopt},
   };
   const testing::TempFile tmp("unused", "");
   const auto path = tmp.dir() / "spheres.csv";
@@ -339,6 +339,23 @@ TEST(InsertSphereFile, ColumnsInAnyOrderExtrasIgnoredVelocityOptional) {
   EXPECT_EQ(rows[0].position, (Vec3{1, 2, 3}));
   EXPECT_EQ(rows[0].radius, 0.5);
   EXPECT_EQ(rows[0].velocity, (Vec3{0, 0, 0}));
+}
+
+TEST(InsertSphereFile, OptionalLiquidContentPerParticle) {
+  const testing::TempFile f("s.csv", "x,y,z,radius,liquid_content\n1,2,3,0.5,0.01\n4,5,6,0.5,0\n");
+  const auto rows = read_sphere_file(f.path());
+  ASSERT_EQ(rows.size(), 2U);
+  ASSERT_TRUE(rows[0].liquid_content.has_value());
+  EXPECT_EQ(*rows[0].liquid_content, 0.01);
+  EXPECT_EQ(*rows[1].liquid_content, 0.0);
+  const testing::TempFile bad("b.csv", "x,y,z,radius,liquid_content\n1,2,3,0.5,2\n");
+  try {
+    (void)read_sphere_file(bad.path());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(bad.path().string() + ":2:"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(InsertSphereFile, BadFilesPointAtFileAndLine) {
@@ -384,7 +401,7 @@ TEST(InsertSphereFile, BadFilesPointAtFileAndLine) {
 
 TEST(InsertSphereFile, WriteRefusesNonFinite) {
   const testing::TempFile tmp("unused", "");
-  const std::vector<SphereFileRow> rows = {{{std::nan(""), 0, 0}, 1.0, {}}};
+  const std::vector<SphereFileRow> rows = {{{std::nan(""), 0, 0}, 1.0, {}, std::nullopt}};
   EXPECT_THROW(write_sphere_file(tmp.dir() / "s.csv", rows), InputError);
   EXPECT_FALSE(std::filesystem::exists(tmp.dir() / "s.csv"));
 }

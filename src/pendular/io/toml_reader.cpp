@@ -13,7 +13,7 @@ namespace pendular {
 namespace {
 
 std::string location(const toml::source_region& s, const std::string& file) {
-  const std::string path = s.path ? std::string{*s.path} : file;
+  std::string path = s.path ? std::string{*s.path} : file;
   if (s.begin.line == 0) return path;
   return fmt::format("{}:{}:{}", path, s.begin.line, s.begin.column);
 }

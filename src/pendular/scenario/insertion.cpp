@@ -23,13 +23,13 @@ namespace {
 
 /// How far (relative to r) a sphere may poke through the wall and still count as inside: enough
 /// for the rounding of lattice and sampled positions, far below any contact overlap.
-constexpr double kContainsTolerance = 1e-9;
+constexpr double contains_tolerance = 1e-9;
 /// The untruncated log-normal is cut at median * exp(4 sigma).
-constexpr double kLogNormalCutSigmas = 4.0;
+constexpr double log_normal_cut_sigmas = 4.0;
 /// A truncation keeping less than this of the log-normal would make rejection sampling crawl.
-constexpr double kMinTruncatedMass = 1e-3;
+constexpr double min_truncated_mass = 1e-3;
 /// More lattice spheres than this is a unit mistake rather than a scenario.
-constexpr double kMaxLatticeSpheres = 1e8;
+constexpr double max_lattice_spheres = 1e8;
 
 std::string vec_text(const Vec3& v) {
   return fmt::format("({:g}, {:g}, {:g})", v.x, v.y, v.z);
@@ -98,8 +98,8 @@ double draw(const RadiusDistribution& d, std::mt19937_64& rng) {
 /// the lattice limit so that the count never overflows.
 double nodes_along(double length, double r, double s) {
   const double free = length - 2.0 * r;
-  if (free < -kContainsTolerance * r) return 0.0;
-  return std::min(std::floor(std::max(free, 0.0) / s + 1e-9) + 1.0, 2.0 * kMaxLatticeSpheres);
+  if (free < -contains_tolerance * r) return 0.0;
+  return std::min(std::floor(std::max(free, 0.0) / s + 1e-9) + 1.0, 2.0 * max_lattice_spheres);
 }
 
 /// Where the first of n nodes of spacing s sits: centred in the length.
@@ -108,15 +108,15 @@ double centred_start(double length, double n, double s) {
 }
 
 /// The nodes (u, v) of a square grid of spacing s, offset by `offset` from the axis, whose
-/// spheres of radius r fit in a disc of radius R; v slowest, u fastest.
-std::vector<std::array<double, 2>> disc_grid(double R, double r, double s, double offset) {
+/// spheres of radius r fit in a disc of radius `disc`; v slowest, u fastest.
+std::vector<std::array<double, 2>> disc_grid(double disc, double r, double s, double offset) {
   std::vector<std::array<double, 2>> nodes;
-  const auto m = static_cast<long long>(std::ceil(R / s)) + 1;
+  const auto m = static_cast<long long>(std::ceil(disc / s)) + 1;
   for (long long j = -m; j <= m; ++j) {
     const double v = offset + static_cast<double>(j) * s;
     for (long long i = -m; i <= m; ++i) {
       const double u = offset + static_cast<double>(i) * s;
-      if (std::hypot(u, v) + r * (1.0 - kContainsTolerance) <= R) nodes.push_back({u, v});
+      if (std::hypot(u, v) + r * (1.0 - contains_tolerance) <= disc) nodes.push_back({u, v});
     }
   }
   return nodes;
@@ -141,7 +141,7 @@ class SphereGrid {
         cells *= dims_[k];
       }
       if (cells <= max_cells) {
-        head_.assign(static_cast<std::size_t>(cells), kNone);
+        head_.assign(static_cast<std::size_t>(cells), end_of_chain);
         break;
       }
       cell_ *= std::cbrt(cells / max_cells) * 1.01;
@@ -172,7 +172,7 @@ class SphereGrid {
     for (std::size_t z = from[2]; z <= to[2]; ++z) {
       for (std::size_t y = from[1]; y <= to[1]; ++y) {
         for (std::size_t x = from[0]; x <= to[0]; ++x) {
-          for (std::size_t i = head_[flat({x, y, z})]; i != kNone; i = next_[i]) {
+          for (std::size_t i = head_[flat({x, y, z})]; i != end_of_chain; i = next_[i]) {
             const Vec3 d = pos_[i] - p;
             const double reach = r + rad_[i];
             if (dot(d, d) < reach * reach) return true;
@@ -184,7 +184,7 @@ class SphereGrid {
   }
 
  private:
-  static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  static constexpr std::size_t end_of_chain = std::numeric_limits<std::size_t>::max();
 
   [[nodiscard]] std::array<std::size_t, 3> cell_of(const Vec3& p) const noexcept {
     const std::array<double, 3> rel{p.x - lo_.x, p.y - lo_.y, p.z - lo_.z};
@@ -343,7 +343,7 @@ void RadiusDistribution::validate() const {
         mass = normal_cdf((std::log(hi) - ln_median) / sigma) -
                (min_radius > 0.0 ? normal_cdf((std::log(min_radius) - ln_median) / sigma) : 0.0);
       }
-      if (mass < kMinTruncatedMass) {
+      if (mass < min_truncated_mass) {
         throw InputError(fmt::format(
             "radius distribution: log_normal truncation {} keeps only {:.3g} of the distribution "
             "(median {:g} m, sigma {:g}); widen it or move the median into it",
@@ -362,7 +362,8 @@ double RadiusDistribution::max_possible_radius() const {
     case Kind::uniform:
       return max_radius;
     case Kind::log_normal:
-      return max_radius > 0.0 ? max_radius : median_radius * std::exp(kLogNormalCutSigmas * sigma);
+      return max_radius > 0.0 ? max_radius
+                              : median_radius * std::exp(log_normal_cut_sigmas * sigma);
   }
   return 0.0;
 }
@@ -410,7 +411,7 @@ void InsertionRegion::validate() const {
 }
 
 bool InsertionRegion::contains_sphere(const Vec3& centre, double r) const noexcept {
-  const double reach = r * (1.0 - kContainsTolerance);
+  const double reach = r * (1.0 - contains_tolerance);
   switch (kind) {
     case Kind::box:
       return centre.x - reach >= lo.x && centre.x + reach <= hi.x && centre.y - reach >= lo.y &&
@@ -473,11 +474,11 @@ std::vector<InsertedSphere> insert_lattice(const InsertionRegion& region,
     frame = frame_around(unit_axis(region));
     length = region.height;
     const double side = 2.0 * region.radius / s + 1.0;
-    if (side * side > kMaxLatticeSpheres) {
+    if (side * side > max_lattice_spheres) {
       throw InputError(fmt::format(
           "lattice insertion: a layer of the {} would hold about {:.3g} spheres of radius {:g} "
           "m, more than the limit of {:g}; check the units",
-          region_text(region), side * side * std::numbers::pi / 4.0, r, kMaxLatticeSpheres));
+          region_text(region), side * side * std::numbers::pi / 4.0, r, max_lattice_spheres));
     }
     disc = disc_grid(region.radius, r, s, 0.0);
     if (auto offset = disc_grid(region.radius, r, s, 0.5 * s); offset.size() > disc.size())
@@ -488,11 +489,11 @@ std::vector<InsertedSphere> insert_lattice(const InsertionRegion& region,
   const double w0 = std::min(0.5 * s, centred_start(length, layers, s));
   const double fit = per_layer * layers;
   const double wanted = count == 0 ? fit : std::min(fit, static_cast<double>(count));
-  if (wanted > kMaxLatticeSpheres) {
+  if (wanted > max_lattice_spheres) {
     throw InputError(fmt::format(
         "lattice insertion: the {} would hold {:.3g} spheres of radius {:g} m, more than the "
         "limit of {:g}; check the units or give a count",
-        region_text(region), fit, r, kMaxLatticeSpheres));
+        region_text(region), fit, r, max_lattice_spheres));
   }
 
   std::vector<InsertedSphere> out;
@@ -653,6 +654,9 @@ std::vector<SphereFileRow> read_sphere_file(const std::filesystem::path& file) {
     }
   }
 
+  const std::optional<std::size_t> cl = table.find_column("liquid_content");
+  if (cl) check_unit(*cl, "-");
+
   std::vector<SphereFileRow> rows;
   rows.reserve(table.rows().size());
   for (const CsvRow& row : table.rows()) {
@@ -667,6 +671,15 @@ std::vector<SphereFileRow> read_sphere_file(const std::filesystem::path& file) {
     if (any_velocity) {
       s.velocity = {table.number(row, *cv[0]), table.number(row, *cv[1]),
                     table.number(row, *cv[2])};
+    }
+    if (cl) {
+      s.liquid_content = table.number(row, *cl);
+      if (!(*s.liquid_content >= 0.0 && *s.liquid_content <= 1.0)) {
+        table.fail(row, *cl,
+                   fmt::format("column 'liquid_content': {} is outside [0, 1] (liquid volume / "
+                               "solid volume)",
+                               row.cells[*cl].text));
+      }
     }
     rows.push_back(s);
   }

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <span>
 #include <vector>
@@ -111,6 +112,9 @@ struct SphereFileRow {
   Vec3 position;
   double radius = 0.0;
   Vec3 velocity;
+  /// Liquid of this particle's film (liquid volume / solid volume) from an optional
+  /// `liquid_content` column; absent: the insertion group's liquid applies.
+  std::optional<double> liquid_content;
 };
 
 /// Reads a CSV sphere file: a header naming at least x, y, z and radius in any order, optionally

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -30,10 +31,14 @@ double film_volume_of(const InsertionGroup& g, double radius) {
   return g.liquid_content * sphere_volume(radius);
 }
 
+/// The group's spheres with their velocities and, from a sphere file with a liquid_content
+/// column, each particle's own liquid (else the group's).
 std::vector<InsertedSphere> spheres_of(const InsertionGroup& g,
                                        std::span<const InsertedSphere> existing,
-                                       std::vector<Vec3>& velocities) {
+                                       std::vector<Vec3>& velocities,
+                                       std::vector<std::optional<double>>& liquid) {
   velocities.clear();
+  liquid.clear();
   std::vector<InsertedSphere> spheres;
   try {
     switch (g.method) {
@@ -58,6 +63,7 @@ std::vector<InsertedSphere> spheres_of(const InsertionGroup& g,
         for (const SphereFileRow& row : read_sphere_file(g.file)) {
           spheres.push_back({row.position, row.radius});
           velocities.push_back(row.velocity);
+          liquid.push_back(row.liquid_content);
         }
         break;
     }
@@ -65,6 +71,7 @@ std::vector<InsertedSphere> spheres_of(const InsertionGroup& g,
     throw InputError(fmt::format("{}: in this [[insert]] group: {}", g.where, e.what()));
   }
   velocities.resize(spheres.size());
+  liquid.resize(spheres.size());
   for (Vec3& v : velocities) v += g.velocity;
   return spheres;
 }
@@ -127,15 +134,17 @@ FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force) {
   ParticleStore particles;
   std::vector<InsertedSphere> placed;
   std::vector<Vec3> velocities;
+  std::vector<std::optional<double>> own_liquid;
   for (const InsertionGroup& g : spec.groups) {
-    const std::vector<InsertedSphere> spheres = spheres_of(g, placed, velocities);
+    const std::vector<InsertedSphere> spheres = spheres_of(g, placed, velocities, own_liquid);
     for (std::size_t k = 0; k < spheres.size(); ++k) {
       ParticleInit init;
       init.position = spheres[k].position;
       init.velocity = velocities[k];
       init.radius = spheres[k].radius;
       init.density = spec.material.density;
-      init.liquid_volume = film_volume_of(g, spheres[k].radius);
+      init.liquid_volume = own_liquid[k] ? *own_liquid[k] * sphere_volume(spheres[k].radius)
+                                         : film_volume_of(g, spheres[k].radius);
       particles.add(init);
     }
     placed.insert(placed.end(), spheres.begin(), spheres.end());
