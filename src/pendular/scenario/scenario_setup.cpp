@@ -76,10 +76,10 @@ std::vector<InsertedSphere> spheres_of(const InsertionGroup& g,
   return spheres;
 }
 
-/// The time-step limits of the stiffest pair: the two smallest particles at the fastest speed
-/// the scenario is likely to reach (falling through the box, the walls, the inserted velocity).
-void check_time_step(const ScenarioSpec& spec, const ParticleStore& p, bool force) {
-  if (p.empty()) return;
+}  // namespace
+
+ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStore& p) {
+  if (p.empty()) return {};
   std::size_t smallest = 0;
   double max_liquid = 0.0;
   for (std::size_t k = 0; k < p.size(); ++k) {
@@ -108,8 +108,14 @@ void check_time_step(const ScenarioSpec& spec, const ParticleStore& p, bool forc
   pair.nase = spec.models.nase;
   pair.fixed_gap = spec.models.fixed_gap;
   pair.glass_transition = spec.models.glass_transition;
-  const TimeStepReport report = time_step_report(pair);
-  if (auto problem = report.problem(spec.time_step); problem && !force) {
+  return {time_step_report(pair), p.radius[smallest], pair.impact_speed};
+}
+
+namespace {
+
+void check_time_step(const ScenarioSpec& spec, const ParticleStore& p, bool force) {
+  const ScenarioTimeStep step = scenario_time_step(spec, p);
+  if (auto problem = step.report.problem(spec.time_step); problem && !force) {
     // The two-sphere wording names run.time_step; a scenario's key is simulation.time_step.
     for (const auto& [from, to] :
          {std::pair<std::string, std::string>{"run.time_step", "simulation.time_step"},
@@ -120,7 +126,7 @@ void check_time_step(const ScenarioSpec& spec, const ParticleStore& p, bool forc
     throw InputError(fmt::format(
         "{}: error: key 'simulation.time_step': {} (smallest particle r = {} m at {:.3g} m/s); "
         "set simulation.allow_unsafe_time_step = true or pass --force to run anyway",
-        spec.source.string(), *problem, p.radius[smallest], pair.impact_speed));
+        spec.source.string(), *problem, step.smallest_radius, step.speed));
   }
 }
 

@@ -3,9 +3,20 @@
 // mix the materials, and check what the engine needs (particles inside the box, periodic lengths
 // above twice the cut-off, a stable time step).
 #include "pendular/engine/flow_simulation.hpp"
+#include "pendular/experiments/time_step_safety.hpp"
 #include "pendular/scenario/scenario_spec.hpp"
 
 namespace pendular {
+
+/// The time-step limits of the scenario's stiffest pair: two of its smallest particles at the
+/// fastest speed the scenario is likely to reach (free fall through the box, the walls, the
+/// inserted velocities), with the most liquid any particle holds.
+struct ScenarioTimeStep {
+  TimeStepReport report;
+  double smallest_radius = 0.0;  ///< m
+  double speed = 0.0;            ///< m/s
+};
+ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStore& particles);
 
 /// Threads the scenario runs on: simulation.threads, or all cores for 0.
 int scenario_threads(const ScenarioSpec& spec);
