@@ -1,2 +1,2 @@
-add_executable(pendular_bench bench_collision.cpp)
+add_executable(pendular_bench bench_collision.cpp bench_flow.cpp)
 target_link_libraries(pendular_bench PRIVATE pendular_core benchmark::benchmark_main pendular_warnings)

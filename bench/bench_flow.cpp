@@ -1,0 +1,69 @@
+// Google Benchmark: one step of the many-particle engine on a dense frictional packing (every
+// particle in contact with its lattice neighbours), dry and wet, on 1 and 2 threads. The peer
+// comparison lives in bench/peers/bed_vs_peers.py; this is the quick check for kernel changes.
+#include <benchmark/benchmark.h>
+
+#include "pendular/engine/flow_simulation.hpp"
+#include "pendular/experiments/model_setup.hpp"
+
+namespace pendular {
+namespace {
+
+constexpr double radius = 0.5e-3;
+
+/// side^3 spheres on a cubic lattice slightly closer than a diameter (all neighbours touch),
+/// in a fully periodic box, with friction and, when `wet`, 1 % liquid on every particle.
+FlowSimulation dense_packing(int side, const std::string& model, int threads) {
+  const double spacing = 1.998 * radius;
+  ParticleStore p;
+  for (int z = 0; z < side; ++z)
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        ParticleInit init;
+        init.position = {(x + 0.5) * spacing, (y + 0.5) * spacing, (z + 0.5) * spacing};
+        init.radius = radius;
+        init.density = 2500.0;
+        init.liquid_volume = model == "dry" ? 0.0 : 0.01 * 4.18879 * radius * radius * radius;
+        p.add(init);
+      }
+  MaterialPairTable materials({{2500.0, 1e7, 0.3}}, {{0.5}});
+  materials.set_friction(0, 0, 0.5, 0.0);
+  ModelSelection models;
+  models.pair_model = model;
+  models.nase.liquid.viscosity = 0.1;
+  models.nase.liquid.surface_tension = 0.02;
+  FlowSettings s;
+  s.domain.hi = Vec3{1, 1, 1} * (side * spacing);
+  s.domain.periodic = {true, true, true};
+  s.time_step = 1e-6;
+  s.skin = 5e-5;
+  s.threads = threads;
+  return FlowSimulation(std::move(p), materials, make_contact_law(models), make_pair_model(models),
+                        {}, s);
+}
+
+void BM_FlowStep(benchmark::State& state, const std::string& model) {
+  const int side = static_cast<int>(state.range(0));
+  FlowSimulation sim = dense_packing(side, model, static_cast<int>(state.range(1)));
+  for (auto _ : state) sim.step();
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(sim.particles().size()) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+
+BENCHMARK_CAPTURE(BM_FlowStep, dry, std::string{"dry"})
+    ->Args({22, 1})
+    ->Args({22, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_FlowStep, easo, std::string{"easo"})
+    ->Args({22, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_FlowStep, washino, std::string{"washino"})
+    ->Args({22, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace pendular
