@@ -22,9 +22,8 @@ struct CheckArgs {
 int check_scenario(const CheckArgs& a) {
   const ScenarioSpec spec = load_scenario(*a.config, a.overrides);
   const FlowSimulation sim = make_flow_simulation(spec, a.force);
-  std::string limits = scenario_time_step(spec, sim.particles()).report.describe(spec.time_step);
-  if (const auto at = limits.find("run.time_step"); at != std::string::npos)
-    limits.replace(at, 13, "simulation.time_step");  // the two-sphere key's scenario name
+  const std::string limits = scenario_time_step(spec, sim.particles())
+                                 .report.describe(spec.time_step, "simulation.time_step");
   std::cout << spec.effective_toml << '\n'
             << fmt::format(
                    "# {} particles, {} walls, {} steps of {} s ({} s), reach {} m, skin {} m, "

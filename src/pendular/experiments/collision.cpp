@@ -31,17 +31,6 @@ struct Setup {
   double film_touch_gap;
 };
 
-ModelSelection selection_of(const CollisionSpec& spec) {
-  ModelSelection s;
-  s.contact_law = spec.contact_law;
-  s.characteristic_velocity = spec.characteristic_velocity;
-  s.pair_model = spec.pair_model;
-  s.nase = spec.nase;
-  s.fixed_gap = spec.fixed_gap;
-  s.glass_transition = spec.glass_transition;
-  return s;
-}
-
 Setup make_setup(const CollisionSpec& spec) {
   Setup s{MaterialPairTable(
               {spec.striker.material, spec.target.material},
@@ -51,7 +40,7 @@ Setup make_setup(const CollisionSpec& spec) {
           0.0,
           0.0,
           0.0};
-  const ModelSelection selection = selection_of(spec);
+  const ModelSelection selection = spec.models();
   s.law = make_contact_law(selection);
   s.model = make_pair_model(selection);
   const double r1 = spec.striker.radius;

@@ -28,6 +28,26 @@ SphereSpec sphere_from(const Config& c, const std::string& s) {
 }
 }  // namespace
 
+ModelSelection CollisionSpec::models() const {
+  ModelSelection s;
+  s.contact_law = contact_law;
+  s.characteristic_velocity = characteristic_velocity;
+  s.pair_model = pair_model;
+  s.nase = nase;
+  s.fixed_gap = fixed_gap;
+  s.glass_transition = glass_transition;
+  return s;
+}
+
+void CollisionSpec::set_models(const ModelSelection& s) {
+  contact_law = s.contact_law;
+  characteristic_velocity = s.characteristic_velocity;
+  pair_model = s.pair_model;
+  nase = s.nase;
+  fixed_gap = s.fixed_gap;
+  glass_transition = s.glass_transition;
+}
+
 CollisionSpec collision_spec_from(const Config& c) {
   CollisionSpec spec;
   spec.case_name = c.case_name();
@@ -35,13 +55,7 @@ CollisionSpec collision_spec_from(const Config& c) {
   spec.target = sphere_from(c, "sphere2");
   spec.impact_speed = c.real("sphere1.speed");
   spec.restitution = c.real("contact.restitution");
-  const ModelSelection models = model_selection_from(c);
-  spec.contact_law = models.contact_law;
-  spec.characteristic_velocity = models.characteristic_velocity;
-  spec.pair_model = models.pair_model;
-  spec.nase = models.nase;
-  spec.fixed_gap = models.fixed_gap;
-  spec.glass_transition = models.glass_transition;
+  spec.set_models(model_selection_from(c));
 
   const double film_gap = spec.striker.film_thickness + spec.target.film_thickness;
   const bool davis = spec.pair_model.starts_with("davis");

@@ -6,6 +6,7 @@
 
 #include "pendular/contact/material.hpp"
 #include "pendular/core/vec3.hpp"
+#include "pendular/experiments/model_setup.hpp"
 #include "pendular/liquid/davis_models.hpp"
 #include "pendular/liquid/liquid_properties.hpp"
 #include "pendular/liquid/nase_models.hpp"
@@ -48,6 +49,10 @@ struct CollisionSpec {
   Vec3 origin;                          ///< m, where the striker's centre starts
   Vec3 axis{1, 0, 0};                 ///< direction from striker to target (need not be normalised)
   std::optional<double> initial_gap;  ///< m; default just outside the model's force range
+
+  /// The contact law and pair model of the spec, as the shared set-up code takes them.
+  [[nodiscard]] ModelSelection models() const;
+  void set_models(const ModelSelection& models);
 };
 
 /// Reads the spec from a validated config (throws InputError for inconsistent combinations).

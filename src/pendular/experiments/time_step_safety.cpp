@@ -43,19 +43,19 @@ double TimeStepReport::stable_step() const noexcept {
   return step;
 }
 
-std::optional<std::string> TimeStepReport::problem(double dt) const {
+std::optional<std::string> TimeStepReport::problem(double dt, std::string_view key) const {
   const auto binding = std::min_element(
       limits.begin(), limits.end(),
       [](const TimeStepLimit& a, const TimeStepLimit& b) { return a.max_step < b.max_step; });
   if (binding == limits.end() || dt <= binding->max_step) return std::nullopt;
   return fmt::format(
       "time step {} s is too large: the {} time scale is {:.3g} s and the rule is {}; use "
-      "run.time_step <= {:.3g} s (or --force to run anyway)",
-      dt, binding->name, binding->time_scale, binding->rule, binding->max_step);
+      "{} <= {:.3g} s (or --force to run anyway)",
+      dt, binding->name, binding->time_scale, binding->rule, key, binding->max_step);
 }
 
-std::string TimeStepReport::describe(double dt) const {
-  std::string out = "# time-step safety (run.time_step = " + fmt::format("{}", dt) + " s)\n";
+std::string TimeStepReport::describe(double dt, std::string_view key) const {
+  std::string out = fmt::format("# time-step safety ({} = {} s)\n", key, dt);
   for (const TimeStepLimit& l : limits) {
     out += fmt::format("#   {:<24} {:>10.3g} s   max step {:<10.3g} s  [{}]  {}\n", l.name,
                        l.time_scale, l.max_step, l.rule, dt <= l.max_step ? "ok" : "TOO LARGE");

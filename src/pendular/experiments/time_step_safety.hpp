@@ -3,6 +3,7 @@
 // largest step it allows, and the verdict on the configured step (issue: time-step safety).
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pendular/experiments/collision_spec.hpp"
@@ -21,9 +22,10 @@ struct TimeStepReport {
   /// The binding limit: the smallest max_step (infinite if there is no limit).
   [[nodiscard]] double stable_step() const noexcept;
   /// Why `dt` is too large (naming the binding limit and the largest allowed step), or nullopt.
-  [[nodiscard]] std::optional<std::string> problem(double dt) const;
+  [[nodiscard]] std::optional<std::string> problem(double dt,
+                                                   std::string_view key = "run.time_step") const;
   /// One line per limit, for `pendular check`.
-  [[nodiscard]] std::string describe(double dt) const;
+  [[nodiscard]] std::string describe(double dt, std::string_view key = "run.time_step") const;
 };
 
 /// The limits of the spec's model and materials at its impact speed:

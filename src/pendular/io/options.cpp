@@ -283,17 +283,24 @@ const OptionSpec* find_option(std::string_view key) {
   return it == table.end() ? nullptr : &*it;
 }
 
-std::optional<std::string> closest_option(std::string_view key) {
+std::optional<std::string> closest_name(std::string_view name,
+                                        const std::vector<std::string>& candidates) {
   std::optional<std::string> best;
   std::size_t best_distance = 4;  // farther than this is no useful hint
-  for (const OptionSpec& s : option_table()) {
-    const std::size_t d = edit_distance(key, s.key);
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(name, c);
     if (d < best_distance) {
       best_distance = d;
-      best = s.key;
+      best = c;
     }
   }
   return best;
+}
+
+std::optional<std::string> closest_option(std::string_view key) {
+  std::vector<std::string> keys;
+  for (const OptionSpec& s : option_table()) keys.push_back(s.key);
+  return closest_name(key, keys);
 }
 
 std::string_view type_name(OptionType t) {

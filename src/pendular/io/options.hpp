@@ -46,6 +46,10 @@ std::span<const OptionSpec> option_table();
 /// The spec of `key`, or nullptr if there is no such option.
 const OptionSpec* find_option(std::string_view key);
 
+/// The candidate closest to `name` by edit distance (at most 3 edits), for "did you mean" hints.
+std::optional<std::string> closest_name(std::string_view name,
+                                        const std::vector<std::string>& candidates);
+
 /// The known key closest to `key` by edit distance, for "did you mean" hints.
 std::optional<std::string> closest_option(std::string_view key);
 

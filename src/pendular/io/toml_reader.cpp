@@ -154,20 +154,9 @@ void TomlTableReader::finish() const {
   if (table_ == nullptr) return;
   for (const auto& [k, n] : *table_) {
     if (read_.contains(k.str())) continue;
-    std::string hint;
-    std::size_t best = 4;
-    for (const std::string& known : read_) {
-      // A cheap "did you mean": the known key sharing the longest prefix.
-      std::size_t common = 0;
-      while (common < known.size() && common < k.str().size() && known[common] == k.str()[common])
-        ++common;
-      if (common >= best) {
-        best = common;
-        hint = known;
-      }
-    }
     std::string what = "unknown key";
-    if (!hint.empty()) what += fmt::format(" (did you mean '{}'?)", hint);
+    if (const auto hint = closest_name(k.str(), {read_.begin(), read_.end()}))
+      what += fmt::format(" (did you mean '{}'?)", *hint);
     throw InputError(fmt::format("{}: error: key '{}': {}; see docs/scenarios.md for the keys",
                                  location(n.source(), file_), full_key(k.str()), what));
   }

@@ -14,9 +14,6 @@ struct Domain {
   Vec3 hi;                         ///< m, upper corner
   std::array<bool, 3> periodic{};  ///< x, y, z wrap around
   [[nodiscard]] Vec3 length() const noexcept { return hi - lo; }
-  [[nodiscard]] bool any_periodic() const noexcept {
-    return periodic[0] || periodic[1] || periodic[2];
-  }
 };
 
 /// Component `axis` (0, 1, 2) of a vector.

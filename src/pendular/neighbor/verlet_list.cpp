@@ -62,15 +62,6 @@ int cell_coordinate(double x, double lo, double width, int count) noexcept {
 
 }  // namespace
 
-bool VerletList::needs_rebuild(const ParticleStore& p, int threads) const noexcept {
-  if (!built_for(p.size())) return true;
-  const std::size_t n = p.size();
-  bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(threads) if (n >= 8192)
-  for (std::size_t k = 0; k < n; ++k) moved = moved || moved_too_far(k, p.position[k]);
-  return moved;
-}
-
 RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double reach, double skin) {
   RebuildReport report;
   d_.skin = skin;
@@ -195,7 +186,6 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
       const std::size_t low = slot_of.at(key.low);
       const std::size_t high = slot_of.at(key.high);
       PairLiquid liquid{p.liquid_volume[low], p.liquid_volume[high]};
-      report.returned_liquid += returned.bridge_volume;
       rupture_bridge(returned, liquid, p.radius[low], p.radius[high]);
     }
   }

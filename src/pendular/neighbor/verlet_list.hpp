@@ -20,15 +20,11 @@ namespace pendular {
 /// What a rebuild did, for statistics and the liquid balance.
 struct RebuildReport {
   std::size_t dropped_states = 0;    ///< histories whose pair left the cut-off (should stay 0)
-  double returned_liquid = 0.0;      ///< m^3 of bridge liquid given back to films by those
   std::vector<std::uint32_t> order;  ///< new slot k holds the old slot order[k]
 };
 
 class VerletList {
  public:
-  /// True if a particle moved more than half the skin since the last build (or never built).
-  [[nodiscard]] bool needs_rebuild(const ParticleStore& particles, int threads) const noexcept;
-
   /// True if particle k, now at x, moved more than half the skin since the last build.
   [[nodiscard]] bool moved_too_far(std::size_t k, const Vec3& x) const noexcept {
     const Vec3 r = x - d_.build_origin;

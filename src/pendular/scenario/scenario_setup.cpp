@@ -7,7 +7,6 @@
 #include <cmath>
 #include <optional>
 #include <string>
-#include <utility>
 
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
@@ -101,13 +100,8 @@ ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStor
   pair.striker.film_thickness = pair.target.film_thickness =
       film_thickness_from_liquid_content(p.radius[smallest], max_liquid);
   pair.impact_speed = std::max(speed, 0.01);
-  pair.contact_law = spec.models.contact_law;
-  pair.characteristic_velocity = spec.models.characteristic_velocity;
   pair.restitution = spec.restitution;
-  pair.pair_model = spec.models.pair_model;
-  pair.nase = spec.models.nase;
-  pair.fixed_gap = spec.models.fixed_gap;
-  pair.glass_transition = spec.models.glass_transition;
+  pair.set_models(spec.models);
   return {time_step_report(pair), p.radius[smallest], pair.impact_speed};
 }
 
@@ -115,17 +109,11 @@ namespace {
 
 void check_time_step(const ScenarioSpec& spec, const ParticleStore& p, bool force) {
   const ScenarioTimeStep step = scenario_time_step(spec, p);
-  if (auto problem = step.report.problem(spec.time_step); problem && !force) {
-    // The two-sphere wording names run.time_step; a scenario's key is simulation.time_step.
-    for (const auto& [from, to] :
-         {std::pair<std::string, std::string>{"run.time_step", "simulation.time_step"},
-          {" (or --force to run anyway)", ""}}) {
-      if (const auto at = problem->find(from); at != std::string::npos)
-        problem->replace(at, from.size(), to);
-    }
+  if (const auto problem = step.report.problem(spec.time_step, "simulation.time_step");
+      problem && !force) {
     throw InputError(fmt::format(
-        "{}: error: key 'simulation.time_step': {} (smallest particle r = {} m at {:.3g} m/s); "
-        "set simulation.allow_unsafe_time_step = true or pass --force to run anyway",
+        "{}: error: key 'simulation.time_step': {} (smallest particle r = {} m at {:.3g} m/s; "
+        "simulation.allow_unsafe_time_step = true also runs it)",
         spec.source.string(), *problem, step.smallest_radius, step.speed));
   }
 }
