@@ -20,6 +20,7 @@ add_library(pendular_core
   pendular/scenario/scenario_spec.cpp
   pendular/scenario/scenario_setup.cpp
   pendular/scenario/scenario_run.cpp
+  pendular/scenario/analysis.cpp
   pendular/io/options.cpp
   pendular/io/config.cpp
   pendular/io/atomic_file.cpp

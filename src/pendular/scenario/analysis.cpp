@@ -1,0 +1,38 @@
+#include "pendular/scenario/analysis.hpp"
+
+#include <fmt/format.h>
+
+#include "pendular/io/toml_reader.hpp"
+
+namespace pendular {
+
+namespace {
+
+/// One entry per kind: its name and its reader. Each kind lives in its own analysis_KIND.cpp.
+struct AnalysisKind {
+  std::string_view name;
+  std::shared_ptr<const ScenarioAnalysis> (*read)(TomlTableReader&, const ScenarioSpec&);
+};
+
+const std::vector<AnalysisKind>& registry() {
+  static const std::vector<AnalysisKind> kinds{};
+  return kinds;
+}
+
+}  // namespace
+
+std::vector<std::string> analysis_kinds() {
+  std::vector<std::string> names;
+  for (const AnalysisKind& k : registry()) names.emplace_back(k.name);
+  return names;
+}
+
+std::shared_ptr<const ScenarioAnalysis> read_analysis(TomlTableReader& r, const ScenarioSpec& s) {
+  const std::string kind = r.text("kind", std::nullopt, analysis_kinds());
+  for (const AnalysisKind& k : registry()) {
+    if (k.name == kind) return k.read(r, s);
+  }
+  r.fail("kind", fmt::format("unknown analysis kind '{}'", kind));
+}
+
+}  // namespace pendular
