@@ -28,6 +28,10 @@ void print_alternatives(std::index_sequence<I...>) {
 int run_models() {
   std::cout << "Pair models (model.name):\n";
   print_alternatives<AnyPairModel>(std::make_index_sequence<std::variant_size_v<AnyPairModel>>{});
+  std::cout << "\nCapillary laws of easo/washino (model.capillary_law, docs/capillary-laws.md):\n";
+  for (std::size_t k = 0; k < capillary_law_names.size(); ++k) {
+    std::cout << fmt::format("  {:<12} {}\n", capillary_law_names[k], capillary_law_summaries[k]);
+  }
   std::cout << "\nSolid contact laws (contact.model):\n";
   print_alternatives<AnyContactLaw>(std::make_index_sequence<std::variant_size_v<AnyContactLaw>>{});
   std::cout << "    parameters:\n";

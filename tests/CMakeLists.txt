@@ -17,6 +17,8 @@ add_executable(pendular_tests
   test_cli_run.cpp
   test_insertion.cpp
   test_vtk_output.cpp
+  test_capillary_laws.cpp
+  test_liquid_conservation.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)
 target_compile_definitions(pendular_tests PRIVATE

@@ -69,6 +69,9 @@ class FlowSimulation {
   /// Solid contacts plus bridges of each particle (slot order).
   [[nodiscard]] std::vector<std::uint32_t> coordination() const;
   [[nodiscard]] std::size_t dropped_states() const noexcept { return dropped_states_; }
+  /// Particles whose same-step bridge formations asked for more liquid than they held (and were
+  /// scaled down, list_pair_loop.hpp), summed over the steps of this object (not checkpointed).
+  [[nodiscard]] std::uint64_t liquid_shortages() const noexcept { return scratch_.shortages; }
   /// Elastic (spring) part of the solid normal force of list pair k now, N; 0 without overlap.
   [[nodiscard]] double elastic_contact_force(std::size_t k) const;
 

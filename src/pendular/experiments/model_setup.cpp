@@ -11,6 +11,14 @@
 
 namespace pendular {
 
+CapillaryLaw capillary_law_from_name(std::string_view name) {
+  for (std::size_t k = 0; k < capillary_law_names.size(); ++k) {
+    if (capillary_law_names[k] == name) return static_cast<CapillaryLaw>(k);
+  }
+  throw InputError(fmt::format("key 'model.capillary_law': unknown capillary law '{}'; valid: {}",
+                               name, fmt::join(capillary_law_names, ", ")));
+}
+
 ModelSelection model_selection_from(const Config& c) {
   ModelSelection s;
   s.contact_law = c.text("contact.model");
@@ -24,6 +32,7 @@ ModelSelection model_selection_from(const Config& c) {
   s.nase.max_separation_ratio = c.real("model.max_separation_ratio");
   s.nase.bridge_volume_fraction = c.real("model.bridge_volume_fraction");
   s.nase.capillary = c.boolean("model.capillary");
+  s.nase.capillary_law = capillary_law_from_name(c.text("model.capillary_law"));
   s.fixed_gap.min_gap_ratio = c.real("model.min_gap_ratio");
   if (c.has_value("model.min_gap")) s.fixed_gap.min_gap = c.real("model.min_gap");
   s.glass_transition.glass_transition_pressure = c.real("model.glass_transition_pressure");

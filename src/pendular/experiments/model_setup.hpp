@@ -2,6 +2,7 @@
 // The contact law and pair model chosen in a config's [contact], [model] and [liquid] tables,
 // shared by the two-sphere experiments and the many-particle scenarios.
 #include <string>
+#include <string_view>
 
 #include "pendular/contact/contact_law.hpp"
 #include "pendular/liquid/pair_model.hpp"
@@ -18,6 +19,9 @@ struct ModelSelection {
   FixedReboundGap fixed_gap;                   ///< davis-og
   GlassTransitionReboundGap glass_transition;  ///< davis-pgt
 };
+
+/// The law named as in `model.capillary_law` (capillary_law_names); InputError otherwise.
+CapillaryLaw capillary_law_from_name(std::string_view name);
 
 /// Reads contact.*, model.* and liquid.* (angles converted to radians).
 ModelSelection model_selection_from(const Config& config);

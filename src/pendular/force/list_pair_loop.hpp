@@ -7,10 +7,20 @@
 // counts the sums differ by round-off only. Films are read as they were at the start of the
 // evaluation (no thread sees another's transfers of the same step); Davis rebounds are collected
 // and applied after the loop in pair order.
+//
+// Liquid shortage: several bridges of one particle may form in the same step, each taking its
+// share of the film as it was at the start, so together they can ask for more than the particle
+// holds. Formations are recorded per thread; where a particle's requests exceed what it holds (its
+// starting film plus what bridges rupturing in the same step return to it), every forming bridge's
+// share from that particle is scaled by available/requested, in pair order, the last share taking
+// the exact remainder, and the film ends at exactly 0. This runs serially before the per-particle
+// summation (and `finish`), only in steps where some particle has two or more formations.
 #include <omp.h>
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
+#include <tuple>
 #include <vector>
 
 #include "pendular/contact/contact_law.hpp"
@@ -42,11 +52,78 @@ struct PendingImpulse {
   double lead_time = 0.0;
 };
 
-struct ListLoopScratch {
-  std::vector<ThreadAccumulators> threads;            ///< index t - 1 for thread t >= 1
-  std::vector<double> liquid;                         ///< thread 0's film changes
-  std::vector<std::vector<PendingImpulse>> impulses;  ///< per thread
+/// A bridge formed in the loop: what it took from each film (the exact amounts the film-change
+/// buffers received, negated), kept for the shortage check.
+struct PendingFormation {
+  std::size_t pair = 0;  ///< list index, for a fixed resolution order
+  std::uint32_t i = 0;
+  std::uint32_t j = 0;
+  double from_i = 0.0;
+  double from_j = 0.0;
 };
+
+struct ListLoopScratch {
+  std::vector<ThreadAccumulators> threads;                ///< index t - 1 for thread t >= 1
+  std::vector<double> liquid;                             ///< thread 0's film changes
+  std::vector<std::vector<PendingImpulse>> impulses;      ///< per thread
+  std::vector<std::vector<PendingFormation>> formations;  ///< per thread
+  /// (particle, formation in pair order, side 0 = i / 1 = j), for the shortage check.
+  std::vector<std::tuple<std::uint32_t, std::size_t, int>> requests;
+  std::uint64_t shortages = 0;  ///< particles whose bridges were scaled down, all steps so far
+};
+
+/// Caps every particle's bridge formations of this evaluation at what it holds (see the file
+/// comment). `film` holds the films at the start of the evaluation; the film changes are in
+/// `scratch.liquid` and the per-thread buffers. Serial; deterministic for a fixed thread count.
+inline void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
+                                     ListLoopScratch& scratch) {
+  std::vector<PendingFormation*> order;  // pair order: threads hold increasing ranges of pairs
+  for (auto& per_thread : scratch.formations)
+    for (PendingFormation& f : per_thread) order.push_back(&f);
+  auto& requests = scratch.requests;
+  requests.clear();
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    requests.emplace_back(order[k]->i, k, 0);
+    requests.emplace_back(order[k]->j, k, 1);
+  }
+  std::sort(requests.begin(), requests.end());
+  std::vector<bool> changed(order.size(), false);
+  for (std::size_t a = 0; a < requests.size();) {
+    const std::uint32_t q = std::get<0>(requests[a]);
+    std::size_t b = a + 1;
+    while (b < requests.size() && std::get<0>(requests[b]) == q) ++b;
+    // One formation takes at most the starting film (f <= 1, the easo cap is below half of it).
+    if (b - a >= 2) {
+      double change = scratch.liquid[q];
+      for (const ThreadAccumulators& acc : scratch.threads) change += acc.liquid[q];
+      if (film[q] + change < 0.0) {
+        double requested = 0.0;
+        for (std::size_t r = a; r < b; ++r) {
+          const PendingFormation& f = *order[std::get<1>(requests[r])];
+          requested += std::get<2>(requests[r]) == 0 ? f.from_i : f.from_j;
+        }
+        const double available = std::max(0.0, film[q] + change + requested);
+        const double scale = available / requested;
+        double given = 0.0;
+        for (std::size_t r = a; r < b; ++r) {
+          PendingFormation& f = *order[std::get<1>(requests[r])];
+          double& share = std::get<2>(requests[r]) == 0 ? f.from_i : f.from_j;
+          share = r + 1 < b ? share * scale : std::max(0.0, available - given);
+          given += share;
+          changed[std::get<1>(requests[r])] = true;
+        }
+        // The buffers then sum to exactly -film: the film ends at 0, never below.
+        scratch.liquid[q] = -film[q];
+        for (ThreadAccumulators& acc : scratch.threads) acc.liquid[q] = 0.0;
+        ++scratch.shortages;
+      }
+    }
+    a = b;
+  }
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (changed[k]) list.state(order[k]->pair).bridge_volume = order[k]->from_i + order[k]->from_j;
+  }
+}
 
 /// Adds every candidate pair's forces to the store. `reach` is the gap beyond which a pair
 /// without history is skipped without computing its geometry. `finish(q, t)` runs once per
@@ -67,6 +144,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
                        : 1;
   scratch.threads.resize(static_cast<std::size_t>(team - 1));
   scratch.impulses.resize(static_cast<std::size_t>(team));
+  scratch.formations.resize(static_cast<std::size_t>(team));
   if (wet) scratch.liquid.assign(n, 0.0);
 
 #pragma omp parallel num_threads(team)
@@ -86,6 +164,8 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
     }
     std::vector<PendingImpulse>& impulses = scratch.impulses[t];
     impulses.clear();
+    std::vector<PendingFormation>& formations = scratch.formations[t];
+    formations.clear();
 
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < pairs; ++k) {
@@ -106,6 +186,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
       PairLiquid liquid{film_i, film_j};
       if (!state.active && g.gap >= model.interaction_range(g, liquid)) continue;
       state.active = true;
+      const bool had_bridge = state.bridge_formed;
       Vec3 rolling_torque;
       const PairResponse r =
           evaluate_pair(model, law, g, materials.of(p.material[i], p.material[j]), state, liquid,
@@ -118,9 +199,24 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
       if (liquid_change != nullptr) {
         liquid_change[i] += film_i - p.liquid_volume[i];
         liquid_change[j] += film_j - p.liquid_volume[j];
+        if (state.bridge_formed && !had_bridge) {
+          formations.push_back(
+              {k, i, j, p.liquid_volume[i] - film_i, p.liquid_volume[j] - film_j});
+        }
       }
       if (r.impulse != 0.0) impulses.push_back({k, i, j, g.normal, r.impulse, r.impulse_lead_time});
       if (r.finished) state = PairState{};
+    }
+
+    // Shortages are possible only where one particle has two formations; every thread sees the
+    // same counts after the loop's barrier, so all or none enter the single.
+    if (wet) {
+      std::size_t formed = 0;
+      for (const std::vector<PendingFormation>& f : scratch.formations) formed += f.size();
+      if (formed >= 2) {
+#pragma omp single
+        resolve_liquid_shortages(p.liquid_volume, list, scratch);
+      }
     }
 
     // Sum the other threads' buffers into the store, particle by particle in thread order.

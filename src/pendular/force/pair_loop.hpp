@@ -28,6 +28,9 @@ void accumulate_pair_forces(const Model& model, const Law& law, ParticleStore& p
     const PairGeometry g = make_pair_geometry(p.position[i], p.position[j], velocity[i],
                                               velocity[j], angular_velocity[i], angular_velocity[j],
                                               p.radius[i], p.radius[j], p.mass[i], p.mass[j]);
+    // Transfers apply to the films at once, pair after pair: a forming bridge takes its share
+    // (f <= 1 of the film, or the easo cap, below half of it) of what the particle holds now,
+    // so a particle never gives more than it has and needs no shortage rule (list_pair_loop.hpp).
     PairLiquid liquid{p.liquid_volume[i], p.liquid_volume[j]};
     const bool has_history = states.find(p.id[i], p.id[j]) != nullptr;
     if (!has_history && g.gap >= model.interaction_range(g, liquid)) continue;

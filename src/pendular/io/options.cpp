@@ -150,6 +150,14 @@ std::vector<OptionSpec> build_table() {
                {},
                {},
                "easo/washino: include the capillary force"});
+  t.push_back({"model.capillary_law",
+               OptionType::text,
+               std::string{"default"},
+               "",
+               {},
+               to_strings(capillary_law_names),
+               "easo/washino: capillary force law; default = soulie for easo, rabinovich for "
+               "washino (docs/capillary-laws.md)"});
   t.push_back({"model.min_gap_ratio",
                OptionType::real,
                0.2,

@@ -1,8 +1,12 @@
 #pragma once
-// Capillary bridge forces and the rupture distance (PHYSICS.md §3.1, §3.2). Forces are returned
-// repulsive-positive, so attraction is negative.
+// Capillary bridge forces and the rupture distance (PHYSICS.md §3.1, §3.2; the four laws and
+// their sources: docs/capillary-laws.md). Forces are returned repulsive-positive, so attraction
+// is negative; every law is finite and continuous at gap 0 and holds its gap-0 value in overlap
+// unless its source defines the overlap branch (Rabinovich).
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <string_view>
 
 #include "pendular/core/constants.hpp"
 
@@ -43,5 +47,77 @@ inline double rabinovich_capillary_force(double gap, double effective_radius, do
   return scale * (std::cos(contact_angle) / (1.0 + gap / (2.0 * d_sp)) +
                   std::sin(alpha) * std::sin(alpha + contact_angle));
 }
+
+inline constexpr double willett_min_half_separation = 1e-4;
+
+/// Willett et al. (2000), closed-form fit for equal spheres with the Derjaguin radius
+/// R = 2 r_eff: F = -2 pi R gamma exp(f1 - f2 exp(f3 ln S+ + f4 ln^2 S+)), S+ = (h/2) sqrt(R/V),
+/// f_k polynomials in ln(V/R^3) and theta. S+ is floored at willett_min_half_separation, which
+/// the gap-0 and overlap value then is: within 1e-6 of the limit exp(f1) wherever the fit has one
+/// (f4 < 0, V/R^3 >= 1e-6), and still finite and continuous for smaller bridges, where the fit's
+/// S+ -> 0 limit diverges.
+inline double willett_capillary_force(double gap, double effective_radius, double bridge_volume,
+                                      double surface_tension, double contact_angle) noexcept {
+  const double r = 2.0 * effective_radius;
+  const double lv = std::log(bridge_volume / (r * r * r));
+  const double t = contact_angle;
+  const double t2 = t * t;
+  // Coefficient of (ln V*)^k: a + b theta + c theta^2 (Willett et al. 2000, appendix).
+  const auto poly = [&](const auto& rows) {
+    double sum = 0.0;
+    double power = 1.0;
+    for (const std::array<double, 3>& row : rows) {
+      sum += (row[0] + row[1] * t + row[2] * t2) * power;
+      power *= lv;
+    }
+    return sum;
+  };
+  using row = std::array<double, 3>;
+  const double f1 = poly(std::array{row{-0.44507, 0.050832, -1.1466}, row{-0.1119, -0.000411, -0.1490},
+                                    row{-0.012101, -0.0036456, -0.01255},
+                                    row{-0.0005, -0.0003505, -0.00029076}});
+  const double f2 = poly(std::array{row{1.9222, -0.57473, -1.2918}, row{-0.0668, -0.1201, -0.22574},
+                                      row{-0.0013375, -0.0068988, -0.01137}});
+  const double f3 = poly(std::array{row{1.268, -0.01396, -0.23566}, row{0.198, 0.092, -0.06418},
+                                      row{0.02232, 0.02238, -0.009853},
+                                      row{0.0008585, 0.001318, -0.00053}});
+  const double f4 = poly(std::array{row{-0.010703, 0.073776, -0.34742},
+                                      row{0.03345, 0.04543, -0.09056},
+                                      row{0.0018574, 0.004456, -0.006257}});
+  const double half_separation = 0.5 * gap * std::sqrt(r / bridge_volume);
+  const double ls = std::log(std::max(half_separation, willett_min_half_separation));
+  const double log_force = f1 - f2 * std::exp(f3 * ls + f4 * ls * ls);
+  return -2.0 * pi * r * surface_tension * std::exp(log_force);
+}
+
+/// Lian-Seville closed form (Derjaguin radius R = 2 r_eff): -2 pi R gamma cos theta
+/// [1 - 1/sqrt(1 + 2V/(pi R h^2))]; gap <= 0 gives the contact value -2 pi R gamma cos theta.
+inline double lian_seville_capillary_force(double gap, double effective_radius,
+                                           double bridge_volume, double surface_tension,
+                                           double contact_angle) noexcept {
+  const double r = 2.0 * effective_radius;
+  const double contact = -2.0 * pi * r * surface_tension * std::cos(contact_angle);
+  if (gap <= 0.0) return contact;
+  // With u = h sqrt(pi R/(2V)): 1 - 1/sqrt(1 + 1/u^2) = 1/(w (w + u)), w = sqrt(1 + u^2); no
+  // overflow as h -> 0 and no cancellation at large gaps.
+  const double u = gap * std::sqrt(pi * r / (2.0 * bridge_volume));
+  const double w = std::sqrt(1.0 + u * u);
+  return contact / (w * (w + u));
+}
+
+/// The capillary law of the easo/washino models (`model.capillary_law`); `model_default` is
+/// Soulie for easo and Rabinovich for washino (PHYSICS.md §3.1, §3.2).
+enum class CapillaryLaw { model_default, soulie, rabinovich, willett, lian_seville };
+
+inline constexpr std::array<std::string_view, 5> capillary_law_names = {
+    "default", "soulie", "rabinovich", "willett", "lian_seville"};
+
+/// One line per law for `pendular models`, in the order of capillary_law_names.
+inline constexpr std::array<std::string_view, 5> capillary_law_summaries = {
+    "the model's own: soulie for easo, rabinovich for washino",
+    "Soulie et al. 2006 fit (LIGGGHTS easo), R2 = max(r_i, r_j)",
+    "Rabinovich et al. 2005 (LIGGGHTS washino), r_eff",
+    "Willett et al. 2000 closed-form fit for equal spheres, Derjaguin R = 2 r_eff",
+    "Lian et al. 1993 / Seville et al. 2000 simplified closed form, R = 2 r_eff"};
 
 }  // namespace pendular

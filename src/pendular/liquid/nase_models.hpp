@@ -2,9 +2,10 @@
 // The LIGGGHTS wet models with the Nase lubrication force floored at S_min r_eff and a solid
 // contact that makes the rebound (PHYSICS.md §3.1, §3.2):
 //   easo    - the bridge forms at the first solid contact (no liquid force before it),
-//             Soulie capillary force, each particle gives its film cap;
+//             Soulie capillary force by default, each particle gives its film cap;
 //   washino - the bridge is present whenever the gap is inside the rupture distance, on approach
-//             too; Rabinovich capillary force; each particle gives a fraction f of its film.
+//             too; Rabinovich capillary force by default; each particle gives a fraction f of its
+//             film. `model.capillary_law` selects another law (docs/capillary-laws.md).
 // Both rupture at min(Lian distance, (S_max - 1)(r_i + r_j)) and return the bridge liquid.
 #include <algorithm>
 #include <string_view>
@@ -29,6 +30,7 @@ struct NaseParameters {
   double max_separation_ratio = 1.1;   ///< S_max: bridge cut-off (S_max - 1)(r_i + r_j)
   bool capillary = true;
   double bridge_volume_fraction = 0.05;  ///< washino: f, share of each film in the bridge
+  CapillaryLaw capillary_law = CapillaryLaw::model_default;  ///< model_default: the model's own
 };
 
 enum class BridgeOnset { first_solid_contact, within_rupture_distance };
@@ -97,15 +99,33 @@ struct NaseBridgeModel {
             bridged ? rupture_distance(g, state->bridge_volume) : 0.0};
   }
 
+  /// The law in force: the configured one, or the model's own (Soulie for easo, Rabinovich for
+  /// washino, as LIGGGHTS).
+  [[nodiscard]] CapillaryLaw capillary_law() const noexcept {
+    if (params.capillary_law != CapillaryLaw::model_default) return params.capillary_law;
+    return Onset == BridgeOnset::first_solid_contact ? CapillaryLaw::soulie
+                                                     : CapillaryLaw::rabinovich;
+  }
+
+  /// A switch, not a virtual call: the law is the same for every pair, so the branch predicts.
   [[nodiscard]] double capillary_force(const PairGeometry& g, double bridge_volume) const noexcept {
     const LiquidProperties& l = params.liquid;
-    if constexpr (Onset == BridgeOnset::first_solid_contact) {
-      return soulie_capillary_force(g.gap, g.radius_i, g.radius_j, bridge_volume, l.surface_tension,
-                                    l.contact_angle);
-    } else {
-      return rabinovich_capillary_force(g.gap, g.effective_radius, bridge_volume, l.surface_tension,
-                                        l.contact_angle);
+    switch (capillary_law()) {
+      case CapillaryLaw::willett:
+        return willett_capillary_force(g.gap, g.effective_radius, bridge_volume, l.surface_tension,
+                                       l.contact_angle);
+      case CapillaryLaw::lian_seville:
+        return lian_seville_capillary_force(g.gap, g.effective_radius, bridge_volume,
+                                            l.surface_tension, l.contact_angle);
+      case CapillaryLaw::rabinovich:
+        return rabinovich_capillary_force(g.gap, g.effective_radius, bridge_volume,
+                                          l.surface_tension, l.contact_angle);
+      case CapillaryLaw::soulie:
+      case CapillaryLaw::model_default:
+        break;
     }
+    return soulie_capillary_force(g.gap, g.radius_i, g.radius_j, bridge_volume, l.surface_tension,
+                                  l.contact_angle);
   }
 
   /// Viscous damping coefficient c(h) = 6 pi mu r_eff^2 / max(h, S_min r_eff).

@@ -1,0 +1,218 @@
+// Liquid accounting of the many-particle engine (PHYSICS.md §3, docs/scenarios.md): a particle
+// with several bridges never gives more than it holds (same-step formations share it in
+// proportion), and films + bridges are conserved over a long sheared wet bed.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <random>
+#include <string>
+
+#include "pendular/core/constants.hpp"
+#include "pendular/engine/flow_simulation.hpp"
+#include "pendular/experiments/model_setup.hpp"
+
+namespace pendular {
+namespace {
+
+constexpr double diameter = 1e-3;
+constexpr double radius = 0.5 * diameter;
+const Material glass{2500.0, 1e6, 0.3};
+
+ModelSelection wet(const std::string& model, double fraction) {
+  ModelSelection s;
+  s.pair_model = model;
+  s.nase.liquid.viscosity = 1e-3;
+  s.nase.liquid.surface_tension = 0.02;
+  s.nase.bridge_volume_fraction = fraction;
+  return s;
+}
+
+ParticleInit wet_sphere(const Vec3& x, double liquid, const Vec3& v = {}) {
+  ParticleInit p;
+  p.position = x;
+  p.velocity = v;
+  p.radius = radius;
+  p.density = glass.density;
+  p.liquid_volume = liquid;
+  return p;
+}
+
+MaterialPairTable frictional() {
+  MaterialPairTable t({glass}, {{0.5}});
+  t.set_friction(0, 0, 0.5, 0.0);
+  return t;
+}
+
+// Three washino bridges (f = 0.4) form at once on the centre particle: they ask for 1.2 of its
+// film, so each gets a third of it, the film ends at exactly 0, and each neighbour gives 0.4.
+TEST(FlowLiquid, SameStepFormationsShareAShortageInProportion) {
+  const double film = 0.01 * sphere_volume(radius);
+  const double gap = 0.02 * diameter;  // inside the bridge range, no solid contact
+  ParticleStore p;
+  p.add(wet_sphere({0, 0, 0}, film));
+  p.add(wet_sphere({diameter + gap, 0, 0}, film));
+  p.add(wet_sphere({0, diameter + gap, 0}, film));
+  p.add(wet_sphere({0, 0, diameter + gap}, film));
+  FlowSettings s;
+  s.domain.lo = {-0.01, -0.01, -0.01};
+  s.domain.hi = {0.01, 0.01, 0.01};
+  s.time_step = 1e-6;
+  s.skin = 0.1 * diameter;
+  const ModelSelection m = wet("washino", 0.4);
+  FlowSimulation sim(p, frictional(), make_contact_law(m), make_pair_model(m), {}, s);
+  const ParticleStore& q = sim.particles();
+  const auto centre = std::find(q.id.begin(), q.id.end(), ParticleId{0}) - q.id.begin();
+  EXPECT_EQ(q.liquid_volume[static_cast<std::size_t>(centre)], 0.0);
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    if (static_cast<std::ptrdiff_t>(k) != centre) {
+      EXPECT_DOUBLE_EQ(q.liquid_volume[k], 0.6 * film);
+    }
+  }
+  int bridges = 0;
+  for (std::size_t k = 0; k < sim.neighbors().pair_count(); ++k) {
+    const PairState& st = sim.neighbors().state(k);
+    if (!st.bridge_formed) continue;
+    ++bridges;
+    EXPECT_NEAR(st.bridge_volume, film / 3.0 + 0.4 * film, 1e-15 * film);
+  }
+  EXPECT_EQ(bridges, 3);
+  EXPECT_EQ(sim.liquid_shortages(), 1U);
+  const FlowStatistics st = sim.statistics();
+  EXPECT_NEAR(st.film_liquid + st.bridge_liquid, 4.0 * film, 1e-15 * film);
+}
+
+/// 2000 wet spheres (20 layers of a jittered 10 x 10 lattice, periodic in x and y) sheared
+/// between a floor moving at +U and a ceiling at -U, under gravity: bridges keep forming and
+/// rupturing.
+FlowSimulation sheared_bed(const ModelSelection& m, int threads) {
+  const double a = 1.02 * diameter;
+  const int side = 10;
+  const int layers = 20;
+  const double film = 0.01 * sphere_volume(radius);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> jitter(-0.005 * diameter, 0.005 * diameter);
+  std::normal_distribution<double> speed(0.0, 0.02);
+  ParticleStore p;
+  for (int z = 0; z < layers; ++z)
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x)
+        p.add(wet_sphere({(x + 0.5) * a + jitter(rng), (y + 0.5) * a + jitter(rng),
+                          radius + 0.01 * diameter + z * a},
+                         film, {speed(rng), speed(rng), speed(rng)}));
+  const double top = (layers - 1) * a + diameter + 0.02 * diameter;
+  const double u = 0.05;
+  Wall floor;
+  floor.name = "floor";
+  floor.shape = PlaneWall{{0, 0, 0}, {0, 0, 1}, {u, 0, 0}, {}};
+  floor.material = glass;
+  floor.friction = 0.5;
+  Wall ceiling = floor;
+  ceiling.name = "ceiling";
+  ceiling.shape = PlaneWall{{0, 0, top}, {0, 0, -1}, {-u, 0, 0}, {}};
+  FlowSettings s;
+  s.domain.lo = {0, 0, -diameter};
+  s.domain.hi = {side * a, side * a, top + diameter};
+  s.domain.periodic = {true, true, false};
+  s.gravity = {0, 0, -9.81};
+  s.time_step = 5e-6;
+  s.skin = 0.1 * diameter;
+  s.threads = threads;
+  return {p, frictional(), make_contact_law(m), make_pair_model(m), {floor, ceiling}, s};
+}
+
+/// Steps of the long runs: 1e5, or PENDULAR_CONSERVATION_STEPS (the asan test preset sets it
+/// lower, as the sanitised -O1 build is ~10x slower).
+long conservation_steps() {
+  const char* env = std::getenv("PENDULAR_CONSERVATION_STEPS");
+  return env != nullptr ? std::max(1L, std::atol(env)) : 100000L;
+}
+
+struct ConservationRecord {
+  double worst_relative_drift = 0.0;
+  double min_film = 0.0;
+  std::size_t bridges_seen = 0;  ///< largest bridge count at a check
+  std::uint64_t formations_or_ruptures = 0;  ///< changes of the bridge count between checks
+};
+
+ConservationRecord run_and_check(FlowSimulation& sim, long steps) {
+  const auto total = [&] {
+    const FlowStatistics s = sim.statistics();
+    return s.film_liquid + s.bridge_liquid;
+  };
+  const double initial = total();
+  ConservationRecord r;
+  r.min_film = *std::min_element(sim.particles().liquid_volume.begin(),
+                                 sim.particles().liquid_volume.end());
+  std::size_t last_bridges = sim.statistics().bridges;
+  for (long k = 1; k <= steps; ++k) {
+    sim.step();
+    const auto& films = sim.particles().liquid_volume;
+    r.min_film = std::min(r.min_film, *std::min_element(films.begin(), films.end()));
+    if (k % 500 == 0 || k == steps) {
+      const FlowStatistics s = sim.statistics();
+      r.worst_relative_drift = std::max(
+          r.worst_relative_drift, std::abs(s.film_liquid + s.bridge_liquid - initial) / initial);
+      r.bridges_seen = std::max(r.bridges_seen, s.bridges);
+      r.formations_or_ruptures += s.bridges > last_bridges ? s.bridges - last_bridges
+                                                           : last_bridges - s.bridges;
+      last_bridges = s.bridges;
+    }
+  }
+  return r;
+}
+
+TEST(FlowLiquid, WashinoShearedBedConservesLiquidThroughShortages) {
+  FlowSimulation sim = sheared_bed(wet("washino", 0.4), 1);
+  const ConservationRecord r = run_and_check(sim, conservation_steps());
+  EXPECT_LE(r.worst_relative_drift, 1e-12);
+  EXPECT_GE(r.min_film, 0.0);
+  EXPECT_GT(sim.liquid_shortages(), 0U);
+  EXPECT_GT(r.formations_or_ruptures, 0U);
+  RecordProperty("relative_drift", std::to_string(r.worst_relative_drift));
+  RecordProperty("shortages", std::to_string(sim.liquid_shortages()));
+  RecordProperty("bridges", std::to_string(r.bridges_seen));
+}
+
+TEST(FlowLiquid, EasoShearedBedConservesLiquid) {
+  FlowSimulation sim = sheared_bed(wet("easo", 0.05), 1);
+  const ConservationRecord r = run_and_check(sim, conservation_steps());
+  EXPECT_LE(r.worst_relative_drift, 1e-12);
+  EXPECT_GE(r.min_film, 0.0);
+  EXPECT_GT(r.bridges_seen, 0U);
+  EXPECT_GT(r.formations_or_ruptures, 0U);
+  RecordProperty("relative_drift", std::to_string(r.worst_relative_drift));
+  RecordProperty("bridges", std::to_string(r.bridges_seen));
+}
+
+// Shortage sharing runs in pair order: a fixed thread count repeats bit for bit, and 1 and 2
+// threads (the bed has > 4096 pairs, so two threads really run) make the same shortage decisions
+// with films equal to round-off.
+TEST(FlowLiquid, ShortageSharingIsDeterministicAcrossThreads) {
+  const ModelSelection m = wet("washino", 0.4);
+  FlowSimulation one = sheared_bed(m, 1);
+  FlowSimulation two = sheared_bed(m, 2);
+  FlowSimulation two_again = sheared_bed(m, 2);
+  ASSERT_GT(one.neighbors().pair_count(), parallel_pair_threshold);
+  for (int k = 0; k < 200; ++k) {
+    one.step();
+    two.step();
+    two_again.step();
+  }
+  ASSERT_GT(one.liquid_shortages(), 0U);
+  EXPECT_EQ(one.liquid_shortages(), two.liquid_shortages());
+  EXPECT_EQ(two.liquid_shortages(), two_again.liquid_shortages());
+  const double film = 0.01 * sphere_volume(radius);
+  const ParticleStore& a = one.particles();
+  const ParticleStore& b = two.particles();
+  const ParticleStore& c = two_again.particles();
+  for (std::size_t q = 0; q < a.size(); ++q) {
+    ASSERT_EQ(a.id[q], b.id[q]);
+    EXPECT_NEAR(a.liquid_volume[q], b.liquid_volume[q], 1e-12 * film);
+    EXPECT_EQ(b.liquid_volume[q], c.liquid_volume[q]);
+    EXPECT_EQ(b.position[q], c.position[q]);
+  }
+}
+
+}  // namespace
+}  // namespace pendular
