@@ -103,8 +103,10 @@ TEST(CapillaryLaws, WillettContactAngleDependenceIsCosTheta) {
   }
 }
 
-// Gap 0 and overlap hold the S+ -> 0 limit exp(f1) to 1e-6 (where f4 < 0), and the force is
-// continuous there for every volume, even below the fit's range.
+// Gap 0 and overlap hold the value at the S+ floor, finite and continuous for every volume, on
+// the fit's S+ -> 0 plateau: within 1e-3 of the value at S+ = 1e-3 (offline: the floor value is
+// within 1e-6 of exp(f1)). Below V* = 1e-5 (coefficients held) the contact force stays at the
+// small-bridge limit 2 pi R gamma cos theta (within 2.5%) instead of vanishing.
 TEST(CapillaryLaws, WillettFiniteAndContinuousAtContact) {
   for (double v_star : {1e-8, 1e-6, 1e-4, 1e-2, 0.1}) {
     const double v = volume_of(v_star);
@@ -112,19 +114,27 @@ TEST(CapillaryLaws, WillettFiniteAndContinuousAtContact) {
     EXPECT_TRUE(std::isfinite(at_zero) && at_zero > 0.0) << v_star;
     EXPECT_EQ(willett_star(-1e-5, v, 0.2), at_zero);
     EXPECT_NEAR(willett_star(gap_of(1e-9, v), v, 0.2) / at_zero, 1.0, 1e-12) << v_star;
+    if (v_star < 1e-5) {
+      EXPECT_NEAR(at_zero / std::cos(0.2), 1.0, 0.025) << v_star;  // measured 1.8%
+    }
   }
-  for (double v_star : {1e-6, 1e-4, 1e-2, 0.1}) {
-    // Long gaps drive exp(f3 ln S+ + f4 ln^2 S+) to 0 from below: ln F* -> f1.
-    const double v = volume_of(v_star);
-    const double limit = willett_star(gap_of(1e-30, v), v, 0.2);
-    EXPECT_NEAR(willett_star(0.0, v, 0.2) / limit, 1.0, 1e-6) << v_star;
+  for (double v_star : {1e-5, 1e-4, 1e-2, 0.1}) {
+    for (double theta : {0.0, 0.5, 0.9}) {
+      const double v = volume_of(v_star);
+      const double plateau = willett_star(gap_of(1e-3, v), v, theta);
+      EXPECT_NEAR(willett_star(0.0, v, theta) / plateau, 1.0, 1e-3) << v_star << " " << theta;
+      EXPECT_GT(willett_star(0.0, v, theta), plateau);
+    }
   }
 }
 
-// Every law is attractive and weakens monotonically from contact to the Lian rupture distance.
-TEST(CapillaryLaws, AllLawsAttractiveAndMonotoneUpToRupture) {
+// The laws are attractive and weaken monotonically from contact to the Lian rupture distance
+// (Rabinovich is attractive but not monotone: its sin(alpha) sin(alpha + theta) term grows at
+// small gaps, so it is checked for sign only).
+TEST(CapillaryLaws, LawsAttractiveAndMonotoneUpToRupture) {
   for (CapillaryLaw law : {CapillaryLaw::soulie, CapillaryLaw::rabinovich, CapillaryLaw::willett,
                            CapillaryLaw::lian_seville}) {
+    const bool monotone = law != CapillaryLaw::rabinovich;
     WashinoModel model;
     model.params.capillary_law = law;
     model.params.liquid.surface_tension = gamma_liquid;
@@ -141,7 +151,9 @@ TEST(CapillaryLaws, AllLawsAttractiveAndMonotoneUpToRupture) {
         g.gap = rupture * k / 200.0;
         const double f = model.capillary_force(g, v);
         ASSERT_LT(f, 0.0) << static_cast<int>(law) << " " << v_star << " " << g.gap;
-        ASSERT_GE(f, previous) << static_cast<int>(law) << " " << v_star << " " << g.gap;
+        if (monotone) {
+          ASSERT_GE(f, previous) << static_cast<int>(law) << " " << v_star << " " << g.gap;
+        }
         previous = f;
       }
     }

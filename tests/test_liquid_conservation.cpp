@@ -82,9 +82,9 @@ TEST(FlowLiquid, SameStepFormationsShareAShortageInProportion) {
   EXPECT_NEAR(st.film_liquid + st.bridge_liquid, 4.0 * film, 1e-15 * film);
 }
 
-/// 2000 wet spheres (20 layers of a jittered 10 x 10 lattice, periodic in x and y) sheared
-/// between a floor moving at +U and a ceiling at -U, under gravity: bridges keep forming and
-/// rupturing.
+/// 2000 wet spheres (20 layers of a jittered 10 x 10 lattice, periodic in x and y, random
+/// velocities) sheared between a floor moving at +U and a ceiling at -U, both touching the
+/// packing (no gravity, so the packing fills the gap): bridges keep forming and rupturing.
 FlowSimulation sheared_bed(const ModelSelection& m, int threads) {
   const double a = 1.02 * diameter;
   const int side = 10;
@@ -101,7 +101,7 @@ FlowSimulation sheared_bed(const ModelSelection& m, int threads) {
                           radius + 0.01 * diameter + z * a},
                          film, {speed(rng), speed(rng), speed(rng)}));
   const double top = (layers - 1) * a + diameter + 0.02 * diameter;
-  const double u = 0.05;
+  const double u = 0.1;
   Wall floor;
   floor.name = "floor";
   floor.shape = PlaneWall{{0, 0, 0}, {0, 0, 1}, {u, 0, 0}, {}};
@@ -114,7 +114,6 @@ FlowSimulation sheared_bed(const ModelSelection& m, int threads) {
   s.domain.lo = {0, 0, -diameter};
   s.domain.hi = {side * a, side * a, top + diameter};
   s.domain.periodic = {true, true, false};
-  s.gravity = {0, 0, -9.81};
   s.time_step = 5e-6;
   s.skin = 0.1 * diameter;
   s.threads = threads;

@@ -49,17 +49,20 @@ inline double rabinovich_capillary_force(double gap, double effective_radius, do
 }
 
 inline constexpr double willett_min_half_separation = 1e-4;
+inline constexpr double willett_min_volume = 1e-5;  ///< V/R^3 at which the f_k are held
 
 /// Willett et al. (2000), closed-form fit for equal spheres with the Derjaguin radius
 /// R = 2 r_eff: F = -2 pi R gamma exp(f1 - f2 exp(f3 ln S+ + f4 ln^2 S+)), S+ = (h/2) sqrt(R/V),
-/// f_k polynomials in ln(V/R^3) and theta. S+ is floored at willett_min_half_separation, which
-/// the gap-0 and overlap value then is: within 1e-6 of the limit exp(f1) wherever the fit has one
-/// (f4 < 0, V/R^3 >= 1e-6), and still finite and continuous for smaller bridges, where the fit's
-/// S+ -> 0 limit diverges.
+/// f_k polynomials in ln(V/R^3) and theta. Below V/R^3 = willett_min_volume the f_k keep their
+/// values there: the fit leaves its range (f4 turns positive near 2e-7 and the contact force
+/// vanishes), while the small-bridge limit is 2 pi R gamma cos theta, which the fit reaches at
+/// 1e-5; S+ still scales with the true volume. S+ is floored at willett_min_half_separation, the
+/// gap-0 and overlap value: within 1e-6 of the limit exp(f1) for theta <= 0.9 rad and
+/// V/R^3 <= 0.1.
 inline double willett_capillary_force(double gap, double effective_radius, double bridge_volume,
                                       double surface_tension, double contact_angle) noexcept {
   const double r = 2.0 * effective_radius;
-  const double lv = std::log(bridge_volume / (r * r * r));
+  const double lv = std::log(std::max(bridge_volume / (r * r * r), willett_min_volume));
   const double t = contact_angle;
   const double t2 = t * t;
   // Coefficient of (ln V*)^k: a + b theta + c theta^2 (Willett et al. 2000, appendix).
