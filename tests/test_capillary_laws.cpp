@@ -39,15 +39,15 @@ TEST(CapillaryLaws, LianSevilleContactValueIsDerjaguin) {
   for (double theta : {0.0, 0.3, 0.7}) {
     const double contact = -2.0 * pi * radius * gamma_liquid * std::cos(theta);
     for (double gap : {0.0, -1e-6}) {
-      EXPECT_DOUBLE_EQ(lian_seville_capillary_force(gap, radius / 2.0, volume_of(1e-3),
-                                                    gamma_liquid, theta),
-                       contact);
+      EXPECT_DOUBLE_EQ(
+          lian_seville_capillary_force(gap, radius / 2.0, volume_of(1e-3), gamma_liquid, theta),
+          contact);
     }
     // Continuous at contact: 1 nm outside differs by ~h sqrt(pi R/(2V)) = 4e-5 relative.
-    EXPECT_NEAR(lian_seville_capillary_force(1e-9, radius / 2.0, volume_of(1e-3), gamma_liquid,
-                                             theta) /
-                    contact,
-                1.0, 1e-4);
+    EXPECT_NEAR(
+        lian_seville_capillary_force(1e-9, radius / 2.0, volume_of(1e-3), gamma_liquid, theta) /
+            contact,
+        1.0, 1e-4);
   }
 }
 
@@ -185,7 +185,8 @@ TEST(CapillaryLaws, DefaultSelectionIsTheModelsOwnLaw) {
   const std::vector<std::pair<std::string, CapillaryLaw>> own = {
       {"easo", CapillaryLaw::soulie}, {"washino", CapillaryLaw::rabinovich}};
   for (const auto& [model, law] : own) {
-    const CollisionResult by_default = run_collision(wet_collision(model, CapillaryLaw::model_default));
+    const CollisionResult by_default =
+        run_collision(wet_collision(model, CapillaryLaw::model_default));
     const CollisionResult explicit_law = run_collision(wet_collision(model, law));
     EXPECT_EQ(by_default.restitution, explicit_law.restitution) << model;
     EXPECT_EQ(by_default.v1_final, explicit_law.v1_final) << model;

@@ -1,9 +1,11 @@
 // Liquid accounting of the many-particle engine (PHYSICS.md §3, docs/scenarios.md): a particle
 // with several bridges never gives more than it holds (same-step formations share it in
 // proportion), and films + bridges are conserved over a long sheared wet bed.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <random>
 #include <string>
@@ -130,7 +132,7 @@ long conservation_steps() {
 struct ConservationRecord {
   double worst_relative_drift = 0.0;
   double min_film = 0.0;
-  std::size_t bridges_seen = 0;  ///< largest bridge count at a check
+  std::size_t bridges_seen = 0;              ///< largest bridge count at a check
   std::uint64_t formations_or_ruptures = 0;  ///< changes of the bridge count between checks
 };
 
@@ -141,8 +143,8 @@ ConservationRecord run_and_check(FlowSimulation& sim, long steps) {
   };
   const double initial = total();
   ConservationRecord r;
-  r.min_film = *std::min_element(sim.particles().liquid_volume.begin(),
-                                 sim.particles().liquid_volume.end());
+  r.min_film =
+      *std::min_element(sim.particles().liquid_volume.begin(), sim.particles().liquid_volume.end());
   std::size_t last_bridges = sim.statistics().bridges;
   for (long k = 1; k <= steps; ++k) {
     sim.step();
@@ -153,23 +155,27 @@ ConservationRecord run_and_check(FlowSimulation& sim, long steps) {
       r.worst_relative_drift = std::max(
           r.worst_relative_drift, std::abs(s.film_liquid + s.bridge_liquid - initial) / initial);
       r.bridges_seen = std::max(r.bridges_seen, s.bridges);
-      r.formations_or_ruptures += s.bridges > last_bridges ? s.bridges - last_bridges
-                                                           : last_bridges - s.bridges;
+      r.formations_or_ruptures +=
+          s.bridges > last_bridges ? s.bridges - last_bridges : last_bridges - s.bridges;
       last_bridges = s.bridges;
     }
   }
   return r;
 }
 
+// f = 0.9: two bridges forming in one step already over-draw a film, so shortages keep happening
+// during the run, not only when the packing's first bridges form (every particle at the start).
 TEST(FlowLiquid, WashinoShearedBedConservesLiquidThroughShortages) {
-  FlowSimulation sim = sheared_bed(wet("washino", 0.4), 1);
+  FlowSimulation sim = sheared_bed(wet("washino", 0.9), 1);
+  const std::uint64_t at_start = sim.liquid_shortages();
+  EXPECT_EQ(at_start, sim.particles().size());
   const ConservationRecord r = run_and_check(sim, conservation_steps());
   EXPECT_LE(r.worst_relative_drift, 1e-12);
   EXPECT_GE(r.min_film, 0.0);
-  EXPECT_GT(sim.liquid_shortages(), 0U);
+  EXPECT_GT(sim.liquid_shortages(), at_start);
   EXPECT_GT(r.formations_or_ruptures, 0U);
-  RecordProperty("relative_drift", std::to_string(r.worst_relative_drift));
-  RecordProperty("shortages", std::to_string(sim.liquid_shortages()));
+  RecordProperty("relative_drift", fmt::format("{:.3g}", r.worst_relative_drift));
+  RecordProperty("shortages_during_run", std::to_string(sim.liquid_shortages() - at_start));
   RecordProperty("bridges", std::to_string(r.bridges_seen));
 }
 
@@ -180,7 +186,7 @@ TEST(FlowLiquid, EasoShearedBedConservesLiquid) {
   EXPECT_GE(r.min_film, 0.0);
   EXPECT_GT(r.bridges_seen, 0U);
   EXPECT_GT(r.formations_or_ruptures, 0U);
-  RecordProperty("relative_drift", std::to_string(r.worst_relative_drift));
+  RecordProperty("relative_drift", fmt::format("{:.3g}", r.worst_relative_drift));
   RecordProperty("bridges", std::to_string(r.bridges_seen));
 }
 

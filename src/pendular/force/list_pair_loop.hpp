@@ -200,8 +200,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
         liquid_change[i] += film_i - p.liquid_volume[i];
         liquid_change[j] += film_j - p.liquid_volume[j];
         if (state.bridge_formed && !had_bridge) {
-          formations.push_back(
-              {k, i, j, p.liquid_volume[i] - film_i, p.liquid_volume[j] - film_j});
+          formations.push_back({k, i, j, p.liquid_volume[i] - film_i, p.liquid_volume[j] - film_j});
         }
       }
       if (r.impulse != 0.0) impulses.push_back({k, i, j, g.normal, r.impulse, r.impulse_lead_time});
