@@ -84,11 +84,11 @@ TEST(FlowLiquid, SameStepFormationsShareAShortageInProportion) {
   EXPECT_NEAR(st.film_liquid + st.bridge_liquid, 4.0 * film, 1e-15 * film);
 }
 
-/// 2000 wet spheres (20 layers of a jittered 10 x 10 lattice, periodic in x and y, random
-/// velocities) sheared between a floor moving at +U and a ceiling at -U, both touching the
+/// 2000 wet spheres (20 layers of a jittered 10 x 10 lattice of the given spacing in diameters,
+/// periodic in x and y, random velocities) sheared between a floor moving at +U and a ceiling at -U, both touching the
 /// packing (no gravity, so the packing fills the gap): bridges keep forming and rupturing.
-FlowSimulation sheared_bed(const ModelSelection& m, int threads) {
-  const double a = 1.02 * diameter;
+FlowSimulation sheared_bed(const ModelSelection& m, int threads, double spacing = 1.02) {
+  const double a = spacing * diameter;
   const int side = 10;
   const int layers = 20;
   const double film = 0.01 * sphere_volume(radius);
@@ -163,12 +163,13 @@ ConservationRecord run_and_check(FlowSimulation& sim, long steps) {
   return r;
 }
 
-// f = 0.9: two bridges forming in one step already over-draw a film, so shortages keep happening
-// during the run, not only when the packing's first bridges form (every particle at the start).
+// f = 0.9: two bridges forming in one step already over-draw a film. The packing starts with gaps
+// of 0.12 d, beyond the bridge range (0.1 d), so the bridges form during the run as the shear and
+// the random velocities bring particles together, and shortages happen then (17 in the first 1e4
+// steps), not only as in a touching packing, where every particle is short at the first step.
 TEST(FlowLiquid, WashinoShearedBedConservesLiquidThroughShortages) {
-  FlowSimulation sim = sheared_bed(wet("washino", 0.9), 1);
+  FlowSimulation sim = sheared_bed(wet("washino", 0.9), 1, 1.12);
   const std::uint64_t at_start = sim.liquid_shortages();
-  EXPECT_EQ(at_start, sim.particles().size());
   const ConservationRecord r = run_and_check(sim, conservation_steps());
   EXPECT_LE(r.worst_relative_drift, 1e-12);
   EXPECT_GE(r.min_film, 0.0);

@@ -75,18 +75,18 @@ inline double willett_capillary_force(double gap, double effective_radius, doubl
     }
     return sum;
   };
-  using row = std::array<double, 3>;
+  using Row = std::array<double, 3>;
   const double f1 =
-      poly(std::array{row{-0.44507, 0.050832, -1.1466}, row{-0.1119, -0.000411, -0.1490},
-                      row{-0.012101, -0.0036456, -0.01255}, row{-0.0005, -0.0003505, -0.00029076}});
-  const double f2 = poly(std::array{row{1.9222, -0.57473, -1.2918}, row{-0.0668, -0.1201, -0.22574},
-                                    row{-0.0013375, -0.0068988, -0.01137}});
+      poly(std::array{Row{-0.44507, 0.050832, -1.1466}, Row{-0.1119, -0.000411, -0.1490},
+                      Row{-0.012101, -0.0036456, -0.01255}, Row{-0.0005, -0.0003505, -0.00029076}});
+  const double f2 = poly(std::array{Row{1.9222, -0.57473, -1.2918}, Row{-0.0668, -0.1201, -0.22574},
+                                    Row{-0.0013375, -0.0068988, -0.01137}});
   const double f3 =
-      poly(std::array{row{1.268, -0.01396, -0.23566}, row{0.198, 0.092, -0.06418},
-                      row{0.02232, 0.02238, -0.009853}, row{0.0008585, 0.001318, -0.00053}});
+      poly(std::array{Row{1.268, -0.01396, -0.23566}, Row{0.198, 0.092, -0.06418},
+                      Row{0.02232, 0.02238, -0.009853}, Row{0.0008585, 0.001318, -0.00053}});
   const double f4 =
-      poly(std::array{row{-0.010703, 0.073776, -0.34742}, row{0.03345, 0.04543, -0.09056},
-                      row{0.0018574, 0.004456, -0.006257}});
+      poly(std::array{Row{-0.010703, 0.073776, -0.34742}, Row{0.03345, 0.04543, -0.09056},
+                      Row{0.0018574, 0.004456, -0.006257}});
   const double half_separation = 0.5 * gap * std::sqrt(r / bridge_volume);
   const double ls = std::log(std::max(half_separation, willett_min_half_separation));
   const double log_force = f1 - f2 * std::exp(f3 * ls + f4 * ls * ls);
