@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "pendular/scenario/scenario_run.hpp"
+#include "pendular/scenario/study_run.hpp"
 #include "run_control.hpp"
 
 namespace pendular::cli {
@@ -18,6 +19,39 @@ struct RunArgs {
   bool force = false;
   bool quiet = false;
 };
+
+std::string result_line(const AnalysisResult& r) {
+  if (!r.text.empty()) return fmt::format("  {} = {}", r.name, r.text);
+  return fmt::format("  {} = {:.6g} {}", r.name, r.value, r.unit == "-" ? "" : r.unit);
+}
+
+int run_study_command(const RunArgs& a, const ScenarioSpec& spec, const RunOptions& options) {
+  const StudySpec& st = *spec.study;
+  const auto announce = [&](std::size_t k, std::size_t n, const ScenarioSpec& run) {
+    if (!a.quiet) {
+      std::cout << fmt::format("study run {}/{}: {} = {} -> {}\n", k + 1, n, st.key, st.values[k],
+                               run.output.directory.string())
+                << std::flush;
+    }
+  };
+  const StudySummary s = run_study(spec, options, announce);
+  for (const std::string& w : s.warnings) std::cerr << "warning: " << w << "\n";
+  if (s.interrupted) {
+    std::cerr << fmt::format(
+        "interrupted; the checkpoint is written: continue with `pendular run {} --restart`\n",
+        a.scenario);
+    return 130;
+  }
+  if (!a.quiet) {
+    for (const StudyPoint& p : s.points) {
+      std::cout << fmt::format("{} = {}:\n", st.key, p.value);
+      for (const AnalysisResult& r : p.results) std::cout << result_line(r) << "\n";
+    }
+    std::cout << fmt::format("study results in {}\n",
+                             (spec.output.directory / study_file_name).string());
+  }
+  return 0;
+}
 
 int run_run(const RunArgs& a) {
   const ScenarioSpec spec = load_scenario(a.scenario, a.overrides);
@@ -34,8 +68,11 @@ int run_run(const RunArgs& a) {
   interrupt_requested.store(false);
   const InterruptGuard guard;
   options.interrupt = &interrupt_requested;
+  if (spec.study) return run_study_command(a, spec, options);
   const RunSummary s = run_scenario(spec, options);
+  for (const std::string& w : s.warnings) std::cerr << "warning: " << w << "\n";
   if (!a.quiet) {
+    for (const AnalysisResult& r : s.results) std::cout << result_line(r) << "\n";
     std::cout << fmt::format(
         "{}: {} particles, steps {}..{} on {} thread(s): {:.3f} s stepping ({:.3g} "
         "particle-steps/s), {:.3f} s output, {} neighbour builds, peak memory {:.1f} MB\n"

@@ -21,6 +21,13 @@ add_library(pendular_core
   pendular/scenario/scenario_setup.cpp
   pendular/scenario/scenario_run.cpp
   pendular/scenario/analysis.cpp
+  pendular/scenario/analysis_table.cpp
+  pendular/scenario/analysis_plot.cpp
+  pendular/scenario/study_run.cpp
+  pendular/scenario/few_body_layout.cpp
+  pendular/scenario/analysis_support.cpp
+  pendular/scenario/analysis_chain_outcome.cpp
+  pendular/scenario/analysis_restitution.cpp
   pendular/io/options.cpp
   pendular/io/config.cpp
   pendular/io/atomic_file.cpp

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "pendular/core/error.hpp"
 
@@ -146,6 +147,40 @@ std::array<bool, 3> TomlTableReader::bool3(std::string_view key, std::array<bool
     const auto* b = a->get(k)->as_boolean();
     if (b == nullptr) fail(key, fmt::format("component {} is not a boolean", k), valid);
     out[k] = b->get();
+  }
+  return out;
+}
+
+std::vector<std::string> TomlTableReader::scalar_list(std::string_view key) {
+  constexpr std::string_view valid = "a non-empty array of numbers, strings or booleans";
+  const toml::node* n = node(key);
+  if (n == nullptr) fail(key, "is missing", valid);
+  const auto* a = n->as_array();
+  if (a == nullptr || a->empty()) fail(key, "expected a non-empty array", valid);
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const toml::node& e = *a->get(k);
+    if (!(e.is_number() || e.is_string() || e.is_boolean()))
+      fail(key, fmt::format("element {} is not a number, string or boolean", k), valid);
+    if (const auto v = as_number(e); v && !std::isfinite(*v))
+      fail(key, fmt::format("element {} is not finite", k), valid);
+    std::string line;
+    if (const auto* i = e.as_integer()) {
+      line = fmt::format("{}", i->get());
+    } else if (const auto* f = e.as_floating_point()) {
+      line = fmt::format("{}", f->get());  // shortest text that reads back exactly
+      if (line.find_first_of(".eE") == std::string::npos) line += ".0";
+    } else if (const auto* b = e.as_boolean()) {
+      line = b->get() ? "true" : "false";
+    } else {
+      std::ostringstream text;
+      text << toml::toml_formatter{toml::table{{"v", e}}};
+      line = text.str();  // "v = VALUE", with TOML's quoting
+      line = line.substr(line.find('=') + 1);
+      line.erase(0, line.find_first_not_of(' '));
+      line.erase(line.find_last_not_of(" \n") + 1);
+    }
+    out.push_back(line);
   }
   return out;
 }

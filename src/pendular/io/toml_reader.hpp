@@ -33,6 +33,9 @@ class TomlTableReader {
                    const std::vector<std::string>& choices = {});
   Vec3 vec3(std::string_view key, std::optional<Vec3> fallback, std::string_view unit);
   std::array<bool, 3> bool3(std::string_view key, std::array<bool, 3> fallback);
+  /// A non-empty array of numbers, strings or booleans, each as TOML text (strings quoted), as
+  /// given to --set; for tables that list values of another key ([study] values).
+  std::vector<std::string> scalar_list(std::string_view key);
 
   /// Throws InputError for every key of the table that no read asked for.
   void finish() const;

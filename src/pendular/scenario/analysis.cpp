@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "pendular/io/toml_reader.hpp"
+#include "pendular/scenario/analysis_kinds.hpp"
 
 namespace pendular {
 
@@ -15,7 +16,10 @@ struct AnalysisKind {
 };
 
 const std::vector<AnalysisKind>& registry() {
-  static const std::vector<AnalysisKind> kinds{};
+  static const std::vector<AnalysisKind> kinds{
+      {"chain_outcome", &read_chain_outcome_analysis},
+      {"restitution", &read_restitution_analysis},
+  };
   return kinds;
 }
 

@@ -12,7 +12,9 @@
 
 #include "pendular/core/error.hpp"
 #include "pendular/io/atomic_file.hpp"
+#include "pendular/io/plot.hpp"
 #include "pendular/io/vtk_output.hpp"
+#include "pendular/scenario/analysis_table.hpp"
 #include "pendular/scenario/scenario_setup.hpp"
 
 namespace pendular {
@@ -134,6 +136,11 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   const fs::path series_file = dir / series_file_name;
 
   FlowSimulation sim = make_flow_simulation(spec, options.force);
+  const ScenarioAnalysis* analysis = spec.analysis.get();
+  const fs::path analysis_file =
+      analysis != nullptr ? dir / fmt::format("{}.csv", analysis->kind()) : fs::path{};
+  AnalysisTable analysis_rows;
+  if (analysis != nullptr) analysis_rows.columns = analysis->columns();
   std::string series;
   PvdIndex pvd(dir / pvd_file_name);
   if (options.restart) {
@@ -154,6 +161,8 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     }
     series = series_up_to(series_file, sim.time());
     pvd.load_existing(sim.time());
+    if (analysis != nullptr)
+      analysis_rows = read_analysis_rows(analysis_file, analysis->columns(), sim.time());
   }
   write_file_atomically(dir / "scenario.toml", spec.effective_toml);
   start_run_peak();
@@ -163,6 +172,8 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   const std::uint64_t vtk_every = steps_per(spec.output.vtk_interval, dt);
   const std::uint64_t series_every = steps_per(spec.output.series_interval, dt);
   const std::uint64_t checkpoint_every = steps_per(spec.output.checkpoint_interval, dt);
+  const std::uint64_t analysis_every =
+      analysis != nullptr ? steps_per(spec.analysis_interval, dt) : 0;
   summary.particles = sim.particles().size();
   summary.threads = sim.settings().threads;
   summary.first_step = sim.step_count();
@@ -186,8 +197,15 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     }
     const bool on_checkpoint =
         stop || (checkpoint_every > 0 && step % checkpoint_every == 0 && step > 0);
-    if ((on_checkpoint || on_series) && series_every > 0)
+    // The tables are rewritten with each checkpoint (and at the end), not with every row: a
+    // restart re-reads them up to its checkpoint, so no row is lost, and writing them per row
+    // would make a long run's output cost quadratic in its length.
+    if (on_checkpoint && series_every > 0)
       write_file_atomically(series_file, std::string{series_header} + series);
+    const bool on_analysis = analysis_every > 0 && (step % analysis_every == 0 || end);
+    if (on_analysis) append_sample(analysis_rows, sim.time(), analysis->sample(sim));
+    if (on_checkpoint && analysis_every > 0)
+      write_file_atomically(analysis_file, analysis_csv(analysis_rows));
     if (on_checkpoint) sim.save_checkpoint(checkpoint, spec.fingerprint);
     output_seconds += Clock::now() - start;
   };
@@ -257,7 +275,21 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
                 {"film_liquid", s.film_liquid},
                 {"bridge_liquid", s.bridge_liquid},
                 {"mean_coordination", s.mean_coordination}};
+  if (analysis != nullptr && !summary.interrupted) {
+    summary.results = analysis->results(analysis_rows, sim);
+    j["analysis"] = {{"kind", analysis->kind()}, {"results", results_json(summary.results)}};
+  }
   write_file_atomically(dir / summary_file_name, j.dump(2) + "\n");
+  // The plot last: a missing gnuplot leaves every data file written.
+  if (analysis != nullptr && !summary.interrupted && options.plot) {
+    if (gnuplot_available()) {
+      analysis->plot(analysis_rows, summary.results, dir);
+    } else {
+      summary.warnings.push_back(
+          fmt::format("gnuplot not found: {} not plotted (the data is in {})", analysis->kind(),
+                      analysis_file.string()));
+    }
+  }
   return summary;
 }
 

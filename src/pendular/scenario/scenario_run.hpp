@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "pendular/scenario/scenario_spec.hpp"
 
@@ -17,6 +18,7 @@ struct RunOptions {
   bool force = false;    ///< run with an unsafe time step
   std::function<void(std::uint64_t done, std::uint64_t total, std::uint64_t first)> progress;
   const std::atomic<bool>* interrupt = nullptr;  ///< once set, stop after a checkpoint
+  bool plot = true;                              ///< plot the analysis at the end (gnuplot)
 };
 
 struct RunSummary {
@@ -35,6 +37,8 @@ struct RunSummary {
   std::size_t run_peak_rss_bytes = 0;      ///< peak during the run (stepping and outputs)
   bool interrupted = false;
   std::filesystem::path directory;
+  std::vector<AnalysisResult> results;  ///< the [analysis] results of a completed run
+  std::vector<std::string> warnings;    ///< for the user (e.g. no gnuplot)
 };
 
 RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options);

@@ -58,6 +58,15 @@ std::vector<InsertedSphere> spheres_of(const InsertionGroup& g,
       case InsertionGroup::Method::random:
         spheres = insert_random(g.region, g.radii, g.count, existing, g.seed);
         break;
+      case InsertionGroup::Method::chain:
+      case InsertionGroup::Method::pair:
+        for (const PlacedSphere& placed : g.method == InsertionGroup::Method::chain
+                                              ? chain_spheres(g.chain)
+                                              : oblique_pair_spheres(g.pair)) {
+          spheres.push_back({placed.position, placed.radius});
+          velocities.push_back(placed.velocity);
+        }
+        break;
       case InsertionGroup::Method::file:
         for (const SphereFileRow& row : read_sphere_file(g.file)) {
           spheres.push_back({row.position, row.radius});

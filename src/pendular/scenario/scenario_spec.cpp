@@ -49,7 +49,40 @@ toml::table parse_toml(std::string_view text, const std::string& name) {
   }
 }
 
-/// KEY=VALUE into the TOML tree (tables created as needed); VALUE is TOML, or a bare string.
+/// The sub-table `part` of `table`: "name" (created if absent) or "name[i]", the i-th table of
+/// an array of tables such as [[insert]].
+toml::table* descend(toml::table& table, const std::string& part, const std::string& origin,
+                     const std::string& key) {
+  const auto open = part.find('[');
+  if (open != std::string::npos && part.back() == ']') {
+    const std::string name = part.substr(0, open);
+    const std::string digits = part.substr(open + 1, part.size() - open - 2);
+    toml::array* array = table.get_as<toml::array>(name);
+    const bool numeric =
+        !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos;
+    const std::size_t index = numeric ? std::stoul(digits) : 0;
+    if (!numeric || array == nullptr || !array->is_array_of_tables() || index >= array->size()) {
+      throw InputError(fmt::format(
+          "{}: error: key '{}': '{}' names no table; there are {} [[{}]] tables, indexed from 0",
+          origin, printable(key), part,
+          array != nullptr && array->is_array_of_tables() ? array->size() : 0, name));
+    }
+    return array->get(index)->as_table();
+  }
+  toml::node* next = table.get(part);
+  if (next == nullptr) {
+    table.insert(part, toml::table{});
+    next = table.get(part);
+  }
+  if (next->as_table() == nullptr) {
+    throw InputError(
+        fmt::format("{}: error: key '{}': '{}' is not a table", origin, printable(key), part));
+  }
+  return next->as_table();
+}
+
+/// KEY=VALUE into the TOML tree (tables created as needed, name[i] for the i-th of an array of
+/// tables); VALUE is TOML, or a bare string.
 void apply_override(toml::table& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
@@ -69,18 +102,8 @@ void apply_override(toml::table& root, const std::string& assignment) {
   toml::table* table = &root;
   std::string_view rest = key;
   for (auto dot = rest.find('.'); dot != std::string_view::npos; dot = rest.find('.')) {
-    const std::string part{rest.substr(0, dot)};
+    table = descend(*table, std::string{rest.substr(0, dot)}, origin, key);
     rest.remove_prefix(dot + 1);
-    toml::node* next = table->get(part);
-    if (next == nullptr) {
-      table->insert(part, toml::table{});
-      next = table->get(part);
-    }
-    table = next->as_table();
-    if (table == nullptr) {
-      throw InputError(
-          fmt::format("{}: error: key '{}': '{}' is not a table", origin, printable(key), part));
-    }
   }
   table->insert_or_assign(std::string{rest}, *snippet.get("v"));
   // The run length is one choice: setting steps replaces a duration and the reverse.
@@ -153,12 +176,55 @@ RadiusDistribution read_radii(TomlTableReader& r) {
   return d;
 }
 
+/// A unit vector read from `key`.
+Vec3 read_direction(TomlTableReader& r, std::string_view key, Vec3 fallback) {
+  const Vec3 d = r.vec3(key, fallback, "- (a direction)");
+  if (norm(d) == 0.0) r.fail(key, "must not be the zero vector");
+  return d * (1.0 / norm(d));
+}
+
+void read_few_body(TomlTableReader& r, const std::string& method, InsertionGroup& g) {
+  const double radius = r.real("radius", std::nullopt, positive, "m");
+  const Vec3 origin = r.vec3("origin", Vec3{}, "m");
+  const Vec3 axis = read_direction(r, "axis", Vec3{1.0, 0.0, 0.0});
+  if (method == "chain") {
+    g.method = InsertionGroup::Method::chain;
+    ChainLayout& c = g.chain;
+    c.radius = radius;
+    c.origin = origin;
+    c.axis = axis;
+    c.count = static_cast<std::size_t>(r.integer("count", 3, {2.0, 100.0}));
+    c.striker_gap = r.real("striker_gap", std::nullopt, non_negative, "m");
+    c.target_gap = r.real("target_gap", 0.0, {-0.5 * radius, inf}, "m (>= -r/2: overlap)");
+    c.striker_speed = r.real("striker_speed", std::nullopt, non_negative, "m/s");
+    return;
+  }
+  g.method = InsertionGroup::Method::pair;
+  PairLayout& p = g.pair;
+  p.radius = radius;
+  p.origin = origin;
+  p.axis = axis;
+  const Vec3 lateral = read_direction(
+      r, "lateral", std::abs(axis.y) < 0.9 ? Vec3{0.0, 1.0, 0.0} : Vec3{0.0, 0.0, 1.0});
+  // Only the part perpendicular to the axis matters.
+  const Vec3 perpendicular = lateral - axis * dot(lateral, axis);
+  if (norm(perpendicular) < 1e-9) r.fail("lateral", "must not be parallel to axis");
+  p.lateral = perpendicular * (1.0 / norm(perpendicular));
+  p.start_gap = r.real("start_gap", std::nullopt, non_negative, "m");
+  p.impact_angle =
+      r.real("impact_angle", 0.0, {0.0, 0.5 * 3.141592653589793, true, false}, "rad (0: head-on)");
+  p.impact_speed = r.real("impact_speed", std::nullopt, positive, "m/s");
+}
+
 InsertionGroup read_group(TomlTableReader& r, const std::filesystem::path& base,
                           std::size_t index) {
   InsertionGroup g;
   g.where = r.where("method");
-  const std::string method = r.text("method", std::nullopt, {"lattice", "random", "file"});
-  if (method == "file") {
+  const std::string method =
+      r.text("method", std::nullopt, {"lattice", "random", "file", "chain", "pair"});
+  if (method == "chain" || method == "pair") {
+    read_few_body(r, method, g);
+  } else if (method == "file") {
     g.method = InsertionGroup::Method::file;
     g.file = r.text("file", std::nullopt);
     if (g.file.is_relative()) g.file = base / g.file;
@@ -178,7 +244,8 @@ InsertionGroup read_group(TomlTableReader& r, const std::filesystem::path& base,
     g.seed = static_cast<std::uint64_t>(
         r.integer("seed", static_cast<std::int64_t>(index + 1), {0.0, 9.2e18}));
   }
-  g.velocity = r.vec3("velocity", Vec3{}, "m/s");
+  if (g.method != InsertionGroup::Method::chain && g.method != InsertionGroup::Method::pair)
+    g.velocity = r.vec3("velocity", Vec3{}, "m/s");
   if (r.has("liquid_content") && r.has("film_thickness"))
     r.fail("film_thickness", "give either liquid_content or film_thickness, not both");
   g.liquid_content = r.real("liquid_content", 0.0, {0.0, 1.0}, "- (liquid volume / solid volume)");
@@ -223,10 +290,17 @@ Wall read_wall(TomlTableReader& r, std::size_t index, const ScenarioSpec& s) {
   return w;
 }
 
-}  // namespace
+StudySpec read_study(TomlTableReader& r) {
+  StudySpec study;
+  study.where = r.where("key");
+  study.key = r.text("key", std::nullopt);
+  study.values = r.scalar_list("values");
+  r.finish();
+  return study;
+}
 
-ScenarioSpec parse_scenario(std::string_view text, const std::string& name,
-                            const std::vector<std::string>& overrides) {
+ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
+                                 const std::vector<std::string>& overrides, bool with_study) {
   toml::table root = parse_toml(text, name);
   std::vector<std::string> model_overrides;
   for (const std::string& o : overrides) {
@@ -237,13 +311,16 @@ ScenarioSpec parse_scenario(std::string_view text, const std::string& name,
       apply_override(root, o);
     }
   }
+  if (!with_study) root.erase("study");
 
   ScenarioSpec s;
   s.source = name;
+  s.text = std::string{text};
+  s.overrides = overrides;
   const std::filesystem::path base = std::filesystem::path(name).parent_path();
 
   // [contact], [model], [liquid]: the option table, exactly as for two-sphere configs.
-  std::vector<std::string> foreign;
+  std::vector<std::string> foreign{"study"};  // erased from a study's runs, still in the text
   for (const auto& [k, node] : root) {
     if (std::find(model_tables.begin(), model_tables.end(), k.str()) == model_tables.end())
       foreign.emplace_back(k.str());
@@ -325,21 +402,69 @@ ScenarioSpec parse_scenario(std::string_view text, const std::string& name,
     }
   }
   if (s.groups.empty()) top.fail("insert", "a scenario needs at least one [[insert]] group");
-  const std::vector<std::string> known{"name", "domain", "particles", "simulation", "output",
-                                       "wall", "insert", "contact",   "model",      "liquid"};
+  if (const auto* table = root.get_as<toml::table>("analysis")) {
+    TomlTableReader r(table, name, "analysis");
+    s.analysis_interval = r.real(
+        "interval", s.output.series_interval > 0.0 ? s.output.series_interval : duration / 200.0,
+        positive, "s");
+    s.analysis = read_analysis(r, s);
+    r.finish();
+  } else if (root.contains("analysis")) {
+    top.fail("analysis", "expected an [analysis] table");
+  }
+  if (const auto* table = root.get_as<toml::table>("study")) {
+    TomlTableReader r(table, name, "study");
+    s.study = read_study(r);
+  } else if (root.contains("study")) {
+    top.fail("study", "expected a [study] table");
+  }
+  const std::vector<std::string> known{"name",   "domain", "particles", "simulation",
+                                       "output", "wall",   "insert",    "contact",
+                                       "model",  "liquid", "analysis",  "study"};
   for (const auto& [k, node] : root) {
     if (std::find(known.begin(), known.end(), k.str()) != known.end()) continue;
     throw InputError(fmt::format(
         "{}:{}:{}: error: key '{}': unknown key; a scenario has the tables {}", name,
         node.source().begin.line, node.source().begin.column, printable(k.str()),
-        "domain, particles, contact, model, liquid, simulation, output, [[wall]], [[insert]]"));
+        "domain, particles, contact, model, liquid, simulation, output, [[wall]], [[insert]], "
+        "analysis, study"));
   }
 
   std::ostringstream effective;
   effective << toml::toml_formatter{root};
   s.effective_toml = effective.str();
   s.fingerprint = fingerprint_of(root);
+  // Every run of a study is read now, so that a bad key or value fails before the first run.
+  if (s.study) {
+    for (std::size_t k = 0; k < s.study->values.size(); ++k) (void)study_run_scenario(s, k);
+  }
   return s;
+}
+
+}  // namespace
+
+ScenarioSpec parse_scenario(std::string_view text, const std::string& name,
+                            const std::vector<std::string>& overrides) {
+  return parse_scenario_impl(text, name, overrides, true);
+}
+
+std::filesystem::path study_run_directory(const ScenarioSpec& study, std::size_t index) {
+  return study.output.directory / fmt::format("study-{:02}", index);
+}
+
+ScenarioSpec study_run_scenario(const ScenarioSpec& study, std::size_t index) {
+  const StudySpec& st = study.study.value();
+  std::vector<std::string> overrides = study.overrides;
+  overrides.push_back(st.key + "=" + st.values.at(index));
+  ScenarioSpec run;
+  try {
+    run = parse_scenario_impl(study.text, study.source.string(), overrides, false);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: error: [study] value {} of key '{}': {}", st.where,
+                                 st.values[index], printable(st.key), e.what()));
+  }
+  run.output.directory = study_run_directory(study, index);
+  return run;
 }
 
 ScenarioSpec load_scenario(const std::filesystem::path& file,

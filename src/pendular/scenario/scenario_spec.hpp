@@ -5,6 +5,7 @@
 // completely or throws InputError naming file:line:col, the key and its valid range.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,13 +13,15 @@
 #include "pendular/contact/material.hpp"
 #include "pendular/experiments/model_setup.hpp"
 #include "pendular/neighbor/domain.hpp"
+#include "pendular/scenario/analysis.hpp"
+#include "pendular/scenario/few_body_layout.hpp"
 #include "pendular/scenario/insertion.hpp"
 #include "pendular/walls/wall.hpp"
 
 namespace pendular {
 
 struct InsertionGroup {
-  enum class Method { lattice, random, file };
+  enum class Method { lattice, random, file, chain, pair };
   Method method = Method::lattice;
   InsertionRegion region;
   RadiusDistribution radii;
@@ -29,6 +32,8 @@ struct InsertionGroup {
   double jitter = 0.5;
   std::uint64_t seed = 1;
   std::filesystem::path file;   ///< method = file (relative paths are resolved at reading)
+  ChainLayout chain;            ///< method = chain
+  PairLayout pair;              ///< method = pair
   Vec3 velocity;                ///< m/s of every particle of the group (file: added to the file's)
   double liquid_content = 0.0;  ///< liquid volume / solid volume of each particle's film
   double film_thickness = 0.0;  ///< m, alternative to liquid_content (one of them is zero)
@@ -41,6 +46,15 @@ struct OutputSpec {
   double series_interval = 0.0;      ///< s, 0: none
   double checkpoint_interval = 0.0;  ///< s, 0: only at the end
   bool progress = true;              ///< progress bar (on a terminal)
+};
+
+/// [study]: the scenario run once per value of one key (an --set key such as
+/// insert[0].liquid_content or model.name), each run in OUTPUT/study-NN/, the analysis results
+/// collected in OUTPUT/study.csv and plotted against the value.
+struct StudySpec {
+  std::string key;
+  std::vector<std::string> values;  ///< TOML text of each value (strings quoted)
+  std::string where;                ///< file:line:col of the key, for messages
 };
 
 struct ScenarioSpec {
@@ -61,6 +75,11 @@ struct ScenarioSpec {
   std::vector<Wall> walls;
   std::vector<InsertionGroup> groups;
   OutputSpec output;
+  std::shared_ptr<const ScenarioAnalysis> analysis;  ///< null without an [analysis] table
+  double analysis_interval = 0.0;                    ///< s between analysis samples
+  std::optional<StudySpec> study;
+  std::string text;                    ///< the scenario file's text, for the study's runs
+  std::vector<std::string> overrides;  ///< the --set assignments it was read with
   /// Hash of everything but the run length and outputs: a checkpoint continues only the same
   /// physics.
   std::string fingerprint;
@@ -74,6 +93,12 @@ ScenarioSpec load_scenario(const std::filesystem::path& file,
                            const std::vector<std::string>& overrides = {});
 ScenarioSpec parse_scenario(std::string_view text, const std::string& name,
                             const std::vector<std::string>& overrides = {});
+
+/// The scenario of the study's run `index`: the study's key set to its value, output in
+/// OUTPUT/study-NN/, without the [study] table.
+ScenarioSpec study_run_scenario(const ScenarioSpec& study, std::size_t index);
+/// OUTPUT/study-NN of the study's run `index`.
+std::filesystem::path study_run_directory(const ScenarioSpec& study, std::size_t index);
 
 /// True if the file is a scenario (has a [domain] table) rather than a two-sphere config.
 bool is_scenario_file(const std::filesystem::path& file);

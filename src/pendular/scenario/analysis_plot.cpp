@@ -1,0 +1,137 @@
+#include "pendular/scenario/analysis_plot.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "pendular/io/plot_support.hpp"
+#include "pendular/version.hpp"
+
+namespace pendular {
+
+namespace fs = std::filesystem;
+using plot_support::close_outputs;
+using plot_support::files_for;
+using plot_support::gp_quote;
+using plot_support::grid_style;
+using plot_support::open_outputs;
+using plot_support::palette_colour;
+
+namespace {
+
+std::optional<double> number_of(const std::string& toml_value) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(toml_value, &used);
+    if (used == toml_value.size()) return v;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+std::string axis_label(const AnalysisResult& r) {
+  return r.unit.empty() || r.unit == "-" ? r.name : fmt::format("{} ({})", r.name, r.unit);
+}
+
+}  // namespace
+
+void plot_time_series(const AnalysisTable& table, const std::vector<SeriesCurve>& curves,
+                      const std::string& ylabel, const std::string& title, const fs::path& dir,
+                      const std::string& stem) {
+  const PlotFiles files = files_for(dir / (stem + ".png"), dir / (stem + ".svg"));
+  std::string data = fmt::format("# pendular {}: {}\n# columns: time (s), then {}\n", version,
+                                 title, fmt::join(table.columns, ", "));
+  std::vector<std::size_t> keep;
+  plot_support::decimate(keep, 0, table.time.size(), 5000);
+  for (const std::size_t k : keep) {
+    data += fmt::format("{:.9g}", table.time[k]);
+    for (const double v : table.rows[k]) data += fmt::format(" {:.9g}", v);
+    data += '\n';
+  }
+  std::string s = open_outputs(title, files.script, files.png, files.svg, 900, 560);
+  s += "set border lw 1.2\n";
+  s += grid_style("xtics ytics");
+  s += "set key top left box opaque\n";
+  s += "set xlabel 'time t (s)'\n";
+  s += fmt::format("set ylabel {}\n", gp_quote(ylabel));
+  s += fmt::format("set title {}\n", gp_quote(title));
+  std::vector<std::string> plots;
+  const std::string d = gp_quote(files.data.filename().string());
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    plots.push_back(fmt::format("{} using 1:(${}*{:.9g}) with lines lw 2 lc rgb '{}' title {}", d,
+                                curves[c].column + 2, curves[c].scale, palette_colour(c),
+                                gp_quote(curves[c].title)));
+  }
+  s += fmt::format("plot {}\n", fmt::join(plots, ", \\\n     "));
+  s += close_outputs();
+  plot_support::render({}, files, s, data);
+}
+
+void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
+                const fs::path& dir) {
+  if (points.empty() || points.front().results.empty()) return;
+  const PlotFiles files = files_for(dir / "study.png", dir / "study.svg");
+  const bool numeric = std::all_of(points.begin(), points.end(), [](const StudyPoint& p) {
+    return number_of(p.value).has_value();
+  });
+  const auto x_of = [&](std::size_t i) {
+    return numeric ? *number_of(points[i].value) : static_cast<double>(i);
+  };
+  const std::vector<AnalysisResult>& first = points.front().results;
+  const std::size_t panels = first.size();
+  std::string data = fmt::format("# pendular {}: study of {}\n", version, key);
+  std::string s = open_outputs(fmt::format("study of {}", key), files.script, files.png, files.svg,
+                               900, static_cast<int>(std::min<std::size_t>(panels, 4) * 260 + 80));
+  s += "set border lw 1.2\n";
+  s += grid_style("xtics ytics");
+  s += "set key off\n";
+  s += fmt::format("set multiplot layout {},1\n", panels);
+  // The same plot area in every panel, whatever the width of its tic labels.
+  s += "set lmargin at screen 0.2\nset rmargin at screen 0.96\n";
+  if (!numeric) {
+    std::vector<std::string> tics;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      tics.push_back(fmt::format("{} {}", gp_quote(points[i].value), i));
+    s += fmt::format("set xtics ({})\nset xrange [-0.5:{}]\n", fmt::join(tics, ", "),
+                     static_cast<double>(points.size()) - 0.5);
+  }
+  const std::string d = gp_quote(files.data.filename().string());
+  for (std::size_t r = 0; r < panels; ++r) {
+    data += fmt::format("\n\n# index {}: {}\n", r, first[r].name);
+    const bool categorical = !first[r].text.empty();
+    std::vector<std::string> levels;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (r >= points[i].results.size()) continue;
+      const AnalysisResult& res = points[i].results[r];
+      double y = res.value;
+      if (categorical) {
+        auto it = std::find(levels.begin(), levels.end(), res.text);
+        if (it == levels.end()) it = levels.insert(levels.end(), res.text);
+        y = static_cast<double>(it - levels.begin());
+      }
+      if (std::isfinite(y)) data += fmt::format("{:.9g} {:.9g}\n", x_of(i), y);
+    }
+    if (categorical) {
+      std::vector<std::string> tics;
+      for (std::size_t l = 0; l < levels.size(); ++l)
+        tics.push_back(fmt::format("{} {}", gp_quote(levels[l]), l));
+      s += fmt::format("set ytics ({})\nset yrange [-0.5:{}]\nset ylabel {}\n",
+                       fmt::join(tics, ", "), static_cast<double>(levels.size()) - 0.5,
+                       gp_quote(first[r].name));
+    } else {
+      s += "set ytics auto\nset autoscale y\n";
+      s += fmt::format("set ylabel {}\n", gp_quote(axis_label(first[r])));
+    }
+    s += r + 1 == panels ? fmt::format("set xlabel {}\n", gp_quote(key)) : "unset xlabel\n";
+    s += fmt::format("plot {} index {} using 1:2 with linespoints lw 2 pt 7 lc rgb '{}'\n", d, r,
+                     palette_colour(r));
+  }
+  s += "unset multiplot\n";
+  s += close_outputs();
+  plot_support::render({}, files, s, data);
+}
+
+}  // namespace pendular
