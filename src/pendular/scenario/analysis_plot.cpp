@@ -71,17 +71,36 @@ void plot_time_series(const AnalysisTable& table, const std::vector<SeriesCurve>
 }
 
 void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
+                const std::vector<std::string>& shown, const std::string& x_result,
                 const fs::path& dir) {
   if (points.empty() || points.front().results.empty()) return;
   const PlotFiles files = files_for(dir / "study.png", dir / "study.svg");
-  const bool numeric = std::all_of(points.begin(), points.end(), [](const StudyPoint& p) {
-    return number_of(p.value).has_value();
-  });
+  const std::vector<AnalysisResult>& all = points.front().results;
+  const auto index_of = [&](const std::string& name) -> std::optional<std::size_t> {
+    for (std::size_t r = 0; r < all.size(); ++r)
+      if (all[r].name == name) return r;
+    return std::nullopt;
+  };
+  const std::optional<std::size_t> x_index =
+      x_result.empty() ? std::nullopt : index_of(x_result);
+  const bool numeric =
+      x_index.has_value() || std::all_of(points.begin(), points.end(), [](const StudyPoint& p) {
+        return number_of(p.value).has_value();
+      });
   const auto x_of = [&](std::size_t i) {
+    if (x_index) return points[i].results[*x_index].value;
     return numeric ? *number_of(points[i].value) : static_cast<double>(i);
   };
-  const std::vector<AnalysisResult>& first = points.front().results;
-  const std::size_t panels = first.size();
+  const std::string x_label = x_index ? axis_label(all[*x_index]) : key;
+  std::vector<std::size_t> panel_results;
+  for (std::size_t r = 0; r < all.size(); ++r) {
+    const bool listed = shown.empty() ? r != x_index
+                                      : std::find(shown.begin(), shown.end(), all[r].name) !=
+                                            shown.end();
+    if (listed) panel_results.push_back(r);
+  }
+  if (panel_results.empty()) return;
+  const std::size_t panels = panel_results.size();
   std::string data = fmt::format("# pendular {}: study of {}\n", version, key);
   std::string s = open_outputs(fmt::format("study of {}", key), files.script, files.png, files.svg,
                                900, static_cast<int>(std::min<std::size_t>(panels, 4) * 260 + 80));
@@ -99,9 +118,11 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
                      static_cast<double>(points.size()) - 0.5);
   }
   const std::string d = gp_quote(files.data.filename().string());
-  for (std::size_t r = 0; r < panels; ++r) {
-    data += fmt::format("\n\n# index {}: {}\n", r, first[r].name);
-    const bool categorical = !first[r].text.empty();
+  for (std::size_t panel = 0; panel < panels; ++panel) {
+    const std::size_t r = panel_results[panel];
+    const AnalysisResult& first = all[r];
+    data += fmt::format("\n\n# index {}: {}\n", panel, first.name);
+    const bool categorical = !first.text.empty();
     std::vector<std::string> levels;
     for (std::size_t i = 0; i < points.size(); ++i) {
       if (r >= points[i].results.size()) continue;
@@ -120,14 +141,15 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
         tics.push_back(fmt::format("{} {}", gp_quote(levels[l]), l));
       s += fmt::format("set ytics ({})\nset yrange [-0.5:{}]\nset ylabel {}\n",
                        fmt::join(tics, ", "), static_cast<double>(levels.size()) - 0.5,
-                       gp_quote(first[r].name));
+                       gp_quote(first.name));
     } else {
       s += "set ytics auto\nset autoscale y\n";
-      s += fmt::format("set ylabel {}\n", gp_quote(axis_label(first[r])));
+      s += fmt::format("set ylabel {}\n", gp_quote(axis_label(first)));
     }
-    s += r + 1 == panels ? fmt::format("set xlabel {}\n", gp_quote(key)) : "unset xlabel\n";
-    s += fmt::format("plot {} index {} using 1:2 with linespoints lw 2 pt 7 lc rgb '{}'\n", d, r,
-                     palette_colour(r));
+    s += panel + 1 == panels ? fmt::format("set xlabel {}\n", gp_quote(x_label))
+                             : std::string{"unset xlabel\n"};
+    s += fmt::format("plot {} index {} using 1:2 with linespoints lw 2 pt 7 lc rgb '{}'\n", d,
+                     panel, palette_colour(panel));
   }
   s += "unset multiplot\n";
   s += close_outputs();

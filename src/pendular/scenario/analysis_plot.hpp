@@ -30,7 +30,10 @@ struct StudyPoint {
 /// DIR/study.png/.svg: one panel per result (numbers on a linear axis, categories as labelled
 /// levels) against the studied value (numeric axis if every value is a number, else one tic per
 /// value).
+/// `shown` selects the results to plot (empty: all); a non-empty `x_result` names a numeric
+/// result to use as the x axis instead of the value.
 void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
+                const std::vector<std::string>& shown, const std::string& x_result,
                 const std::filesystem::path& dir);
 
 }  // namespace pendular

@@ -295,6 +295,13 @@ StudySpec read_study(TomlTableReader& r) {
   study.where = r.where("key");
   study.key = r.text("key", std::nullopt);
   study.values = r.scalar_list("values");
+  if (r.has("plot")) {
+    for (std::string name : r.scalar_list("plot")) {
+      if (name.size() < 2 || name.front() != '"') r.fail("plot", "expected result names");
+      study.plot.push_back(name.substr(1, name.size() - 2));
+    }
+  }
+  study.x_result = r.text("x", "");
   r.finish();
   return study;
 }

@@ -54,6 +54,10 @@ struct OutputSpec {
 struct StudySpec {
   std::string key;
   std::vector<std::string> values;  ///< TOML text of each value (strings quoted)
+  /// Results plotted in study.png (empty: all but x_result); a result name may not be checked
+  /// until the first run ends, as results are known only then.
+  std::vector<std::string> plot;
+  std::string x_result;  ///< a numeric result used as the x axis instead of the value (optional)
   std::string where;                ///< file:line:col of the key, for messages
 };
 

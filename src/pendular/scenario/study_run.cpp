@@ -104,7 +104,7 @@ StudySummary run_study(
   }
   if (!summary.interrupted && options.plot && study.analysis != nullptr) {
     if (gnuplot_available()) {
-      plot_study(summary.points, st.key, study.output.directory);
+      plot_study(summary.points, st.key, st.plot, st.x_result, study.output.directory);
     } else {
       summary.warnings.emplace_back("gnuplot not found: study.png not plotted");
     }
