@@ -21,6 +21,8 @@ add_library(pendular_core
   pendular/scenario/scenario_setup.cpp
   pendular/scenario/scenario_run.cpp
   pendular/scenario/analysis.cpp
+  pendular/scenario/analysis_discharge.cpp
+  pendular/scenario/analysis_repose_angle.cpp
   pendular/io/options.cpp
   pendular/io/config.cpp
   pendular/io/atomic_file.cpp

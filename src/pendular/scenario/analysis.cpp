@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include "pendular/io/toml_reader.hpp"
+#include "pendular/scenario/analysis_discharge.hpp"
+#include "pendular/scenario/analysis_repose_angle.hpp"
 
 namespace pendular {
 
@@ -15,7 +17,10 @@ struct AnalysisKind {
 };
 
 const std::vector<AnalysisKind>& registry() {
-  static const std::vector<AnalysisKind> kinds{};
+  static const std::vector<AnalysisKind> kinds{
+      {"discharge", read_discharge},
+      {"repose_angle", read_repose_angle},
+  };
   return kinds;
 }
 

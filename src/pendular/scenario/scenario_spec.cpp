@@ -198,6 +198,12 @@ Wall read_wall(TomlTableReader& r, std::size_t index, const ScenarioSpec& s) {
     p.normal = normal * (1.0 / norm(normal));
     p.velocity = r.vec3("velocity", Vec3{}, "m/s");
     p.angular_velocity = r.vec3("angular_velocity", Vec3{}, "rad/s");
+    p.hole_radius = r.real("hole_radius", 0.0, non_negative, "m");
+    // The hole's centre is taken on the plane (its projection), the point by default.
+    const Vec3 centre = r.vec3("hole_center", p.point, "m");
+    p.hole_center = centre - p.normal * dot(centre - p.point, p.normal);
+    if (r.has("hole_center") && p.hole_radius == 0.0)
+      r.fail("hole_center", "given without hole_radius", "hole_radius > 0 with it");
     w.shape = p;
   } else {
     CylinderWall c;

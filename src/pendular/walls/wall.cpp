@@ -1,5 +1,7 @@
 #include "pendular/walls/wall.hpp"
 
+#include <cmath>
+
 namespace pendular {
 
 namespace {
@@ -11,7 +13,27 @@ std::optional<WallContactGeometry> plane_contact(const PlaneWall& w, const Vec3&
   WallContactGeometry c;
   c.gap = height - r;
   c.normal = -w.normal;
-  const Vec3 contact_point = x - w.normal * height;
+  Vec3 contact_point = x - w.normal * height;
+  if (w.hole_radius > 0.0) {
+    // The nearest point of the plate: the foot of the perpendicular outside the hole, the
+    // nearest rim point over it; continuous across the rim, so nothing snags there.
+    const Vec3 centre = w.hole_center + w.velocity * t;
+    const Vec3 radial = contact_point - centre;
+    const double rho = norm(radial);
+    if (rho >= w.hole_radius) {
+      c.gap = std::abs(height) - r;
+      if (height < 0.0) c.normal = w.normal;
+    } else {
+      if (rho == 0.0 && height == 0.0) return std::nullopt;  // centred in the hole's plane
+      // On the hole's axis every rim point is nearest; their pull sums to the axial direction.
+      contact_point = rho > 0.0 ? centre + radial * (w.hole_radius / rho)
+                                : x - w.normal * height;
+      const Vec3 to_rim = contact_point - x;
+      const double distance = rho > 0.0 ? norm(to_rim) : std::hypot(height, w.hole_radius);
+      c.gap = distance - r;
+      c.normal = rho > 0.0 ? to_rim * (1.0 / distance) : w.normal * (height > 0.0 ? -1.0 : 1.0);
+    }
+  }
   c.wall_velocity = w.velocity + cross(w.angular_velocity, contact_point - point);
   c.wall_spin = w.angular_velocity;
   return c;

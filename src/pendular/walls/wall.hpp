@@ -2,6 +2,8 @@
 // Walls: infinite planes and cylinders that move (translate) and rotate (about their own normal
 // or axis), touching particles through the dry contact law, Mindlin friction and rolling
 // resistance. A wall acts as a sphere of infinite radius and mass: r_eff = r, m_eff = m.
+// A plane may have a circular hole (a silo's orifice): it is then a plate of zero thickness,
+// touched on either face, and a particle over the hole touches the nearest point of the rim.
 #include <optional>
 #include <string>
 #include <variant>
@@ -17,6 +19,11 @@ struct PlaneWall {
   Vec3 velocity;          ///< m/s, translation of the plane
   Vec3 angular_velocity;  ///< rad/s, spin of the surface about `point` (a turntable); the plane
                           ///< itself stays put, only its surface velocity changes
+  /// m, radius of a circular hole (0: none). With a hole the plane is a thin plate touched on
+  /// both faces (side of the particle's centre); over the hole a particle touches the rim
+  /// circle at its nearest point (an edge contact, r_eff = r as for the face).
+  double hole_radius = 0.0;
+  Vec3 hole_center;  ///< m, the hole's centre at t = 0 (on the plane; moves with it)
 };
 
 struct CylinderWall {
