@@ -18,6 +18,7 @@ add_executable(pendular_tests
   test_insertion.cpp
   test_vtk_output.cpp
   test_flow_scenarios.cpp
+  test_scenario_examples.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)
 target_compile_definitions(pendular_tests PRIVATE

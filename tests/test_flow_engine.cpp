@@ -276,7 +276,7 @@ TEST(FlowTwoSpheres, WetCollisionUnchangedWithFarParticles) {
 Wall floor(double friction, double rolling = 0.0) {
   Wall w;
   w.name = "floor";
-  w.shape = PlaneWall{{0, 0, 0}, {0, 0, 1}, {}, {}};
+  w.shape = PlaneWall{{0, 0, 0}, {0, 0, 1}, {}, {}, 0.0, {}};
   w.material = glass_like();
   w.restitution = 0.5;
   w.friction = friction;

@@ -278,9 +278,9 @@ TEST(Analysis, ReadersDefaultToTheScenarioGeometryAndCheckKeys) {
   s.walls = {Wall{"drum", drum, {}, 0.5, 0.0, 0.0}, Wall{"floor", floor, {}, 0.5, 0.0, 0.0}};
   const auto read = [&](const std::string& text) {
     const toml::table t = toml::parse(text);
-    TomlTableReader r(&t, "a.toml", "analysis");
-    auto a = read_analysis(r, s);
-    r.finish();
+    TomlTableReader reader(&t, "a.toml", "analysis");
+    auto a = read_analysis(reader, s);
+    reader.finish();
     return a;
   };
   EXPECT_EQ(read("kind = 'repose_angle'")->kind(), "repose_angle");
