@@ -97,8 +97,11 @@ TEST(ScenarioExamples, SmallHopperDischargesSteadily) {
   DischargeSettings s;
   const DischargeAnalysis a(s);
   const AnalysisTable table = run_sampled(sim, a, spec.steps, 0.005);
-  for (std::size_t k = 1; k < table.rows.size(); ++k)
-    EXPECT_GE(table.rows[k][0], table.rows[k - 1][0]) << "discharged mass fell at row " << k;
+  // Never decreasing (the mass sum's order follows the particles' slots: round-off only).
+  for (std::size_t k = 1; k < table.rows.size(); ++k) {
+    EXPECT_GE(table.rows[k][1], table.rows[k - 1][1]) << "discharged particles fell at row " << k;
+    EXPECT_GE(table.rows[k][0], table.rows[k - 1][0] * (1.0 - 1e-12)) << "at row " << k;
+  }
   const auto results = a.results(table, sim);
   EXPECT_GT(value_of(results, "mass_flow_rate"), 0.0);
   EXPECT_GT(value_of(results, "discharged_fraction"), 0.05);
