@@ -97,7 +97,7 @@ TEST(PlateWithHole, HoleMovesWithThePlate) {
   PlaneWall p = plate();
   p.velocity = {0.01, 0.0, 0.0};
   const Vec3 x = p.hole_center + Vec3{0.02, 0, 0.2e-3};  // over the hole at t = 2 s
-  EXPECT_GT(contact_at(p, x, 0.0).gap, -r);               // t = 0: the face, 0.2 mm below
+  EXPECT_GT(contact_at(p, x, 0.0).gap, -r);              // t = 0: the face, 0.2 mm below
   EXPECT_NEAR(contact_at(p, x, 0.0).gap, 0.2e-3 - r, 1e-15);
   EXPECT_NEAR(contact_at(p, x, 2.0).gap, std::hypot(hole, 0.2e-3) - r, 1e-15);
 }

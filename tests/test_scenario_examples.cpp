@@ -66,11 +66,11 @@ double value_of(const std::vector<AnalysisResult>& results, const std::string& n
 
 TEST(ScenarioExamples, SmallDryDrumReachesARepose) {
   // 500 beads in a drum of half the radius, 0.4 s (the surface needs ~0.2 s to tilt).
-  const ScenarioSpec spec = small_version(
-      "rotating-drum.toml",
-      {{"radius = 0.030", "radius = 0.015"}, {"radius = 0.0285", "radius = 0.0135"},
-       {"count = 2000", "count = 500"}},
-      {"simulation.duration=0.4", "simulation.threads=1"});
+  const ScenarioSpec spec = small_version("rotating-drum.toml",
+                                          {{"radius = 0.030", "radius = 0.015"},
+                                           {"radius = 0.0285", "radius = 0.0135"},
+                                           {"count = 2000", "count = 500"}},
+                                          {"simulation.duration=0.4", "simulation.threads=1"});
   FlowSimulation sim = make_flow_simulation(spec);
   ReposeAngleSettings s;
   s.axis = {0, 1, 0};

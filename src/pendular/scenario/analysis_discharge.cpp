@@ -71,8 +71,7 @@ std::vector<AnalysisResult> DischargeAnalysis::results(const AnalysisTable& tabl
           {"fit_intercept", line.intercept, "kg", ""}};
 }
 
-void DischargeAnalysis::plot(const AnalysisTable& table,
-                             const std::vector<AnalysisResult>& results,
+void DischargeAnalysis::plot(const AnalysisTable& table, const std::vector<AnalysisResult>& results,
                              const std::filesystem::path& dir) const {
   const PlotFiles files = plot_support::files_for(dir / "discharge.png", dir / "discharge.svg");
   const double rate = result_value(results, "mass_flow_rate");
@@ -99,9 +98,10 @@ void DischargeAnalysis::plot(const AnalysisTable& table,
   s += "set key top left box opaque\n";
   s += "set xlabel 'time t (s)'\nset ylabel 'discharged mass (g)'\n";
   s += fmt::format("set xrange [0:{:.6g}]\n", t_end);
-  s += fmt::format("set title {}\n", plot_support::gp_quote(fmt::format(
-                                         "mass flow rate W = {:.4g} g/s (fit from {:.3g} to {:.3g} s)",
-                                         rate * 1e3, from, to)));
+  s += fmt::format(
+      "set title {}\n",
+      plot_support::gp_quote(fmt::format(
+          "mass flow rate W = {:.4g} g/s (fit from {:.3g} to {:.3g} s)", rate * 1e3, from, to)));
   const std::string d = plot_support::gp_quote(files.data.filename().string());
   s += fmt::format(
       "plot {} index 0 using 1:2 with lines lw 2 lc rgb '{}' title 'discharged mass', \\\n     "

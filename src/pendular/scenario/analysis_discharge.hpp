@@ -12,9 +12,9 @@
 namespace pendular {
 
 struct DischargeSettings {
-  Vec3 outlet_point;        ///< m, a point of the outlet plane
+  Vec3 outlet_point;            ///< m, a point of the outlet plane
   Vec3 outlet_normal{0, 0, 1};  ///< unit, pointing into the silo
-  double fit_from = 0.2;    ///< fraction of the final discharged mass
+  double fit_from = 0.2;        ///< fraction of the final discharged mass
   double fit_to = 0.8;
 };
 

@@ -120,9 +120,8 @@ void ReposeAngleAnalysis::plot(const AnalysisTable& table,
   const double mean = value("repose_angle");
   const double sd = value("repose_angle_std");
   const double from = value("average_from");
-  std::string data =
-      fmt::format("# pendular {}: dynamic angle of repose\n# columns: time (s), angle (deg)\n",
-                  version);
+  std::string data = fmt::format(
+      "# pendular {}: dynamic angle of repose\n# columns: time (s), angle (deg)\n", version);
   double sign = 0.0;
   for (std::size_t k = 0; k < table.time.size(); ++k) {
     const double a = table.rows[k].empty() ? nan : table.rows[k][0];

@@ -26,8 +26,7 @@ std::optional<WallContactGeometry> plane_contact(const PlaneWall& w, const Vec3&
     } else {
       if (rho == 0.0 && height == 0.0) return std::nullopt;  // centred in the hole's plane
       // On the hole's axis every rim point is nearest; their pull sums to the axial direction.
-      contact_point = rho > 0.0 ? centre + radial * (w.hole_radius / rho)
-                                : x - w.normal * height;
+      contact_point = rho > 0.0 ? centre + radial * (w.hole_radius / rho) : x - w.normal * height;
       const Vec3 to_rim = contact_point - x;
       const double distance = rho > 0.0 ? norm(to_rim) : std::hypot(height, w.hole_radius);
       c.gap = distance - r;
