@@ -28,6 +28,8 @@ add_library(pendular_core
   pendular/scenario/analysis_support.cpp
   pendular/scenario/analysis_chain_outcome.cpp
   pendular/scenario/analysis_restitution.cpp
+  pendular/scenario/analysis_discharge.cpp
+  pendular/scenario/analysis_repose_angle.cpp
   pendular/io/options.cpp
   pendular/io/config.cpp
   pendular/io/atomic_file.cpp
