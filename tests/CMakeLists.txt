@@ -17,6 +17,7 @@ add_executable(pendular_tests
   test_cli_run.cpp
   test_insertion.cpp
   test_vtk_output.cpp
+  test_scenario_studies.cpp
   test_flow_scenarios.cpp
   test_scenario_examples.cpp
 )

@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include "pendular/io/toml_reader.hpp"
-#include "pendular/scenario/analysis_kinds.hpp"
 #include "pendular/scenario/analysis_discharge.hpp"
+#include "pendular/scenario/analysis_kinds.hpp"
 #include "pendular/scenario/analysis_repose_angle.hpp"
 
 namespace pendular {

@@ -81,8 +81,7 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
       if (all[r].name == name) return r;
     return std::nullopt;
   };
-  const std::optional<std::size_t> x_index =
-      x_result.empty() ? std::nullopt : index_of(x_result);
+  const std::optional<std::size_t> x_index = x_result.empty() ? std::nullopt : index_of(x_result);
   const bool numeric =
       x_index.has_value() || std::all_of(points.begin(), points.end(), [](const StudyPoint& p) {
         return number_of(p.value).has_value();
@@ -94,9 +93,9 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
   const std::string x_label = x_index ? axis_label(all[*x_index]) : key;
   std::vector<std::size_t> panel_results;
   for (std::size_t r = 0; r < all.size(); ++r) {
-    const bool listed = shown.empty() ? r != x_index
-                                      : std::find(shown.begin(), shown.end(), all[r].name) !=
-                                            shown.end();
+    const bool listed = shown.empty()
+                            ? r != x_index
+                            : std::find(shown.begin(), shown.end(), all[r].name) != shown.end();
     if (listed) panel_results.push_back(r);
   }
   if (panel_results.empty()) return;

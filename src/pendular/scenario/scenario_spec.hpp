@@ -58,7 +58,7 @@ struct StudySpec {
   /// until the first run ends, as results are known only then.
   std::vector<std::string> plot;
   std::string x_result;  ///< a numeric result used as the x axis instead of the value (optional)
-  std::string where;                ///< file:line:col of the key, for messages
+  std::string where;     ///< file:line:col of the key, for messages
 };
 
 struct ScenarioSpec {
