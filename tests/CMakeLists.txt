@@ -17,6 +17,7 @@ add_executable(pendular_tests
   test_cli_run.cpp
   test_insertion.cpp
   test_vtk_output.cpp
+  test_wet_walls.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)
 target_compile_definitions(pendular_tests PRIVATE

@@ -1,6 +1,6 @@
 // Checkpoints of the many-particle engine: everything that determines the next step (particles
 // in slot order, forces included, the neighbour list with its history and reference positions,
-// wall contacts) in a little-endian binary file, so that a restarted run continues bit for bit.
+// wall links with their liquid and the walls' film reservoirs) in a little-endian binary file, so that a restarted run continues bit for bit.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -19,7 +19,7 @@ namespace pendular {
 namespace {
 
 constexpr std::string_view magic = "PENDULAR-CHECKPOINT\n";
-constexpr std::uint32_t format_version = 2;
+constexpr std::uint32_t format_version = 3;  // 3: wall liquid links and reservoirs
 
 }  // namespace
 
@@ -168,8 +168,12 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
       w.value(id);
       w.value(s.tangential_spring);
       w.value(s.last_step);
+      w.value(static_cast<std::uint8_t>(s.in_contact));
+      w.state(s.liquid.pair);
+      w.value(s.liquid.particle_share);
     }
   }
+  w.array(wall_film_taken_);
   w.text(magic);
 }
 
@@ -245,9 +249,14 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
       WallContactState s;
       s.tangential_spring = r.value<Vec3>();
       s.last_step = r.value<std::uint64_t>();
+      s.in_contact = r.value<std::uint8_t>() != 0;
+      s.liquid.pair = r.state();
+      s.liquid.particle_share = r.value<double>();
       states.emplace(id, s);
     }
   }
+  std::vector<double> wall_film_taken = r.array<double>();
+  if (wall_film_taken.size() != walls_.size()) r.corrupt();
   if (r.text() != magic || !r.at_end()) r.corrupt();
 
   particles_ = std::move(p);
@@ -255,6 +264,7 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   angular_velocity_estimate_.resize(n);
   list_.restore(std::move(list));
   wall_states_ = std::move(walls);
+  wall_film_taken_ = std::move(wall_film_taken);
   time_ = time;
   step_count_ = steps;
   reach_ = reach;

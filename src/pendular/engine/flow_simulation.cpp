@@ -33,7 +33,8 @@ FlowSimulation::FlowSimulation(ParticleStore particles, MaterialPairTable materi
       model_(model),
       walls_(std::move(walls)),
       wall_states_(walls_.size()),
-      settings_(settings) {
+      settings_(settings),
+      wall_film_taken_(walls_.size(), 0.0) {
   settings_.threads = std::max(1, settings_.threads);
   wet_ = !std::holds_alternative<DryModel>(model_);
   for (const Wall& w : walls_) {
@@ -122,48 +123,93 @@ void FlowSimulation::step() {
   compute_forces(true);
 }
 
-template <ContactLaw Law>
-void FlowSimulation::add_wall_forces(std::size_t k, const Law& law,
-                                     std::vector<CreatedWallContact>& created) {
+template <class Model, ContactLaw Law>
+FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Model& model,
+                                                         const Law& law,
+                                                         std::vector<CreatedWallContact>& created,
+                                                         std::vector<double>& taken) {
   ParticleStore& p = particles_;
+  WallJump jump;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const auto contact = wall_contact(walls_[w].shape, p.position[k], p.radius[k], time_);
-    if (!contact || contact->gap >= 0.0) continue;
+    if (!contact) continue;  // on a cylinder's axis: a link there ends (end_wall_links)
+    WallLiquid liquid{p.liquid_volume[k], walls_[w].film_thickness, taken[w]};
+    // Beyond the reach no link can exist (one that did ends in end_wall_links): no lookup.
+    if (contact->gap >= wall_reach(model, p.radius[k], liquid)) continue;
     const PairMaterial& m = wall_materials_[w][p.material[k]];
-    // The wall is a sphere of infinite radius and mass: r_eff = r, m_eff = m, and the contact
+    // The wall is a sphere of infinite radius and mass (liquid/wall_liquid.hpp), and the contact
     // point lies one radius from the centre.
     PairGeometry g;
     g.normal = contact->normal;
     g.gap = contact->gap;
     g.distance = p.radius[k] + contact->gap;
-    g.radius_i = p.radius[k];
-    g.effective_radius = p.radius[k];
-    g.effective_mass = p.mass[k];
+    set_wall_pair_radii(g, p.radius[k], p.mass[k]);
     g.lever_arm_i = p.radius[k];
     g.relative_velocity = velocity_estimate_[k] - contact->wall_velocity;
     g.approach_speed = dot(g.relative_velocity, g.normal);
     g.tangential_velocity = g.relative_velocity - g.normal * g.approach_speed +
                             cross(angular_velocity_estimate_[k] * p.radius[k], g.normal);
-    const double overlap = -g.gap;
-    const double normal = law.normal_force(g, m, overlap);
     auto& states = wall_states_[w];
     const auto it = states.find(p.id[k]);  // concurrent lookups only; inserts come after the loop
     WallContactState fresh;
     WallContactState& state = it != states.end() ? it->second : fresh;
-    state.last_step = step_count_;
+    const bool touching = g.gap < 0.0;
+    double normal = 0.0;
     Vec3 tangential;
-    if (m.friction > 0.0) {
-      tangential = mindlin_tangential_force(g, m, overlap, normal, state.tangential_spring,
-                                            settings_.time_step);
+    if (touching) {
+      normal = law.normal_force(g, m, -g.gap);
+      if (m.friction > 0.0) {
+        tangential = mindlin_tangential_force(g, m, -g.gap, normal, state.tangential_spring,
+                                              settings_.time_step);
+      }
+    } else {
+      state.tangential_spring = {};
     }
+    const PairResponse r =
+        wall_liquid_response(model, g, m, state.liquid, liquid, settings_.time_step);
+    if (!touching && r.finished) continue;  // nothing acts; an existing link ends
+    state.in_contact = touching;
+    state.last_step = step_count_;
     if (it == states.end()) created.push_back({w, p.id[k], fresh});
-    p.force[k] += tangential - g.normal * normal;
+    tangential += r.tangential;
+    p.force[k] += tangential - g.normal * (normal + r.viscous + r.capillary);
     p.torque[k] += cross(g.normal, tangential) * g.lever_arm_i;
-    if (m.rolling_friction > 0.0) {
+    if (touching && m.rolling_friction > 0.0) {
       p.torque[k] += rolling_resistance_torque(angular_velocity_estimate_[k] - contact->wall_spin,
                                                m, g.effective_radius, normal);
     }
+    if (r.impulse != 0.0) {
+      // As the pair rebounds: a jump at impulse_lead_time before the end of the step.
+      const Vec3 dv = g.normal * (-r.impulse * p.inverse_mass[k]);
+      jump.velocity += dv;
+      jump.position += dv * r.impulse_lead_time;
+    }
   }
+  return jump;
+}
+
+void FlowSimulation::end_wall_links() {
+  // Links not kept this evaluation end. One that still holds a bridge (the particle jumped past
+  // the reach, or sits on a cylinder's axis) gives its liquid back here, in id order.
+  std::vector<std::pair<ParticleId, double>> returned;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    std::vector<std::pair<ParticleId, const WallLiquidState*>> orphans;
+    for (const auto& [id, st] : wall_states_[w])
+      if (st.last_step != step_count_ && st.liquid.pair.bridge_formed)
+        orphans.emplace_back(id, &st.liquid);
+    std::sort(orphans.begin(), orphans.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [id, st] : orphans) {
+      wall_film_taken_[w] -= st->pair.bridge_volume - st->particle_share;
+      returned.emplace_back(id, st->particle_share);
+    }
+    std::erase_if(wall_states_[w],
+                  [&](const auto& entry) { return entry.second.last_step != step_count_; });
+  }
+  if (returned.empty()) return;
+  std::unordered_map<ParticleId, std::size_t> slot;
+  for (std::size_t k = 0; k < particles_.size(); ++k) slot.emplace(particles_.id[k], k);
+  for (const auto& [id, volume] : returned) particles_.liquid_volume[slot.at(id)] += volume;
 }
 
 void FlowSimulation::compute_forces(bool closing_kick) {
@@ -171,14 +217,21 @@ void FlowSimulation::compute_forces(bool closing_kick) {
   const double h = 0.5 * settings_.time_step;
   created_.resize(static_cast<std::size_t>(settings_.threads));
   for (auto& c : created_) c.clear();
+  wall_taken_change_.resize(static_cast<std::size_t>(settings_.threads));
+  for (auto& c : wall_taken_change_) c.assign(walls_.size(), 0.0);
   std::visit(
       [&](const auto& model, const auto& law) {
         const auto finish = [&](std::size_t q, std::size_t thread) {
-          if (!walls_.empty()) add_wall_forces(q, law, created_[thread]);
+          WallJump jump;
+          if (!walls_.empty())
+            jump = add_wall_forces(q, model, law, created_[thread], wall_taken_change_[thread]);
           if (closing_kick) {
             p.velocity[q] += p.force[q] * (h * p.inverse_mass[q]);
             p.angular_velocity[q] += p.torque[q] * (h * p.inverse_inertia(q));
           }
+          // A rebound is a jump, not a force of the step: after the closing kick, as the pairs'.
+          p.velocity[q] += jump.velocity;
+          p.position[q] += jump.position;
         };
         accumulate_list_pair_forces(model, law, p, velocity_estimate_, angular_velocity_estimate_,
                                     list_, materials_, settings_.time_step, reach_, wet_,
@@ -189,8 +242,9 @@ void FlowSimulation::compute_forces(bool closing_kick) {
   // New contacts enter and ended ones leave the maps outside the parallel loop.
   for (auto& per_thread : created_)
     for (const CreatedWallContact& c : per_thread) wall_states_[c.wall].emplace(c.id, c.state);
-  for (auto& states : wall_states_)
-    std::erase_if(states, [&](const auto& entry) { return entry.second.last_step != step_count_; });
+  for (const auto& per_thread : wall_taken_change_)  // thread order: reproducible sums
+    for (std::size_t w = 0; w < walls_.size(); ++w) wall_film_taken_[w] += per_thread[w];
+  end_wall_links();
 }
 
 FlowStatistics FlowSimulation::statistics() const {
@@ -216,7 +270,18 @@ FlowStatistics FlowSimulation::statistics() const {
     }
     if (st.in_contact || st.bridge_formed) ++linked;
   }
-  for (const auto& states : wall_states_) s.wall_contacts += states.size();
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    // In id order, so that a restarted run (maps rebuilt in another order) sums the same bits.
+    std::vector<std::pair<ParticleId, double>> bridges;
+    for (const auto& [id, st] : wall_states_[w]) {
+      if (st.in_contact) ++s.wall_contacts;
+      if (st.liquid.pair.bridge_formed) bridges.emplace_back(id, st.liquid.pair.bridge_volume);
+    }
+    std::sort(bridges.begin(), bridges.end());
+    s.wall_bridges += bridges.size();
+    for (const auto& b : bridges) s.wall_bridge_liquid += b.second;
+    s.wall_film_taken += wall_film_taken_[w];
+  }
   if (!p.empty())
     s.mean_coordination = 2.0 * static_cast<double>(linked) / static_cast<double>(p.size());
   return s;

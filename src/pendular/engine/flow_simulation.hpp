@@ -14,6 +14,7 @@
 #include "pendular/core/particle_store.hpp"
 #include "pendular/force/list_pair_loop.hpp"
 #include "pendular/liquid/pair_model.hpp"
+#include "pendular/liquid/wall_liquid.hpp"
 #include "pendular/neighbor/domain.hpp"
 #include "pendular/neighbor/verlet_list.hpp"
 #include "pendular/walls/wall.hpp"
@@ -30,10 +31,12 @@ struct FlowSettings {
   int threads = 1;
 };
 
-/// History of one particle's contact with one wall.
+/// History of one particle's link with one wall: solid contact, bridge or film overlap.
 struct WallContactState {
   Vec3 tangential_spring;       ///< m
-  std::uint64_t last_step = 0;  ///< step of the last evaluation in contact
+  std::uint64_t last_step = 0;  ///< step of the last evaluation that kept the link
+  bool in_contact = false;      ///< solids overlapped at the last evaluation
+  WallLiquidState liquid;       ///< the wet model's bridge or film history
 };
 
 /// Global quantities of the current state (the CSV time series).
@@ -44,10 +47,15 @@ struct FlowStatistics {
   double max_speed = 0.0;             ///< m/s
   std::size_t contacts = 0;           ///< solid particle-particle contacts
   std::size_t bridges = 0;            ///< liquid bridges
-  std::size_t wall_contacts = 0;
-  double film_liquid = 0.0;        ///< m^3 in films
-  double bridge_liquid = 0.0;      ///< m^3 in bridges
-  double mean_coordination = 0.0;  ///< (2 contacts-or-bridges) / particles
+  std::size_t wall_contacts = 0;    ///< solid particle-wall contacts
+  double film_liquid = 0.0;         ///< m^3 in films
+  double bridge_liquid = 0.0;       ///< m^3 in bridges
+  double mean_coordination = 0.0;   ///< (2 contacts-or-bridges) / particles
+  std::size_t wall_bridges = 0;     ///< particle-wall liquid bridges
+  double wall_bridge_liquid = 0.0;  ///< m^3 in particle-wall bridges
+  /// m^3 net taken from the walls' films: film + bridge + wall-bridge liquid minus this is
+  /// conserved
+  double wall_film_taken = 0.0;
 };
 
 class FlowSimulation {
@@ -69,6 +77,10 @@ class FlowSimulation {
   /// Solid contacts plus bridges of each particle (slot order).
   [[nodiscard]] std::vector<std::uint32_t> coordination() const;
   [[nodiscard]] std::size_t dropped_states() const noexcept { return dropped_states_; }
+  /// m^3 net taken from each wall's film (wall order).
+  [[nodiscard]] const std::vector<double>& wall_film_taken() const noexcept {
+    return wall_film_taken_;
+  }
   /// Elastic (spring) part of the solid normal force of list pair k now, N; 0 without overlap.
   [[nodiscard]] double elastic_contact_force(std::size_t k) const;
 
@@ -89,8 +101,15 @@ class FlowSimulation {
   void start_force_evaluation(std::size_t k) noexcept;
   /// Pair and wall forces; with `closing_kick` also the step's second half kick.
   void compute_forces(bool closing_kick);
-  template <ContactLaw Law>
-  void add_wall_forces(std::size_t k, const Law& law, std::vector<CreatedWallContact>& created);
+  /// Velocity and position jumps of one particle from wall rebounds (Davis impulses).
+  struct WallJump {
+    Vec3 velocity;
+    Vec3 position;
+  };
+  template <class Model, ContactLaw Law>
+  WallJump add_wall_forces(std::size_t k, const Model& model, const Law& law,
+                           std::vector<CreatedWallContact>& created, std::vector<double>& taken);
+  void end_wall_links();
   [[nodiscard]] double compute_reach() const;
 
   ParticleStore particles_;
@@ -104,6 +123,8 @@ class FlowSimulation {
   VerletList list_;
   ListLoopScratch scratch_;
   std::vector<std::vector<CreatedWallContact>> created_;  ///< per thread, this evaluation
+  std::vector<std::vector<double>> wall_taken_change_;    ///< [thread][wall], this evaluation
+  std::vector<double> wall_film_taken_;                   ///< [wall], m^3
   std::vector<Vec3> velocity_estimate_;
   std::vector<Vec3> angular_velocity_estimate_;
   double reach_ = 0.0;

@@ -69,8 +69,33 @@ struct DavisModelBase {
   [[nodiscard]] PairResponse evaluate(const Law& /*law*/, const PairGeometry& g,
                                       const PairMaterial& m, PairState& state, PairLiquid& l,
                                       double dt) const noexcept {
-    PairResponse r;
+    return film_response(g, m, state, film_gap(g, l), dt);
+  }
+
+  /// True if the pair can never reach the rebound gap (approaching) or the film edge H
+  /// (separating): the lubrication force is the only force, and crossing gaps a..b takes the
+  /// momentum int c(h) dh. For davis-pgt h_g only shrinks as the pair slows, so the current h_g
+  /// is an upper bound of the gap it must reach.
+  [[nodiscard]] bool provably_bound(const PairGeometry& g, const PairState&,
+                                    const PairLiquid& l) const noexcept {
     const double film = film_gap(g, l);
+    if (film <= 0.0 || g.gap >= film || g.gap <= 0.0) return false;
+    const double c = viscous_prefactor(liquid.viscosity, g.effective_radius);
+    const double u = g.approach_speed;
+    const double momentum = g.effective_mass * std::abs(u);
+    if (u > 0.0) {
+      const double h_min = rebound_gap.at(film, u, liquid, g.effective_radius);
+      return h_min < g.gap && momentum < c * davis_phi_integral(h_min, g.gap, film);
+    }
+    return momentum < c * davis_phi_integral(g.gap, film, film);
+  }
+
+  /// Lubrication and rebound across a film gap H = `film` (the two films' thicknesses), shared
+  /// by the pair evaluation and the particle-wall film (liquid/wall_liquid.hpp).
+  [[nodiscard]] PairResponse film_response(const PairGeometry& g, const PairMaterial& m,
+                                           PairState& state, double film,
+                                           double dt) const noexcept {
+    PairResponse r;
     if (film <= 0.0 || g.gap >= film) {
       r.finished = true;
       return r;
@@ -101,24 +126,6 @@ struct DavisModelBase {
     }
     state.has_previous_margin = true;
     return r;
-  }
-
-  /// True if the pair can never reach the rebound gap (approaching) or the film edge H
-  /// (separating): the lubrication force is the only force, and crossing gaps a..b takes the
-  /// momentum int c(h) dh. For davis-pgt h_g only shrinks as the pair slows, so the current h_g
-  /// is an upper bound of the gap it must reach.
-  [[nodiscard]] bool provably_bound(const PairGeometry& g, const PairState&,
-                                    const PairLiquid& l) const noexcept {
-    const double film = film_gap(g, l);
-    if (film <= 0.0 || g.gap >= film || g.gap <= 0.0) return false;
-    const double c = viscous_prefactor(liquid.viscosity, g.effective_radius);
-    const double u = g.approach_speed;
-    const double momentum = g.effective_mass * std::abs(u);
-    if (u > 0.0) {
-      const double h_min = rebound_gap.at(film, u, liquid, g.effective_radius);
-      return h_min < g.gap && momentum < c * davis_phi_integral(h_min, g.gap, film);
-    }
-    return momentum < c * davis_phi_integral(g.gap, film, film);
   }
 };
 

@@ -139,13 +139,8 @@ struct NaseBridgeModel {
     } else if (!within_rupture_distance(g, state.bridge_volume)) {
       rupture_bridge(state, liquid, g.radius_i, g.radius_j);
     }
-    if (state.bridge_formed && state.bridge_volume >= min_active_bridge_volume) {
-      const double h_floor = floor_gap(g);
-      r.viscous = viscous_prefactor(params.liquid.viscosity, g.effective_radius) *
-                  g.approach_speed * nase_phi(state.in_contact ? h_floor : g.gap, h_floor);
-      if (params.capillary) r.capillary = capillary_force(g, state.bridge_volume);
-      r.tangential = g.tangential_velocity * -tangential_damping(g, state.in_contact);
-    }
+    if (state.bridge_formed && state.bridge_volume >= min_active_bridge_volume)
+      add_bridge_forces(g, state.in_contact, state.bridge_volume, r);
     r.finished = !state.bridge_formed && !state.in_contact;
     return r;
   }
@@ -188,6 +183,17 @@ struct NaseBridgeModel {
       work += weight * -capillary_force(at, bridge_volume);
     }
     return work * step / 3.0;
+  }
+
+  /// The liquid forces of a bridge of volume V (viscous, capillary, tangential viscous), shared
+  /// by the pair evaluation and the particle-wall bridge (liquid/wall_liquid.hpp).
+  void add_bridge_forces(const PairGeometry& g, bool in_contact, double bridge_volume,
+                         PairResponse& r) const noexcept {
+    const double h_floor = floor_gap(g);
+    r.viscous = viscous_prefactor(params.liquid.viscosity, g.effective_radius) * g.approach_speed *
+                nase_phi(in_contact ? h_floor : g.gap, h_floor);
+    if (params.capillary) r.capillary = capillary_force(g, bridge_volume);
+    r.tangential = g.tangential_velocity * -tangential_damping(g, in_contact);
   }
 };
 

@@ -55,15 +55,19 @@ std::size_t peak_resident_bytes() {
 
 constexpr std::string_view series_header =
     "time,kinetic_energy,translational_energy,rotational_energy,potential_energy,max_speed,"
-    "contacts,bridges,wall_contacts,film_liquid,bridge_liquid,total_liquid,mean_coordination\n";
+    "contacts,bridges,wall_contacts,film_liquid,bridge_liquid,total_liquid,mean_coordination,"
+    "wall_bridges,wall_bridge_liquid,wall_film_taken\n";
 
+/// total_liquid counts films, pair bridges and wall bridges; minus wall_film_taken (what the
+/// walls' films gave, net) it is conserved.
 std::string series_row(double t, const FlowStatistics& s) {
   return fmt::format(
       "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.12g},{:.12g},{:.15g},"
-      "{:.6g}\n",
+      "{:.6g},{},{:.12g},{:.15g}\n",
       t, s.translational_energy + s.rotational_energy, s.translational_energy, s.rotational_energy,
       s.potential_energy, s.max_speed, s.contacts, s.bridges, s.wall_contacts, s.film_liquid,
-      s.bridge_liquid, s.film_liquid + s.bridge_liquid, s.mean_coordination);
+      s.bridge_liquid, s.film_liquid + s.bridge_liquid + s.wall_bridge_liquid,
+      s.mean_coordination, s.wall_bridges, s.wall_bridge_liquid, s.wall_film_taken);
 }
 
 /// The rows of an earlier run's series up to time t (a restart rewrites what came after).
@@ -256,7 +260,10 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
                 {"wall_contacts", s.wall_contacts},
                 {"film_liquid", s.film_liquid},
                 {"bridge_liquid", s.bridge_liquid},
-                {"mean_coordination", s.mean_coordination}};
+                {"mean_coordination", s.mean_coordination},
+                {"wall_bridges", s.wall_bridges},
+                {"wall_bridge_liquid", s.wall_bridge_liquid},
+                {"wall_film_taken", s.wall_film_taken}};
   write_file_atomically(dir / summary_file_name, j.dump(2) + "\n");
   return summary;
 }

@@ -219,6 +219,8 @@ Wall read_wall(TomlTableReader& r, std::size_t index, const ScenarioSpec& s) {
   w.restitution = r.real("restitution", s.restitution, {0.0, 1.0, false, true}, "-");
   w.friction = r.real("friction", s.friction, {0.0, 10.0}, "-");
   w.rolling_friction = r.real("rolling_friction", s.rolling_friction, {0.0, 1.0}, "-");
+  // The wall's liquid film (docs/scenarios.md "Wet walls"); 0 is a dry wall.
+  w.film_thickness = r.real("film_thickness", 0.0, {0.0, 1.0, true, false}, "m");
   r.finish();
   return w;
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Walls: infinite planes and cylinders that move (translate) and rotate (about their own normal
 // or axis), touching particles through the dry contact law, Mindlin friction and rolling
-// resistance. A wall acts as a sphere of infinite radius and mass: r_eff = r, m_eff = m.
+// resistance, and through the wet pair model (liquid/wall_liquid.hpp). A wall acts as a sphere of
+// infinite radius and mass: r_eff = r, m_eff = m.
 #include <optional>
 #include <string>
 #include <variant>
@@ -37,6 +38,9 @@ struct Wall {
   double restitution = 0.5;  ///< dry restitution against the particles
   double friction = 0.0;
   double rolling_friction = 0.0;
+  /// m, thickness of the wall's own liquid film (0: a dry wall, wet only through the particle's
+  /// film); the wall is an unbounded reservoir, see liquid/wall_liquid.hpp
+  double film_thickness = 0.0;
 };
 
 /// Where a particle meets a wall at time t.
