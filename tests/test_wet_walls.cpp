@@ -7,10 +7,15 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "pendular/core/constants.hpp"
 #include "pendular/engine/flow_simulation.hpp"
 #include "pendular/liquid/film.hpp"
+#include "test_support.hpp"
 
 namespace pendular {
 namespace {
@@ -354,6 +359,96 @@ TEST(WetWalls, RestartWithWallBridgesIsBitIdentical) {
     EXPECT_EQ(a.statistics().wall_film_taken, b.statistics().wall_film_taken);
     EXPECT_EQ(a.statistics().wall_bridge_liquid, b.statistics().wall_bridge_liquid);
   }
+}
+
+/// A small wet bed poured onto a wet floor (washino: bridges to the floor form on approach).
+std::string wet_floor_bed(const std::string& floor_film) {
+  return R"(name = "wet-floor"
+[domain]
+lo = [0.0, 0.0, -0.001]
+hi = [0.005, 0.005, 0.01]
+periodic = [true, true, false]
+[particles]
+restitution = 0.5
+friction = 0.5
+[model]
+name = "washino"
+[liquid]
+viscosity = 0.05
+surface_tension = 0.02
+[simulation]
+time_step = 2e-6
+steps = 600
+[output]
+vtk_interval = 0
+series_interval = 1e-4
+checkpoint_interval = 4e-4
+progress = false
+[[wall]]
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+friction = 0.3
+film_thickness = )" + floor_film + R"(
+[[insert]]
+method = "lattice"
+lo = [0.0, 0.0, 0.0]
+hi = [0.005, 0.005, 0.006]
+radius = 0.0005
+gap_fraction = 0.1
+liquid_content = 0.01
+velocity = [0.0, 0.0, -0.3]
+)";
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string run_args(const std::filesystem::path& scenario, const std::filesystem::path& out) {
+  return "run " + scenario.string() + " --quiet --set 'output.directory=\"" + out.string() + "\"'";
+}
+
+TEST(WetWallsCli, SeriesAccountsForTheFloorsLiquidAndRestartIsByteIdentical) {
+  testing::TempFile scenario("bed.toml", wet_floor_bed("2e-5"));
+  const auto straight = scenario.dir() / "straight";
+  const auto run = testing::run_pendular(run_args(scenario.path(), straight));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream series(straight / "series.csv");
+  std::string line;
+  std::getline(series, line);
+  EXPECT_NE(line.find("wall_bridges,wall_bridge_liquid,wall_film_taken"), std::string::npos);
+  std::vector<double> conserved;
+  std::size_t wall_bridges = 0;
+  while (std::getline(series, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    ASSERT_EQ(cells.size(), 16u) << line;
+    wall_bridges = std::max<std::size_t>(wall_bridges, std::stoul(cells[13]));
+    conserved.push_back(std::stod(cells[11]) - std::stod(cells[15]));
+  }
+  EXPECT_GT(wall_bridges, 0u);
+  for (const double v : conserved) EXPECT_NEAR(v / conserved.front(), 1.0, 1e-12);
+  const auto split = scenario.dir() / "split";
+  ASSERT_EQ(
+      testing::run_pendular(run_args(scenario.path(), split) + " --set simulation.steps=300")
+          .exit_code,
+      0);
+  const auto resumed = testing::run_pendular(run_args(scenario.path(), split) + " --restart");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_EQ(slurp(straight / "checkpoint.bin"), slurp(split / "checkpoint.bin"));
+  EXPECT_EQ(slurp(straight / "series.csv"), slurp(split / "series.csv"));
+}
+
+TEST(WetWallsCli, NegativeWallFilmIsRefusedNamingTheKey) {
+  testing::TempFile scenario("bed.toml", wet_floor_bed("-1e-5"));
+  const auto checked = testing::run_pendular("check " + scenario.path().string());
+  EXPECT_EQ(checked.exit_code, 2) << checked.output;
+  EXPECT_NE(checked.output.find("film_thickness"), std::string::npos) << checked.output;
 }
 
 }  // namespace
