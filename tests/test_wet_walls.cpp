@@ -172,7 +172,8 @@ TEST(WetWalls, DavisOgInsideDrumUsesTheCylinderGap) {
   for (const double st : {0.8, 2.0, 10.0}) {
     const Outcome o =
         meet_wall(davis_og(), drum(2e-4, 0.1), speed_of(st), 1.001 * h, 1.001 * h, 1e-7, 0.02);
-    EXPECT_NEAR(o.restitution, davis_closed_form(st, 0.2 * h, h), closed_form_tolerance) << "St " << st;
+    EXPECT_NEAR(o.restitution, davis_closed_form(st, 0.2 * h, h), closed_form_tolerance)
+        << "St " << st;
   }
 }
 
@@ -221,7 +222,8 @@ TEST(WetWalls, NaseModelsOnWetPlateAreTheConstantDashpot) {
       const double overlap = -o.min_gap;
       const double in = washino ? a * length : 0.0;
       const double expected = e_dry * (1.0 - in - a * overlap) - a * (overlap + length);
-      EXPECT_NEAR(o.restitution, expected, closed_form_tolerance) << (washino ? "washino" : "easo") << " St " << st;
+      EXPECT_NEAR(o.restitution, expected, closed_form_tolerance)
+          << (washino ? "washino" : "easo") << " St " << st;
     }
   }
 }
@@ -252,7 +254,8 @@ StickOutcome drop_small_sphere(bool capillary) {
   floor.friction = 0.3;
   MaterialPairTable t({{2500.0, 1e7, 0.3}}, {{e_dry}});
   t.set_friction(0, 0, 0.3, 0.0);
-  FlowSimulation sim(p, t, HertzContact{}, EasoModel{{n}}, {floor}, open_space(1e-6, {0, 0, -9.81}));
+  FlowSimulation sim(p, t, HertzContact{}, EasoModel{{n}}, {floor},
+                     open_space(1e-6, {0, 0, -9.81}));
   StickOutcome o;
   bool touched = false;
   for (int k = 0; k < 100000; ++k) {
@@ -389,7 +392,8 @@ type = "plane"
 point = [0.0, 0.0, 0.0]
 normal = [0.0, 0.0, 1.0]
 friction = 0.3
-film_thickness = )" + floor_film + R"(
+film_thickness = )" +
+         floor_film + R"(
 [[insert]]
 method = "lattice"
 lo = [0.0, 0.0, 0.0]
@@ -434,10 +438,9 @@ TEST(WetWallsCli, SeriesAccountsForTheFloorsLiquidAndRestartIsByteIdentical) {
   EXPECT_GT(wall_bridges, 0u);
   for (const double v : conserved) EXPECT_NEAR(v / conserved.front(), 1.0, 1e-12);
   const auto split = scenario.dir() / "split";
-  ASSERT_EQ(
-      testing::run_pendular(run_args(scenario.path(), split) + " --set simulation.steps=300")
-          .exit_code,
-      0);
+  ASSERT_EQ(testing::run_pendular(run_args(scenario.path(), split) + " --set simulation.steps=300")
+                .exit_code,
+            0);
   const auto resumed = testing::run_pendular(run_args(scenario.path(), split) + " --restart");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_EQ(slurp(straight / "checkpoint.bin"), slurp(split / "checkpoint.bin"));

@@ -1,6 +1,7 @@
 // Checkpoints of the many-particle engine: everything that determines the next step (particles
 // in slot order, forces included, the neighbour list with its history and reference positions,
-// wall links with their liquid and the walls' film reservoirs) in a little-endian binary file, so that a restarted run continues bit for bit.
+// wall links with their liquid and the walls' film reservoirs) in a little-endian binary file, so
+// that a restarted run continues bit for bit.
 #include <fmt/format.h>
 
 #include <algorithm>

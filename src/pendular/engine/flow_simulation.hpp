@@ -47,12 +47,12 @@ struct FlowStatistics {
   double max_speed = 0.0;             ///< m/s
   std::size_t contacts = 0;           ///< solid particle-particle contacts
   std::size_t bridges = 0;            ///< liquid bridges
-  std::size_t wall_contacts = 0;    ///< solid particle-wall contacts
-  double film_liquid = 0.0;         ///< m^3 in films
-  double bridge_liquid = 0.0;       ///< m^3 in bridges
-  double mean_coordination = 0.0;   ///< (2 contacts-or-bridges) / particles
-  std::size_t wall_bridges = 0;     ///< particle-wall liquid bridges
-  double wall_bridge_liquid = 0.0;  ///< m^3 in particle-wall bridges
+  std::size_t wall_contacts = 0;      ///< solid particle-wall contacts
+  double film_liquid = 0.0;           ///< m^3 in films
+  double bridge_liquid = 0.0;         ///< m^3 in bridges
+  double mean_coordination = 0.0;     ///< (2 contacts-or-bridges) / particles
+  std::size_t wall_bridges = 0;       ///< particle-wall liquid bridges
+  double wall_bridge_liquid = 0.0;    ///< m^3 in particle-wall bridges
   /// m^3 net taken from the walls' films: film + bridge + wall-bridge liquid minus this is
   /// conserved
   double wall_film_taken = 0.0;

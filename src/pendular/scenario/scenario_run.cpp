@@ -66,8 +66,8 @@ std::string series_row(double t, const FlowStatistics& s) {
       "{:.6g},{},{:.12g},{:.15g}\n",
       t, s.translational_energy + s.rotational_energy, s.translational_energy, s.rotational_energy,
       s.potential_energy, s.max_speed, s.contacts, s.bridges, s.wall_contacts, s.film_liquid,
-      s.bridge_liquid, s.film_liquid + s.bridge_liquid + s.wall_bridge_liquid,
-      s.mean_coordination, s.wall_bridges, s.wall_bridge_liquid, s.wall_film_taken);
+      s.bridge_liquid, s.film_liquid + s.bridge_liquid + s.wall_bridge_liquid, s.mean_coordination,
+      s.wall_bridges, s.wall_bridge_liquid, s.wall_film_taken);
 }
 
 /// The rows of an earlier run's series up to time t (a restart rewrites what came after).
