@@ -55,7 +55,7 @@ std::string study_csv(const std::string& key, const std::vector<StudyPoint>& poi
   for (const StudyPoint& p : points) {
     // TOML strings are written without their quotes.
     std::string value = p.value;
-    if (value.size() >= 2 && value.front() == '"' && value.back() == '"')
+    if (value.size() >= 2 && (value.front() == '"' || value.front() == '\''))
       value = value.substr(1, value.size() - 2);
     out += csv_cell(value);
     for (const AnalysisResult& r : p.results) {
