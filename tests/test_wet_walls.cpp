@@ -15,6 +15,8 @@
 #include "pendular/core/constants.hpp"
 #include "pendular/engine/flow_simulation.hpp"
 #include "pendular/liquid/film.hpp"
+#include "pendular/scenario/scenario_setup.hpp"
+#include "pendular/scenario/scenario_spec.hpp"
 #include "test_support.hpp"
 
 namespace pendular {
@@ -452,6 +454,54 @@ TEST(WetWallsCli, NegativeWallFilmIsRefusedNamingTheKey) {
   const auto checked = testing::run_pendular("check " + scenario.path().string());
   EXPECT_EQ(checked.exit_code, 2) << checked.output;
   EXPECT_NE(checked.output.find("film_thickness"), std::string::npos) << checked.output;
+}
+
+}  // namespace
+}  // namespace pendular
+
+namespace pendular {
+namespace {
+
+// The wall's limits enter the scenario's time-step check: with a dry plate under wet Davis
+// particles the wall's films meet at delta_f instead of 2 delta_f, with r_eff = r and m_eff = m,
+// so its lubrication relaxation time is a quarter of the pair's (PHYSICS.md §3.3).
+TEST(WetWalls, TimeStepCheckIncludesTheWallPairs) {
+  const ScenarioSpec spec = parse_scenario(R"(
+[domain]
+lo = [-0.01, -0.01, -0.001]
+hi = [0.01, 0.01, 0.02]
+[model]
+name = "davis-og"
+[liquid]
+viscosity = 1.0
+[simulation]
+steps = 1
+[[wall]]
+name = "floor"
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+[[insert]]
+method = "lattice"
+lo = [-0.005, -0.005, 0.001]
+hi = [0.005, 0.005, 0.01]
+radius = 0.001
+count = 8
+film_thickness = 2e-5
+)",
+                                           "wall-step.toml");
+  const FlowSimulation sim = make_flow_simulation(spec, true);
+  const TimeStepReport report = scenario_time_step(spec, sim.particles()).report;
+  double pair = 0.0;
+  double wall = 0.0;
+  for (const TimeStepLimit& l : report.limits) {
+    if (l.name == "lubrication relaxation") pair = l.time_scale;
+    if (l.name == "lubrication relaxation (floor)") wall = l.time_scale;
+  }
+  ASSERT_GT(pair, 0.0);
+  ASSERT_GT(wall, 0.0);
+  EXPECT_NEAR(wall / pair, 0.25, 1e-12);
+  EXPECT_LE(report.stable_step(), 0.1 * wall * (1.0 + 1e-12));
 }
 
 }  // namespace

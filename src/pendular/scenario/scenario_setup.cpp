@@ -111,7 +111,27 @@ ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStor
   pair.impact_speed = std::max(speed, 0.01);
   pair.restitution = spec.restitution;
   pair.set_models(spec.models);
-  return {time_step_report(pair), p.radius[smallest], pair.impact_speed};
+  TimeStepReport report = time_step_report(pair);
+  // A wall acts as a sphere of infinite radius and mass (r_eff = r, m_eff = m). Its limits are
+  // those of the equivalent pair of two spheres of radius 2r and density rho/4: r_eff = r, each
+  // of mass 2m, so m_eff = m; the films h_f = film + wall film. Thin wall films make the Davis
+  // relaxation time up to 4 times shorter than the pair's. (The Rayleigh time is the
+  // particle's own, already in the pair's limits.)
+  for (const Wall& w : spec.walls) {
+    CollisionSpec wall_pair = pair;
+    wall_pair.striker.radius = wall_pair.target.radius = 2.0 * p.radius[smallest];
+    wall_pair.striker.material.density = spec.material.density / 4.0;
+    wall_pair.target.material = w.material;
+    wall_pair.target.material.density = spec.material.density / 4.0;
+    wall_pair.target.film_thickness = w.film_thickness;
+    wall_pair.restitution = w.restitution;
+    for (TimeStepLimit& limit : time_step_report(wall_pair).limits) {
+      if (limit.name == "Rayleigh") continue;
+      limit.name = fmt::format("{} ({})", limit.name, w.name);
+      report.limits.push_back(std::move(limit));
+    }
+  }
+  return {report, p.radius[smallest], pair.impact_speed};
 }
 
 namespace {
