@@ -19,6 +19,10 @@ add_executable(pendular_tests
   test_vtk_output.cpp
   test_capillary_laws.cpp
   test_liquid_conservation.cpp
+  test_scenario_studies.cpp
+  test_flow_scenarios.cpp
+  test_scenario_examples.cpp
+  test_wet_walls.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)
 target_compile_definitions(pendular_tests PRIVATE

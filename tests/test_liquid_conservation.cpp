@@ -85,8 +85,9 @@ TEST(FlowLiquid, SameStepFormationsShareAShortageInProportion) {
 }
 
 /// 2000 wet spheres (20 layers of a jittered 10 x 10 lattice of the given spacing in diameters,
-/// periodic in x and y, random velocities) sheared between a floor moving at +U and a ceiling at -U, both touching the
-/// packing (no gravity, so the packing fills the gap): bridges keep forming and rupturing.
+/// periodic in x and y, random velocities) sheared between a floor moving at +U and a ceiling at
+/// -U, both touching the packing (no gravity, so the packing fills the gap): bridges keep forming
+/// and rupturing.
 FlowSimulation sheared_bed(const ModelSelection& m, int threads, double spacing = 1.02) {
   const double a = spacing * diameter;
   const int side = 10;
@@ -137,10 +138,11 @@ struct ConservationRecord {
 };
 
 ConservationRecord run_and_check(FlowSimulation& sim, long steps) {
-  const auto total = [&] {
-    const FlowStatistics s = sim.statistics();
-    return s.film_liquid + s.bridge_liquid;
+  // Films + bridges, particle-wall bridges included, minus what came from the walls' films.
+  const auto liquid = [](const FlowStatistics& s) {
+    return s.film_liquid + s.bridge_liquid + s.wall_bridge_liquid - s.wall_film_taken;
   };
+  const auto total = [&] { return liquid(sim.statistics()); };
   const double initial = total();
   ConservationRecord r;
   r.min_film =
@@ -152,8 +154,8 @@ ConservationRecord run_and_check(FlowSimulation& sim, long steps) {
     r.min_film = std::min(r.min_film, *std::min_element(films.begin(), films.end()));
     if (k % 500 == 0 || k == steps) {
       const FlowStatistics s = sim.statistics();
-      r.worst_relative_drift = std::max(
-          r.worst_relative_drift, std::abs(s.film_liquid + s.bridge_liquid - initial) / initial);
+      r.worst_relative_drift =
+          std::max(r.worst_relative_drift, std::abs(liquid(s) - initial) / initial);
       r.bridges_seen = std::max(r.bridges_seen, s.bridges);
       r.formations_or_ruptures +=
           s.bridges > last_bridges ? s.bridges - last_bridges : last_bridges - s.bridges;

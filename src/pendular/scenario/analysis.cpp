@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 
 #include "pendular/io/toml_reader.hpp"
+#include "pendular/scenario/analysis_discharge.hpp"
+#include "pendular/scenario/analysis_kinds.hpp"
+#include "pendular/scenario/analysis_repose_angle.hpp"
 
 namespace pendular {
 
@@ -15,7 +18,12 @@ struct AnalysisKind {
 };
 
 const std::vector<AnalysisKind>& registry() {
-  static const std::vector<AnalysisKind> kinds{};
+  static const std::vector<AnalysisKind> kinds{
+      {"chain_outcome", &read_chain_outcome_analysis},
+      {"restitution", &read_restitution_analysis},
+      {"discharge", read_discharge},
+      {"repose_angle", read_repose_angle},
+  };
   return kinds;
 }
 
