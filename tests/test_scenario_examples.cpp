@@ -1,114 +1,123 @@
 // The shipped flow scenarios (examples/scenarios/rotating-drum.toml, hopper-discharge.toml) in
-// small, fast versions: a few hundred particles for a fraction of a second, sampled by their
-// analyses, with physically sane results (a dry drum's surface tilts to a repose angle between
-// 10 and 60 deg; a silo discharges at a positive rate, its discharged mass never decreasing).
+// small, fast versions run through `pendular run`: the example files themselves, made tiny with
+// --set (a few hundred particles for a fraction of a second, a [study] of two liquid contents),
+// with physically sane results (a drum's surface tilts to a repose angle between 10 and 60 deg;
+// a silo discharges at a positive rate, its discharged mass never decreasing).
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
 #include "pendular/io/plot.hpp"
-#include "pendular/scenario/analysis_discharge.hpp"
-#include "pendular/scenario/analysis_repose_angle.hpp"
-#include "pendular/scenario/scenario_setup.hpp"
 #include "test_support.hpp"
 
 namespace pendular {
 namespace {
 
-using Edit = std::pair<std::string, std::string>;
+using testing::run_pendular;
+using testing::TempFile;
 
-/// The example's text with each `from` line (exactly, up to a comment) replaced by `to`.
-ScenarioSpec small_version(const std::string& example, const std::vector<Edit>& edits,
-                           const std::vector<std::string>& overrides) {
-  const std::filesystem::path file =
-      std::filesystem::path(PENDULAR_SOURCE_DIR) / "examples/scenarios" / example;
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+
+  [[nodiscard]] std::size_t column(const std::string& name) const {
+    for (std::size_t c = 0; c < header.size(); ++c)
+      if (header[c] == name) return c;
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+/// A CSV of numbers with a header line (the first column may be a TOML value such as 0.01).
+Csv read_csv(const std::filesystem::path& file) {
+  Csv csv;
   std::ifstream in(file);
-  std::string text;
-  std::size_t found = 0;
-  for (std::string line; std::getline(in, line);) {
-    for (const auto& [from, to] : edits) {
-      if (line.rfind(from, 0) == 0) {
-        line = to;
-        ++found;
-      }
+  std::string line;
+  if (!std::getline(in, line)) {
+    ADD_FAILURE() << "empty or missing " << file;
+    return csv;
+  }
+  std::stringstream h(line);
+  for (std::string cell; std::getline(h, cell, ',');) csv.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::stringstream l(line);
+    std::vector<double> row;
+    for (std::string cell; std::getline(l, cell, ',');) row.push_back(std::stod(cell));
+    EXPECT_EQ(row.size(), csv.header.size()) << file << ": " << line;
+    csv.rows.push_back(std::move(row));
+  }
+  return csv;
+}
+
+/// `pendular run examples/scenarios/EXAMPLE` into `out` with the overrides; a two-value study.
+void run_example(const std::string& example, const std::filesystem::path& out,
+                 const std::vector<std::string>& overrides) {
+  std::string args = "run " + std::string{PENDULAR_SOURCE_DIR} + "/examples/scenarios/" +
+                     example + " --quiet --set 'output.directory=\"" + out.string() + "\"'" +
+                     " --set simulation.threads=1 --set output.vtk_interval=0" +
+                     " --set output.checkpoint_interval=0 --set 'study.values=[0.0, 0.01]'";
+  for (const std::string& o : overrides) args += " --set '" + o + "'";
+  const auto r = run_pendular(args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+}
+
+/// The files every study writes: study.csv (one row per value), each run's analysis CSV and,
+/// with gnuplot, the plots.
+void expect_study_files(const std::filesystem::path& out, const std::string& kind) {
+  EXPECT_EQ(read_csv(out / "study.csv").rows.size(), 2U);
+  for (const char* run : {"study-00", "study-01"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / run / (kind + ".csv"))) << run;
+    EXPECT_TRUE(std::filesystem::exists(out / run / "summary.json")) << run;
+    if (gnuplot_available()) {
+      EXPECT_TRUE(std::filesystem::exists(out / run / (kind + ".png"))) << run;
     }
-    text += line + '\n';
   }
-  EXPECT_EQ(found, edits.size()) << "an edited line is missing from " << example;
-  return parse_scenario(text, file.string(), overrides);
-}
-
-/// Runs the scenario, sampling the analysis every `interval` s.
-AnalysisTable run_sampled(FlowSimulation& sim, const ScenarioAnalysis& a, std::uint64_t steps,
-                          double interval) {
-  AnalysisTable table;
-  table.columns = a.columns();
-  const auto every = static_cast<std::uint64_t>(std::llround(interval / sim.settings().time_step));
-  const auto record = [&] {
-    table.time.push_back(sim.time());
-    table.rows.push_back(a.sample(sim));
-  };
-  record();
-  while (sim.step_count() < steps) {
-    sim.step();
-    if (sim.step_count() % every == 0) record();
-  }
-  return table;
-}
-
-double value_of(const std::vector<AnalysisResult>& results, const std::string& name) {
-  for (const AnalysisResult& r : results)
-    if (r.name == name) return r.value;
-  ADD_FAILURE() << "no result " << name;
-  return 0.0;
-}
-
-TEST(ScenarioExamples, SmallDryDrumReachesARepose) {
-  // 500 beads in a drum of half the radius, 0.4 s (the surface needs ~0.2 s to tilt).
-  const ScenarioSpec spec = small_version("rotating-drum.toml",
-                                          {{"radius = 0.030", "radius = 0.015"},
-                                           {"radius = 0.0285", "radius = 0.0135"},
-                                           {"count = 2000", "count = 500"}},
-                                          {"simulation.duration=0.4", "simulation.threads=1"});
-  FlowSimulation sim = make_flow_simulation(spec);
-  ReposeAngleSettings s;
-  s.axis = {0, 1, 0};
-  s.average_from = 0.6;
-  const ReposeAngleAnalysis a(s);
-  const AnalysisTable table = run_sampled(sim, a, spec.steps, 0.01);
-  const auto results = a.results(table, sim);
-  const double angle = value_of(results, "repose_angle");
-  EXPECT_GT(angle, 10.0);
-  EXPECT_LT(angle, 60.0);
-  EXPECT_LT(value_of(results, "repose_angle_std"), 10.0);
   if (gnuplot_available()) {
-    testing::TempFile dir("x", "");
-    a.plot(table, results, dir.dir());
-    EXPECT_TRUE(std::filesystem::exists(dir.dir() / "repose_angle.png"));
+    EXPECT_TRUE(std::filesystem::exists(out / "study.png"));
+  }
+}
+
+TEST(ScenarioExamples, SmallDrumReachesARepose) {
+  // 500 beads in a drum of half the radius, 0.4 s (the surface needs ~0.2 s to tilt); the angle
+  // is averaged over 0.24-0.4 s.
+  TempFile dir("x", "");
+  const auto out = dir.dir() / "drum";
+  run_example("rotating-drum.toml", out,
+              {"wall[0].radius=0.015", "insert[0].radius=0.0135", "insert[0].count=500",
+               "simulation.duration=0.4", "analysis.average_from=0.6"});
+  expect_study_files(out, "repose_angle");
+  const Csv study = read_csv(out / "study.csv");
+  ASSERT_EQ(study.rows.size(), 2U);
+  for (const auto& row : study.rows) {
+    const double angle = row[study.column("repose_angle_deg")];
+    EXPECT_GT(angle, 10.0) << "liquid content " << row[0];
+    EXPECT_LT(angle, 60.0) << "liquid content " << row[0];
+    EXPECT_LT(row[study.column("repose_angle_std_deg")], 10.0) << "liquid content " << row[0];
   }
 }
 
 TEST(ScenarioExamples, SmallHopperDischargesSteadily) {
-  const ScenarioSpec spec =
-      small_version("hopper-discharge.toml", {{"count = 2500", "count = 600"}},
-                    {"simulation.duration=0.2", "simulation.threads=1"});
-  FlowSimulation sim = make_flow_simulation(spec);
-  DischargeSettings s;
-  const DischargeAnalysis a(s);
-  const AnalysisTable table = run_sampled(sim, a, spec.steps, 0.005);
-  // Never decreasing (the mass sum's order follows the particles' slots: round-off only).
-  for (std::size_t k = 1; k < table.rows.size(); ++k) {
-    EXPECT_GE(table.rows[k][1], table.rows[k - 1][1]) << "discharged particles fell at row " << k;
-    EXPECT_GE(table.rows[k][0], table.rows[k - 1][0] * (1.0 - 1e-12)) << "at row " << k;
+  TempFile dir("x", "");
+  const auto out = dir.dir() / "hopper";
+  run_example("hopper-discharge.toml", out, {"insert[0].count=600", "simulation.duration=0.2"});
+  expect_study_files(out, "discharge");
+  const Csv study = read_csv(out / "study.csv");
+  ASSERT_EQ(study.rows.size(), 2U);
+  for (const auto& row : study.rows) {
+    EXPECT_GT(row[study.column("mass_flow_rate_kg/s")], 0.0) << "liquid content " << row[0];
+    EXPECT_GT(row[study.column("discharged_fraction")], 0.05) << "liquid content " << row[0];
   }
-  const auto results = a.results(table, sim);
-  EXPECT_GT(value_of(results, "mass_flow_rate"), 0.0);
-  EXPECT_GT(value_of(results, "discharged_fraction"), 0.05);
-  if (gnuplot_available()) {
-    testing::TempFile dir("x", "");
-    a.plot(table, results, dir.dir());
-    EXPECT_TRUE(std::filesystem::exists(dir.dir() / "discharge.png"));
+  for (const char* run : {"study-00", "study-01"}) {
+    const Csv d = read_csv(out / run / "discharge.csv");
+    ASSERT_GT(d.rows.size(), 10U) << run;
+    const std::size_t mass = d.column("discharged_mass_kg");
+    const std::size_t count = d.column("discharged_particles");
+    // Never decreasing (the mass sum's order follows the particles' slots: round-off only).
+    for (std::size_t k = 1; k < d.rows.size(); ++k) {
+      EXPECT_GE(d.rows[k][count], d.rows[k - 1][count]) << run << " row " << k;
+      EXPECT_GE(d.rows[k][mass], d.rows[k - 1][mass] * (1.0 - 1e-12)) << run << " row " << k;
+    }
   }
 }
 

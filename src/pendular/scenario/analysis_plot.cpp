@@ -92,9 +92,23 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
     return numeric ? *number_of(points[i].value) : static_cast<double>(i);
   };
   const std::string x_label = x_index ? axis_label(all[*x_index]) : key;
+  // A result NAME with a NAME_std beside it is drawn with +- NAME_std error bars; by default
+  // NAME_std then gets no panel of its own.
+  const auto spread_of = [&](std::size_t r) -> std::optional<std::size_t> {
+    if (!all[r].text.empty()) return std::nullopt;
+    const std::optional<std::size_t> sd = index_of(all[r].name + "_std");
+    if (sd == x_index) return std::nullopt;
+    return sd;
+  };
+  const auto is_spread = [&](std::size_t r) {
+    const std::string& name = all[r].name;
+    if (name.size() <= 4 || name.compare(name.size() - 4, 4, "_std") != 0) return false;
+    const std::optional<std::size_t> of = index_of(name.substr(0, name.size() - 4));
+    return of.has_value() && of != x_index;
+  };
   std::vector<std::size_t> panel_results;
   for (std::size_t r = 0; r < all.size(); ++r) {
-    const bool listed = shown.empty() ? r != x_index
+    const bool listed = shown.empty() ? r != x_index && !is_spread(r)
                                       : std::find(shown.begin(), shown.end(), all[r].name) !=
                                             shown.end();
     if (listed) panel_results.push_back(r);
@@ -110,6 +124,9 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
   s += fmt::format("set multiplot layout {},1\n", panels);
   // The same plot area in every panel, whatever the width of its tic labels.
   s += "set lmargin at screen 0.2\nset rmargin at screen 0.96\n";
+  // Room around the data, so that the first and last points do not sit on the border.
+  s += "set offsets graph 0.04, graph 0.04, graph 0.1, graph 0.1\n";
+  if (numeric) s += "set autoscale xfix\n";  // no padding out to a tic (a negative content)
   if (!numeric) {
     std::vector<std::string> tics;
     for (std::size_t i = 0; i < points.size(); ++i)
@@ -123,6 +140,7 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
     const AnalysisResult& first = all[r];
     data += fmt::format("\n\n# index {}: {}\n", panel, first.name);
     const bool categorical = !first.text.empty();
+    const std::optional<std::size_t> spread = spread_of(r);
     std::vector<std::string> levels;
     for (std::size_t i = 0; i < points.size(); ++i) {
       if (r >= points[i].results.size()) continue;
@@ -133,7 +151,13 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
         if (it == levels.end()) it = levels.insert(levels.end(), res.text);
         y = static_cast<double>(it - levels.begin());
       }
-      if (std::isfinite(y)) data += fmt::format("{:.9g} {:.9g}\n", x_of(i), y);
+      if (!std::isfinite(y)) continue;
+      data += fmt::format("{:.9g} {:.9g}", x_of(i), y);
+      if (spread) {
+        const double sd = *spread < points[i].results.size() ? points[i].results[*spread].value : 0.0;
+        data += fmt::format(" {:.9g}", std::isfinite(sd) ? sd : 0.0);
+      }
+      data += '\n';
     }
     if (categorical) {
       std::vector<std::string> tics;
@@ -146,10 +170,15 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
       s += "set ytics auto\nset autoscale y\n";
       s += fmt::format("set ylabel {}\n", gp_quote(axis_label(first)));
     }
+    s += spread ? "set key top left box opaque\n" : "set key off\n";
     s += panel + 1 == panels ? fmt::format("set xlabel {}\n", gp_quote(x_label))
                              : std::string{"unset xlabel\n"};
-    s += fmt::format("plot {} index {} using 1:2 with linespoints lw 2 pt 7 lc rgb '{}'\n", d,
-                     panel, palette_colour(panel));
+    s += fmt::format("plot {} index {} using {} lw 2 pt 7 lc rgb '{}' title {}\n", d, panel,
+                     spread ? "1:2:3 with yerrorlines" : "1:2 with linespoints",
+                     palette_colour(panel),
+                     gp_quote(spread ? fmt::format("{}, bars: +- {}", first.name,
+                                                   all[*spread].name)
+                                     : first.name));
   }
   s += "unset multiplot\n";
   s += close_outputs();

@@ -303,7 +303,10 @@ StudySpec read_study(TomlTableReader& r) {
   study.values = r.scalar_list("values");
   if (r.has("plot")) {
     for (std::string name : r.scalar_list("plot")) {
-      if (name.size() < 2 || name.front() != '"') r.fail("plot", "expected result names");
+      // toml++ writes a plain name back as a literal string ('name'), others as "name".
+      const bool quoted = name.size() >= 2 && (name.front() == '"' || name.front() == '\'') &&
+                          name.back() == name.front();
+      if (!quoted) r.fail("plot", "expected result names");
       study.plot.push_back(name.substr(1, name.size() - 2));
     }
   }
