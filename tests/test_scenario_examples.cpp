@@ -53,8 +53,8 @@ Csv read_csv(const std::filesystem::path& file) {
 /// `pendular run examples/scenarios/EXAMPLE` into `out` with the overrides; a two-value study.
 void run_example(const std::string& example, const std::filesystem::path& out,
                  const std::vector<std::string>& overrides) {
-  std::string args = "run " + std::string{PENDULAR_SOURCE_DIR} + "/examples/scenarios/" +
-                     example + " --quiet --set 'output.directory=\"" + out.string() + "\"'" +
+  std::string args = "run " + std::string{PENDULAR_SOURCE_DIR} + "/examples/scenarios/" + example +
+                     " --quiet --set 'output.directory=\"" + out.string() + "\"'" +
                      " --set simulation.threads=1 --set output.vtk_interval=0" +
                      " --set output.checkpoint_interval=0 --set 'study.values=[0.0, 0.01]'";
   for (const std::string& o : overrides) args += " --set '" + o + "'";
@@ -94,6 +94,13 @@ TEST(ScenarioExamples, SmallDrumReachesARepose) {
     EXPECT_GT(angle, 10.0) << "liquid content " << row[0];
     EXPECT_LT(angle, 60.0) << "liquid content " << row[0];
     EXPECT_LT(row[study.column("repose_angle_std_deg")], 10.0) << "liquid content " << row[0];
+  }
+  // The file's plot = ["repose_angle"] draws the angle with its repose_angle_std as error bars.
+  if (gnuplot_available()) {
+    std::ifstream script(out / "study.gp");
+    std::stringstream text;
+    text << script.rdbuf();
+    EXPECT_NE(text.str().find("1:2:3 with yerrorlines"), std::string::npos) << text.str();
   }
 }
 

@@ -81,8 +81,7 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
       if (all[r].name == name) return r;
     return std::nullopt;
   };
-  const std::optional<std::size_t> x_index =
-      x_result.empty() ? std::nullopt : index_of(x_result);
+  const std::optional<std::size_t> x_index = x_result.empty() ? std::nullopt : index_of(x_result);
   const bool numeric =
       x_index.has_value() || std::all_of(points.begin(), points.end(), [](const StudyPoint& p) {
         return number_of(p.value).has_value();
@@ -108,9 +107,9 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
   };
   std::vector<std::size_t> panel_results;
   for (std::size_t r = 0; r < all.size(); ++r) {
-    const bool listed = shown.empty() ? r != x_index && !is_spread(r)
-                                      : std::find(shown.begin(), shown.end(), all[r].name) !=
-                                            shown.end();
+    const bool listed = shown.empty()
+                            ? r != x_index && !is_spread(r)
+                            : std::find(shown.begin(), shown.end(), all[r].name) != shown.end();
     if (listed) panel_results.push_back(r);
   }
   if (panel_results.empty()) return;
@@ -154,7 +153,8 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
       if (!std::isfinite(y)) continue;
       data += fmt::format("{:.9g} {:.9g}", x_of(i), y);
       if (spread) {
-        const double sd = *spread < points[i].results.size() ? points[i].results[*spread].value : 0.0;
+        const double sd =
+            *spread < points[i].results.size() ? points[i].results[*spread].value : 0.0;
         data += fmt::format(" {:.9g}", std::isfinite(sd) ? sd : 0.0);
       }
       data += '\n';
@@ -176,8 +176,7 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
     s += fmt::format("plot {} index {} using {} lw 2 pt 7 lc rgb '{}' title {}\n", d, panel,
                      spread ? "1:2:3 with yerrorlines" : "1:2 with linespoints",
                      palette_colour(panel),
-                     gp_quote(spread ? fmt::format("{}, bars: +- {}", first.name,
-                                                   all[*spread].name)
+                     gp_quote(spread ? fmt::format("{}, bars: +- {}", first.name, all[*spread].name)
                                      : first.name));
   }
   s += "unset multiplot\n";
