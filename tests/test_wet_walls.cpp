@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "pendular/core/constants.hpp"
+#include "pendular/core/error.hpp"
 #include "pendular/engine/flow_simulation.hpp"
 #include "pendular/liquid/film.hpp"
 #include "pendular/scenario/scenario_setup.hpp"
@@ -502,6 +503,65 @@ film_thickness = 2e-5
   ASSERT_GT(wall, 0.0);
   EXPECT_NEAR(wall / pair, 0.25, 1e-12);
   EXPECT_LE(report.stable_step(), 0.1 * wall * (1.0 + 1e-12));
+}
+
+}  // namespace
+}  // namespace pendular
+
+namespace pendular {
+namespace {
+
+std::string drop_on_floor(const std::string& model, const std::string& wall_keys) {
+  return R"(
+[domain]
+lo = [-0.01, -0.01, -0.001]
+hi = [0.01, 0.01, 0.02]
+[model]
+name = ")" +
+         model + R"("
+[simulation]
+time_step = 2e-6
+steps = 3000
+[[wall]]
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+)" + wall_keys +
+         R"(
+[[insert]]
+method = "file"
+file = "one.csv"
+film_thickness = 5e-5
+)";
+}
+
+// A non-wettable wall acts through the solid contact alone: a wet sphere bouncing on it moves
+// exactly as a dry one, and no wall bridge ever forms.
+TEST(WetWalls, NonWettableWallIsTheDryContact) {
+  testing::TempFile sphere("one.csv", "x,y,z,radius,vx,vy,vz\n0,0,0.0012,0.001,0,0,-0.2\n");
+  std::vector<Vec3> final_velocity;
+  for (const std::string model : {"easo", "dry"}) {
+    const std::string path = (sphere.dir() / "drop.toml").string();
+    std::ofstream(path) << drop_on_floor(model, "wettable = false");
+    const ScenarioSpec spec = load_scenario(path);
+    FlowSimulation sim = make_flow_simulation(spec, true);
+    for (int k = 0; k < 3000; ++k) {
+      sim.step();
+      ASSERT_EQ(sim.statistics().wall_bridges, 0u);
+    }
+    final_velocity.push_back(sim.particles().velocity[0]);
+  }
+  EXPECT_EQ(final_velocity[0].z, final_velocity[1].z);
+  EXPECT_GT(final_velocity[0].z, 0.0);  // it bounced
+
+  const std::string path = (sphere.dir() / "bad.toml").string();
+  std::ofstream(path) << drop_on_floor("easo", "wettable = false\nfilm_thickness = 1e-5");
+  try {
+    (void)load_scenario(path);
+    FAIL() << "a non-wettable wall with a film was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string{e.what()}.find("wall[0].film_thickness"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -134,8 +134,10 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
     const auto contact = wall_contact(walls_[w].shape, p.position[k], p.radius[k], time_);
     if (!contact) continue;  // on a cylinder's axis: a link there ends (end_wall_links)
     WallLiquid liquid{p.liquid_volume[k], walls_[w].film_thickness, taken[w]};
+    // A non-wettable wall meets every particle through the dry contact alone.
+    const bool wet_link = walls_[w].wettable;
     // Beyond the reach no link can exist (one that did ends in end_wall_links): no lookup.
-    if (contact->gap >= wall_reach(model, p.radius[k], liquid)) continue;
+    if (contact->gap >= (wet_link ? wall_reach(model, p.radius[k], liquid) : 0.0)) continue;
     const PairMaterial& m = wall_materials_[w][p.material[k]];
     // The wall is a sphere of infinite radius and mass (liquid/wall_liquid.hpp), and the contact
     // point lies one radius from the centre.
@@ -166,7 +168,9 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
       state.tangential_spring = {};
     }
     const PairResponse r =
-        wall_liquid_response(model, g, m, state.liquid, liquid, settings_.time_step);
+        wet_link
+            ? wall_liquid_response(model, g, m, state.liquid, liquid, settings_.time_step)
+            : wall_liquid_response(DryModel{}, g, m, state.liquid, liquid, settings_.time_step);
     if (!touching && r.finished) continue;  // nothing acts; an existing link ends
     state.in_contact = touching;
     state.last_step = step_count_;

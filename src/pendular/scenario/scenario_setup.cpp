@@ -125,6 +125,11 @@ ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStor
     wall_pair.target.material.density = spec.material.density / 4.0;
     wall_pair.target.film_thickness = w.film_thickness;
     wall_pair.restitution = w.restitution;
+    if (!w.wettable) {  // the liquid never acts there: only the solid contact's limits
+      ModelSelection dry = spec.models;
+      dry.pair_model = "dry";
+      wall_pair.set_models(dry);
+    }
     for (TimeStepLimit& limit : time_step_report(wall_pair).limits) {
       if (limit.name == "Rayleigh") continue;
       limit.name = fmt::format("{} ({})", limit.name, w.name);

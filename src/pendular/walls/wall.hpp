@@ -48,6 +48,9 @@ struct Wall {
   /// m, thickness of the wall's own liquid film (0: a dry wall, wet only through the particle's
   /// film); the wall is an unbounded reservoir, see liquid/wall_liquid.hpp
   double film_thickness = 0.0;
+  /// false: the liquid never acts on this wall (a non-wetting, e.g. PTFE-lined, surface): no
+  /// bridges, no lubrication, only the solid contact, whatever the pair model.
+  bool wettable = true;
 };
 
 /// Where a particle meets a wall at time t.
