@@ -250,3 +250,30 @@ TEST(Analysis, NeedsTheInsertionMethodItAnalyses) {
 
 }  // namespace
 }  // namespace pendular
+
+namespace pendular {
+namespace {
+
+// The shipped oblique scenario in small: two angles of its study. Head-on the easo pair is the
+// constant dashpot of PHYSICS.md §5, e = e_d - 0.40/St at St = 7.5; at 40 degrees e_n is lower
+// (normal St 5.7) and the contact points slide back (e_t < 0, the sticking regime).
+TEST(ObliqueCollision, ShippedScenarioInSmall) {
+  TempFile marker("x", "");
+  const fs::path out = marker.dir() / "oblique";
+  const auto ran = run_pendular(run_args(examples + "oblique-wet-collision.toml", out,
+                                         "--set 'study.values=[0.0, 0.69813]'"));
+  ASSERT_EQ(ran.exit_code, 0) << ran.output;
+  const nlohmann::json head_on = summary_of(out / "study-00");
+  const nlohmann::json oblique = summary_of(out / "study-01");
+  EXPECT_NEAR(result_of(head_on, "normal_restitution")["value"].get<double>(), 0.9 - 0.40 / 7.5,
+              5e-3);
+  EXPECT_LT(result_of(oblique, "normal_restitution")["value"].get<double>(),
+            result_of(head_on, "normal_restitution")["value"].get<double>());
+  EXPECT_LT(result_of(oblique, "tangential_restitution")["value"].get<double>(), 0.0);
+  EXPECT_EQ(result_of(oblique, "outcome")["text"], "rebound");
+  EXPECT_TRUE(fs::exists(out / "study.png"));
+  EXPECT_TRUE(fs::exists(out / "study-01" / "restitution.png"));
+}
+
+}  // namespace
+}  // namespace pendular
