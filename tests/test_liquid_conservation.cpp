@@ -175,7 +175,8 @@ ConservationRecord run_and_check(FlowSimulation& sim, long steps) {
 // f = 0.9: two bridges forming in one step already over-draw a film. The packing starts with gaps
 // of 0.12 d, beyond the bridge range (0.1 d), so the bridges form during the run as the shear and
 // the random velocities bring particles together, and shortages happen then (39 in the first 1e4
-// steps, 1094 in 1e5), not only as in a touching packing, where every particle is short at the first step.
+// steps, 1094 in 1e5), not only as in a touching packing, where every particle is short at the
+// first step.
 TEST(FlowLiquid, WashinoShearedBedConservesLiquidThroughShortages) {
   FlowSimulation sim = sheared_bed(wet("washino", 0.9), 1, 1.12);
   const std::uint64_t at_start = sim.liquid_shortages();
