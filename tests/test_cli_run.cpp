@@ -61,12 +61,7 @@ std::string fmt_args(const std::filesystem::path& scenario, const std::filesyste
   return "run " + scenario.string() + " --quiet --set 'output.directory=\"" + out.string() + "\"'";
 }
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::slurp;
 
 TEST(CliRun, WritesFramesSeriesCheckpointAndSummary) {
   TempFile scenario("bed.toml", small_bed());

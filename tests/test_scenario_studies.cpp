@@ -21,12 +21,7 @@ using testing::run_pendular;
 using testing::TempFile;
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::slurp;
 
 nlohmann::json summary_of(const fs::path& dir) {
   return nlohmann::json::parse(slurp(dir / "summary.json"));

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace pendular::testing {
@@ -31,6 +32,14 @@ class TempFile {
   std::filesystem::path dir_;
   std::filesystem::path path_;
 };
+
+/// The whole file, bytes as they are (empty if it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 struct CommandResult {
   int exit_code;

@@ -23,12 +23,7 @@ namespace {
 using testing::run_pendular;
 using testing::TempFile;
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::slurp;
 
 bool is_png(const std::filesystem::path& p) {
   const std::string bytes = slurp(p);

@@ -43,12 +43,7 @@ PairProperties pair_of(const Config& c) {
   return {effective_mass(c), effective_radius(c), c.real("liquid.viscosity")};
 }
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::slurp;
 
 /// The message of the InputError `f` throws (fails the test if it throws none).
 template <class F>

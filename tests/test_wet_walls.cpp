@@ -408,12 +408,7 @@ velocity = [0.0, 0.0, -0.3]
 )";
 }
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::slurp;
 
 std::string run_args(const std::filesystem::path& scenario, const std::filesystem::path& out) {
   return "run " + scenario.string() + " --quiet --set 'output.directory=\"" + out.string() + "\"'";

@@ -136,6 +136,13 @@ Vec3 TomlTableReader::vec3(std::string_view key, std::optional<Vec3> fallback,
   return {c[0], c[1], c[2]};
 }
 
+Vec3 TomlTableReader::direction(std::string_view key, std::optional<Vec3> fallback,
+                                std::string_view unit) {
+  const Vec3 d = vec3(key, fallback, unit);
+  if (!(norm(d) > 0.0)) fail(key, "must not be the zero vector");
+  return d * (1.0 / norm(d));
+}
+
 std::array<bool, 3> TomlTableReader::bool3(std::string_view key, std::array<bool, 3> fallback) {
   const toml::node* n = node(key);
   if (n == nullptr) return fallback;

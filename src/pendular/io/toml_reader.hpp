@@ -32,6 +32,8 @@ class TomlTableReader {
   std::string text(std::string_view key, std::optional<std::string> fallback,
                    const std::vector<std::string>& choices = {});
   Vec3 vec3(std::string_view key, std::optional<Vec3> fallback, std::string_view unit);
+  /// A direction: vec3() scaled to unit length; the zero vector is refused.
+  Vec3 direction(std::string_view key, std::optional<Vec3> fallback, std::string_view unit = "-");
   std::array<bool, 3> bool3(std::string_view key, std::array<bool, 3> fallback);
   /// A non-empty array of numbers, strings or booleans, each as TOML text (strings quoted), as
   /// given to --set; for tables that list values of another key ([study] values).

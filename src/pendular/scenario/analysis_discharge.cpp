@@ -125,9 +125,7 @@ std::shared_ptr<const ScenarioAnalysis> read_discharge(TomlTableReader& r, const
     return floor != nullptr ? std::optional<Vec3>{v} : std::nullopt;
   };
   a.outlet_point = r.vec3("outlet_point", fallback(floor ? floor->point : Vec3{}), "m");
-  const Vec3 normal = r.vec3("outlet_normal", fallback(floor ? floor->normal : Vec3{}), "-");
-  if (!(norm(normal) > 0.0)) r.fail("outlet_normal", "must not be the zero vector");
-  a.outlet_normal = normal * (1.0 / norm(normal));
+  a.outlet_normal = r.direction("outlet_normal", fallback(floor ? floor->normal : Vec3{}));
   a.fit_from = r.real("fit_from", 0.2, {0.0, 1.0, true, false}, "- (of the discharged mass)");
   a.fit_to = r.real("fit_to", 0.8, {0.0, 1.0, false, true}, "- (of the discharged mass)");
   if (a.fit_to <= a.fit_from) r.fail("fit_to", "must exceed fit_from", "(fit_from, 1]");

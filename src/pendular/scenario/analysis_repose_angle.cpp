@@ -172,9 +172,7 @@ std::shared_ptr<const ScenarioAnalysis> read_repose_angle(TomlTableReader& r,
     return drum != nullptr ? std::optional<Vec3>{v} : std::nullopt;
   };
   a.axis_point = r.vec3("axis_point", fallback(drum ? drum->axis_point : Vec3{}), "m");
-  const Vec3 axis = r.vec3("axis", fallback(drum ? drum->axis : Vec3{}), "-");
-  if (!(norm(axis) > 0.0)) r.fail("axis", "must not be the zero vector");
-  a.axis = axis * (1.0 / norm(axis));
+  a.axis = r.direction("axis", fallback(drum ? drum->axis : Vec3{}));
   if (!frame_of(a.axis, s.gravity))
     r.fail("axis", "is parallel to gravity: the drum has no free-surface angle",
            "an axis not parallel to simulation.gravity");

@@ -176,17 +176,10 @@ RadiusDistribution read_radii(TomlTableReader& r) {
   return d;
 }
 
-/// A unit vector read from `key`.
-Vec3 read_direction(TomlTableReader& r, std::string_view key, Vec3 fallback) {
-  const Vec3 d = r.vec3(key, fallback, "- (a direction)");
-  if (norm(d) == 0.0) r.fail(key, "must not be the zero vector");
-  return d * (1.0 / norm(d));
-}
-
 void read_few_body(TomlTableReader& r, const std::string& method, InsertionGroup& g) {
   const double radius = r.real("radius", std::nullopt, positive, "m");
   const Vec3 origin = r.vec3("origin", Vec3{}, "m");
-  const Vec3 axis = read_direction(r, "axis", Vec3{1.0, 0.0, 0.0});
+  const Vec3 axis = r.direction("axis", Vec3{1.0, 0.0, 0.0}, "- (a direction)");
   if (method == "chain") {
     g.method = InsertionGroup::Method::chain;
     ChainLayout& c = g.chain;
@@ -204,8 +197,9 @@ void read_few_body(TomlTableReader& r, const std::string& method, InsertionGroup
   p.radius = radius;
   p.origin = origin;
   p.axis = axis;
-  const Vec3 lateral = read_direction(
-      r, "lateral", std::abs(axis.y) < 0.9 ? Vec3{0.0, 1.0, 0.0} : Vec3{0.0, 0.0, 1.0});
+  const Vec3 lateral =
+      r.direction("lateral", std::abs(axis.y) < 0.9 ? Vec3{0.0, 1.0, 0.0} : Vec3{0.0, 0.0, 1.0},
+                  "- (a direction)");
   // Only the part perpendicular to the axis matters.
   const Vec3 perpendicular = lateral - axis * dot(lateral, axis);
   if (norm(perpendicular) < 1e-9) r.fail("lateral", "must not be parallel to axis");
@@ -260,9 +254,7 @@ Wall read_wall(TomlTableReader& r, std::size_t index, const ScenarioSpec& s) {
   if (type == "plane") {
     PlaneWall p;
     p.point = r.vec3("point", std::nullopt, "m");
-    const Vec3 normal = r.vec3("normal", std::nullopt, "-");
-    if (norm(normal) == 0.0) r.fail("normal", "must not be the zero vector");
-    p.normal = normal * (1.0 / norm(normal));
+    p.normal = r.direction("normal", std::nullopt);
     p.velocity = r.vec3("velocity", Vec3{}, "m/s");
     p.angular_velocity = r.vec3("angular_velocity", Vec3{}, "rad/s");
     p.hole_radius = r.real("hole_radius", 0.0, non_negative, "m");
@@ -275,9 +267,7 @@ Wall read_wall(TomlTableReader& r, std::size_t index, const ScenarioSpec& s) {
   } else {
     CylinderWall c;
     c.axis_point = r.vec3("axis_point", std::nullopt, "m");
-    const Vec3 axis = r.vec3("axis", Vec3{0, 0, 1}, "-");
-    if (norm(axis) == 0.0) r.fail("axis", "must not be the zero vector");
-    c.axis = axis * (1.0 / norm(axis));
+    c.axis = r.direction("axis", Vec3{0, 0, 1});
     c.radius = r.real("radius", std::nullopt, positive, "m");
     c.inside = r.boolean("inside", true);
     c.angular_velocity = r.real("angular_velocity", 0.0, any_real, "rad/s");
