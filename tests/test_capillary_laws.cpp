@@ -135,11 +135,12 @@ TEST(CapillaryLaws, LawsAttractiveAndMonotoneUpToRupture) {
   for (CapillaryLaw law : {CapillaryLaw::soulie, CapillaryLaw::rabinovich, CapillaryLaw::willett,
                            CapillaryLaw::lian_seville}) {
     const bool monotone = law != CapillaryLaw::rabinovich;
-    WashinoModel model;
-    model.params.capillary_law = law;
-    model.params.liquid.surface_tension = gamma_liquid;
-    model.params.liquid.contact_angle = 0.3;
-    model.params.max_separation_ratio = 10.0;
+    NaseParameters params;
+    params.capillary_law = law;
+    params.liquid.surface_tension = gamma_liquid;
+    params.liquid.contact_angle = 0.3;
+    params.max_separation_ratio = 10.0;
+    const WashinoModel model{{params}};
     for (double v_star : {1e-4, 1e-3, 1e-2}) {
       const double v = volume_of(v_star);
       PairGeometry g;

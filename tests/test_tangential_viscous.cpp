@@ -26,9 +26,10 @@ Totals totals(const ParticleStore& p) {
 
 Simulation oblique_easo(double radius_target) {
   const Material steel{7960.0, 2e11, 0.35};
-  EasoModel model;
-  model.params.liquid.viscosity = 3.0;
-  model.params.min_separation_ratio = 1e-3;  // true lubrication, so the log term matters
+  NaseParameters params;
+  params.liquid.viscosity = 3.0;
+  params.min_separation_ratio = 1e-3;  // true lubrication, so the log term matters
+  const EasoModel model{{params}};
   ParticleStore p;
   const double r1 = 0.0127;
   // Striker moving along x, offset in y by half a radius: an oblique impact.

@@ -17,9 +17,9 @@ template <class L>
 concept ContactLaw = requires(const L law, const PairGeometry& g, const PairMaterial& m) {
   { L::name } -> std::convertible_to<std::string_view>;
   { L::summary } -> std::convertible_to<std::string_view>;
-  { law.normal_force(g, m, 1e-6) }
+  { law.normal_force(g, m) }
   noexcept->std::same_as<double>;
-  { law.normal_force_parts(g, m, 1e-6) }
+  { law.normal_force_parts(g, m) }
   noexcept->std::same_as<NormalForceParts>;
 };
 

@@ -13,16 +13,17 @@
 
 namespace pendular {
 
-/// Tangential force on particle i (j gets the opposite) of a solid contact with overlap
-/// `overlap` > 0 and normal force `normal_force`; updates the stored displacement `spring`.
-inline Vec3 mindlin_tangential_force(const PairGeometry& g, const PairMaterial& m, double overlap,
-                                     double normal_force, Vec3& spring, double dt) noexcept {
+/// Tangential force on particle i (j gets the opposite) of a solid contact (g.gap < 0, contact
+/// roots set) with normal force `normal_force`; updates the stored displacement `spring`.
+[[gnu::always_inline]] inline Vec3 mindlin_tangential_force(const PairGeometry& g,
+                                                            const PairMaterial& m,
+                                                            double normal_force, Vec3& spring,
+                                                            double dt) noexcept {
   // The contact plane turns with the pair: drop the displacement's normal component (as LAMMPS
   // gran/hertz/history; the length it loses is second order in the rotation per step).
   spring -= g.normal * dot(spring, g.normal);
   spring += g.tangential_velocity * dt;
-  const double stiffness =
-      8.0 * m.effective_shear_modulus * std::sqrt(g.effective_radius * overlap);
+  const double stiffness = 8.0 * m.effective_shear_modulus * g.contact_root;
   Vec3 force = spring * -stiffness;
   const double limit = m.friction * std::abs(normal_force);
   const double squared = dot(force, force);
@@ -32,9 +33,8 @@ inline Vec3 mindlin_tangential_force(const PairGeometry& g, const PairMaterial& 
     spring *= scale;
     return force;
   }
-  // sqrt(5/6) and beta as in the Hertz normal damping, with the tangential stiffness.
-  const double damping =
-      -2.0 * std::sqrt(5.0 / 6.0) * m.damping_beta * std::sqrt(stiffness * g.effective_mass);
+  // -2 sqrt(5/6) beta sqrt(k_t m_eff), as the Hertz normal damping with the tangential stiffness.
+  const double damping = m.mindlin_damping_scale * g.contact_root_mass;
   return force - g.tangential_velocity * damping;
 }
 

@@ -14,23 +14,18 @@ struct HertzContact {
   static constexpr std::string_view summary =
       "Hertz spring k_n = 4/3 E* sqrt(r_eff delta) with damping from the restitution (LIGGGHTS)";
 
-  /// Normal force on the pair (N, repulsive positive) at overlap `overlap` > 0.
-  [[nodiscard]] double normal_force(const PairGeometry& g, const PairMaterial& m,
-                                    double overlap) const noexcept {
-    return normal_force_parts(g, m, overlap).total();
+  /// Normal force on the pair (N, repulsive positive) while the solids overlap (g.gap < 0).
+  [[nodiscard]] double normal_force(const PairGeometry& g, const PairMaterial& m) const noexcept {
+    return normal_force_parts(g, m).total();
   }
 
   /// The same, split into the spring and the damping part (one evaluation for models that
-  /// need the elastic part too).
-  [[nodiscard]] NormalForceParts normal_force_parts(const PairGeometry& g, const PairMaterial& m,
-                                                    double overlap) const noexcept {
-    const double root = std::sqrt(g.effective_radius * overlap);
-    const double stiffness_sn = 2.0 * m.effective_modulus * root;
-    const double spring_kn = 4.0 / 3.0 * m.effective_modulus * root;
-    // sqrt(5/6): the Hertz spring's effective stiffness relative to S_n (Tsuji et al. 1992).
-    const double damping_gn =
-        -2.0 * std::sqrt(5.0 / 6.0) * m.damping_beta * std::sqrt(stiffness_sn * g.effective_mass);
-    return {spring_kn * overlap, damping_gn * g.approach_speed};
+  /// need the elastic part too). k_n = 2/3 S_n, S_n = 2 E* sqrt(r_eff delta); the damping
+  /// -2 sqrt(5/6) beta sqrt(S_n m_eff) u comes from the geometry's shared roots.
+  [[nodiscard]] NormalForceParts normal_force_parts(const PairGeometry& g,
+                                                    const PairMaterial& m) const noexcept {
+    const double spring_kn = 4.0 / 3.0 * m.effective_modulus * g.contact_root;
+    return {spring_kn * -g.gap, m.hertz_damping_scale * g.contact_root_mass * g.approach_speed};
   }
 };
 

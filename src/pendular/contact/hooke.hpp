@@ -26,16 +26,16 @@ struct HookeContact {
                     0.2);
   }
 
-  [[nodiscard]] double normal_force(const PairGeometry& g, const PairMaterial& m,
-                                    double overlap) const noexcept {
-    return normal_force_parts(g, m, overlap).total();
+  /// Normal force on the pair (N, repulsive positive) while the solids overlap (g.gap < 0).
+  [[nodiscard]] double normal_force(const PairGeometry& g, const PairMaterial& m) const noexcept {
+    return normal_force_parts(g, m).total();
   }
 
-  [[nodiscard]] NormalForceParts normal_force_parts(const PairGeometry& g, const PairMaterial& m,
-                                                    double overlap) const noexcept {
+  [[nodiscard]] NormalForceParts normal_force_parts(const PairGeometry& g,
+                                                    const PairMaterial& m) const noexcept {
     const double kn = stiffness(g, m);
     const double damping_gn = -2.0 * m.damping_beta * std::sqrt(kn * g.effective_mass);
-    return {kn * overlap, damping_gn * g.approach_speed};
+    return {kn * -g.gap, damping_gn * g.approach_speed};
   }
 };
 

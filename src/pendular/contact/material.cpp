@@ -1,5 +1,7 @@
 #include "pendular/contact/material.hpp"
 
+#include <cmath>
+
 #include "pendular/contact/restitution.hpp"
 
 namespace pendular {
@@ -14,16 +16,26 @@ double effective_shear_modulus(const Material& a, const Material& b) noexcept {
                 2.0 * (2.0 - b.poisson_ratio) * (1.0 + b.poisson_ratio) / b.youngs_modulus);
 }
 
+PairMaterial make_pair_material(const Material& a, const Material& b, double restitution) noexcept {
+  PairMaterial p;
+  p.effective_modulus = effective_modulus(a, b);
+  p.restitution = restitution;
+  p.damping_beta = damping_beta_from_restitution(restitution);
+  p.effective_shear_modulus = effective_shear_modulus(a, b);
+  // sqrt(5/6): the Hertz spring's effective stiffness relative to S_n (Tsuji et al. 1992); the
+  // Mindlin damping uses the same factor with the tangential stiffness.
+  const double factor = -2.0 * std::sqrt(5.0 / 6.0) * p.damping_beta;
+  p.hertz_damping_scale = factor * std::sqrt(2.0 * p.effective_modulus);
+  p.mindlin_damping_scale = factor * std::sqrt(8.0 * p.effective_shear_modulus);
+  return p;
+}
+
 MaterialPairTable::MaterialPairTable(const std::vector<Material>& materials,
                                      const std::vector<std::vector<double>>& restitution)
     : count_(materials.size()), table_(count_ * count_), materials_(materials) {
   for (std::size_t i = 0; i < count_; ++i) {
     for (std::size_t j = 0; j < count_; ++j) {
-      PairMaterial& p = table_[i * count_ + j];
-      p.effective_modulus = effective_modulus(materials[i], materials[j]);
-      p.restitution = restitution[i][j];
-      p.damping_beta = damping_beta_from_restitution(p.restitution);
-      p.effective_shear_modulus = effective_shear_modulus(materials[i], materials[j]);
+      table_[i * count_ + j] = make_pair_material(materials[i], materials[j], restitution[i][j]);
     }
   }
 }

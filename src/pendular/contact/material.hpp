@@ -27,7 +27,14 @@ struct PairMaterial {
   double effective_shear_modulus = 0.0;  ///< G*, Pa (Mindlin tangential stiffness)
   double friction = 0.0;          ///< Coulomb coefficient mu of the solid contact (0: frictionless)
   double rolling_friction = 0.0;  ///< mu_r of the constant-torque rolling resistance (0: none)
+  /// -2 sqrt(5/6) beta sqrt(2 E*) and -2 sqrt(5/6) beta sqrt(8 G*): the Hertz and Mindlin
+  /// dampings are these times sqrt(sqrt(r_eff delta) m_eff) (PairGeometry::contact_root_mass).
+  double hertz_damping_scale = 0.0;
+  double mindlin_damping_scale = 0.0;
 };
+
+/// The pair quantities of materials a and b with dry restitution e (no friction).
+PairMaterial make_pair_material(const Material& a, const Material& b, double restitution) noexcept;
 
 /// A solid normal force split into its elastic and damping parts (N, repulsive positive).
 struct NormalForceParts {

@@ -39,16 +39,30 @@ struct PairState {
   bool bridge_formed = false;  ///< a liquid bridge joins the pair
   bool rebounded = false;      ///< a hard-sphere rebound fired during the current encounter
   bool has_previous_margin = false;
-  double bridge_volume = 0.0;  ///< m^3 of liquid in the bridge
-  // One model-specific slot (no model uses both): easo/washino keep the elastic part of the last
-  // solid contact force (N, for the agglomerate bound), the Davis models gap - rebound gap at the
-  // last evaluation (m).
+  /// easo/washino: `capillary_overlap_term` holds the capillary law's volume term of the
+  /// current bridge_volume. Cleared by every change of the volume (set_bridge_volume); not
+  /// checkpointed, as recomputing it gives the same bits.
+  bool capillary_term_cached = false;
+  double bridge_volume = 0.0;  ///< m^3 of liquid in the bridge; written through set_bridge_volume
+  // One model-specific slot (no model uses both): easo/washino cache the part of the capillary
+  // force in overlap that depends on the bridge volume (NaseBridgeModel::capillary_overlap_term),
+  // the Davis models keep gap - rebound gap at the last evaluation (m).
   union {
-    double contact_spring_force = 0.0;
+    double capillary_overlap_term = 0.0;
     double previous_margin;
   };
   Vec3 tangential_spring;  ///< m, Mindlin tangential displacement of the solid contact
 };
+
+/// Every change of a bridge's volume goes through here, so that no cached volume term outlives it.
+/// An uncached slot of easo/washino holds 0, so checkpoints do not depend on the cache.
+inline void set_bridge_volume(PairState& s, double volume) noexcept {
+  s.bridge_volume = volume;
+  if (s.capillary_term_cached) {
+    s.capillary_overlap_term = 0.0;
+    s.capillary_term_cached = false;
+  }
+}
 
 class PairStateStore {
  public:

@@ -47,8 +47,11 @@ class CheckpointWriter {
                          s.has_previous_margin})
       value(static_cast<std::uint8_t>(b));
     value(s.bridge_volume);
-    double model_slot = 0.0;  // the union's bytes, whichever member the model uses
-    std::memcpy(&model_slot, &s.contact_spring_force, sizeof model_slot);
+    // The union's bytes, whichever member the model uses; a cached capillary term is left out
+    // (recomputed after a restart, to the same bits), so checkpoints do not depend on it.
+    double model_slot = 0.0;
+    if (!s.capillary_term_cached)
+      std::memcpy(&model_slot, &s.capillary_overlap_term, sizeof model_slot);
     value(model_slot);
     value(s.tangential_spring);
   }
@@ -94,7 +97,7 @@ class Reader {
       *b = value<std::uint8_t>() != 0;
     s.bridge_volume = value<double>();
     const auto model_slot = value<double>();
-    std::memcpy(&s.contact_spring_force, &model_slot, sizeof model_slot);
+    std::memcpy(&s.capillary_overlap_term, &model_slot, sizeof model_slot);
     s.tangential_spring = value<Vec3>();
     return s;
   }

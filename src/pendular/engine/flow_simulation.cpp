@@ -67,7 +67,7 @@ double FlowSimulation::compute_reach() const {
           return 0.0;
         } else if constexpr (std::is_same_v<M, EasoModel> || std::is_same_v<M, WashinoModel>) {
           // The rupture distance never exceeds (S_max - 1)(r_i + r_j).
-          return (m.params.max_separation_ratio - 1.0) * 2.0 * max_radius;
+          return (m.params().max_separation_ratio - 1.0) * 2.0 * max_radius;
         } else {
           return 2.0 * max_film;  // Davis: the films touch at h = h_i + h_j
         }
@@ -146,6 +146,7 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
     g.gap = contact->gap;
     g.distance = p.radius[k] + contact->gap;
     set_wall_pair_radii(g, p.radius[k], p.mass[k]);
+    set_contact_roots(g);
     g.lever_arm_i = p.radius[k];
     g.relative_velocity = velocity_estimate_[k] - contact->wall_velocity;
     g.approach_speed = dot(g.relative_velocity, g.normal);
@@ -159,10 +160,10 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
     double normal = 0.0;
     Vec3 tangential;
     if (touching) {
-      normal = law.normal_force(g, m, -g.gap);
+      normal = law.normal_force(g, m);
       if (m.friction > 0.0) {
-        tangential = mindlin_tangential_force(g, m, -g.gap, normal, state.tangential_spring,
-                                              settings_.time_step);
+        tangential =
+            mindlin_tangential_force(g, m, normal, state.tangential_spring, settings_.time_step);
       }
     } else {
       state.tangential_spring = {};
@@ -299,7 +300,7 @@ double FlowSimulation::elastic_contact_force(std::size_t k) const {
                                             Vec3{}, p.radius[i], p.radius[j], p.mass[i], p.mass[j]);
   if (g.gap >= 0.0) return 0.0;
   const PairMaterial& m = materials_.of(p.material[i], p.material[j]);
-  return std::visit([&](const auto& law) { return law.normal_force(g, m, -g.gap); }, law_);
+  return std::visit([&](const auto& law) { return law.normal_force(g, m); }, law_);
 }
 
 std::vector<std::uint32_t> FlowSimulation::coordination() const {

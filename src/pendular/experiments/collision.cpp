@@ -164,8 +164,19 @@ CollisionResult run_collision(const CollisionSpec& spec,
     PairView v = view_of(engine);
     if (v.state == nullptr) return false;
     const PairLiquid liquid{v.film1, v.film2};
+    // The elastic part of the solid contact force at this geometry (the last evaluation's).
+    const PairMaterial& material = s.materials.of(0, 1);
+    const double spring = v.geometry.gap < 0.0
+                              ? std::visit(
+                                    [&](const auto& law) {
+                                      return law.normal_force_parts(v.geometry, material).spring;
+                                    },
+                                    s.law)
+                              : 0.0;
     return std::visit(
-        [&](const auto& model) { return model.provably_bound(v.geometry, *v.state, liquid); },
+        [&](const auto& model) {
+          return model.provably_bound(v.geometry, *v.state, liquid, spring);
+        },
         s.model);
   };
 

@@ -61,7 +61,7 @@ AnyPairModel make_pair_model(const ModelSelection& s) {
       [&](auto& m) {
         using M = std::decay_t<decltype(m)>;
         if constexpr (std::is_same_v<M, EasoModel> || std::is_same_v<M, WashinoModel>) {
-          m.params = s.nase;
+          m.set_params(s.nase);
         } else if constexpr (std::is_same_v<M, DavisOgModel>) {
           m.liquid = s.nase.liquid;
           m.rebound_gap = s.fixed_gap;

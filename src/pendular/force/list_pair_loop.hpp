@@ -18,6 +18,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <tuple>
@@ -34,6 +35,8 @@ namespace pendular {
 /// Pair and particle counts from which the loops run on several threads.
 inline constexpr std::size_t parallel_pair_threshold = 4096;
 inline constexpr std::size_t parallel_particle_threshold = 8192;
+/// Pairs whose geometry is computed ahead of their force laws (see the loop).
+inline constexpr std::size_t pair_block = 16;
 
 /// Per-thread accumulators of the threads other than the first.
 struct ThreadAccumulators {
@@ -71,6 +74,17 @@ struct ListLoopScratch {
   std::vector<std::tuple<std::uint32_t, std::size_t, int>> requests;
   std::uint64_t shortages = 0;  ///< particles whose bridges were scaled down, all steps so far
 };
+
+/// gap < interaction_range, through the model's cheaper test where it has one.
+template <class Model>
+[[nodiscard]] bool within_interaction_range(const Model& model, const PairGeometry& g,
+                                            const PairLiquid& liquid) noexcept {
+  if constexpr (requires { model.within_interaction_range(g, liquid); }) {
+    return model.within_interaction_range(g, liquid);
+  } else {
+    return g.gap < model.interaction_range(g, liquid);
+  }
+}
 
 /// Caps every particle's bridge formations of this evaluation at what it holds (see the file
 /// comment). `film` holds the films at the start of the evaluation; the film changes are in
@@ -121,7 +135,8 @@ inline void resolve_liquid_shortages(const std::vector<double>& film, VerletList
     a = b;
   }
   for (std::size_t k = 0; k < order.size(); ++k) {
-    if (changed[k]) list.state(order[k]->pair).bridge_volume = order[k]->from_i + order[k]->from_j;
+    if (changed[k])
+      set_bridge_volume(list.state(order[k]->pair), order[k]->from_i + order[k]->from_j);
   }
 }
 
@@ -167,45 +182,69 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
     std::vector<PendingFormation>& formations = scratch.formations[t];
     formations.clear();
 
-#pragma omp for schedule(static)
-    for (std::size_t k = 0; k < pairs; ++k) {
-      PairState& state = list.state(k);
-      const std::uint32_t i = list.first(k);
-      const std::uint32_t j = list.second(k);
-      const Vec3 x_j = p.position[j] + list.shift(k);
-      if (!state.active) {
-        const Vec3 d = x_j - p.position[i];
-        const double limit = p.radius[i] + p.radius[j] + reach;
-        if (dot(d, d) >= limit * limit) continue;
-      }
-      const PairGeometry g =
-          make_pair_geometry(p.position[i], x_j, velocity[i], velocity[j], angular_velocity[i],
-                             angular_velocity[j], p.radius[i], p.radius[j], p.mass[i], p.mass[j]);
-      double film_i = p.liquid_volume[i];
-      double film_j = p.liquid_volume[j];
-      PairLiquid liquid{film_i, film_j};
-      if (!state.active && g.gap >= model.interaction_range(g, liquid)) continue;
-      state.active = true;
-      const bool had_bridge = state.bridge_formed;
-      Vec3 rolling_torque;
-      const PairResponse r =
-          evaluate_pair(model, law, g, materials.of(p.material[i], p.material[j]), state, liquid,
-                        angular_velocity[i] - angular_velocity[j], dt, rolling_torque);
-      const PairForces f = pair_forces(g, r, rolling_torque);
-      force[i] += f.on_i;
-      force[j] -= f.on_i;
-      torque[i] += f.torque_i;
-      torque[j] += f.torque_j;
-      if (liquid_change != nullptr) {
-        liquid_change[i] += film_i - p.liquid_volume[i];
-        liquid_change[j] += film_j - p.liquid_volume[j];
-        if (state.bridge_formed && !had_bridge) {
-          formations.push_back({k, i, j, p.liquid_volume[i] - film_i, p.liquid_volume[j] - film_j});
+    // Thread t takes one contiguous range of pairs, increasing with t: the rebound and
+    // formation lists then hold their pairs in list order.
+    const auto team_size = static_cast<std::size_t>(team);
+    const std::size_t end = pairs * (t + 1) / team_size;
+    std::array<PairGeometry, pair_block> geometry;
+    std::array<std::size_t, pair_block> slot{};
+    for (std::size_t block_start = pairs * t / team_size; block_start < end;
+         block_start += pair_block) {
+      const std::size_t block_end = std::min(end, block_start + pair_block);
+      // Stage 1, the geometry of every pair that may interact. Each pair's square roots and
+      // division form a long dependency chain; in a loop of its own the processor overlaps the
+      // chains of consecutive pairs instead of waiting for each before the force laws.
+      std::size_t staged = 0;
+      for (std::size_t k = block_start; k < block_end; ++k) {
+        const std::uint32_t i = list.first(k);
+        const std::uint32_t j = list.second(k);
+        const Vec3 x_j = p.position[j] + list.shift(k);
+        if (!list.state(k).active) {
+          const Vec3 d = x_j - p.position[i];
+          const double limit = p.radius[i] + p.radius[j] + reach;
+          if (dot(d, d) >= limit * limit) continue;
         }
+        geometry[staged] =
+            make_pair_geometry(p.position[i], x_j, velocity[i], velocity[j], angular_velocity[i],
+                               angular_velocity[j], p.radius[i], p.radius[j], p.mass[i], p.mass[j]);
+        slot[staged++] = k;
       }
-      if (r.impulse != 0.0) impulses.push_back({k, i, j, g.normal, r.impulse, r.impulse_lead_time});
-      if (r.finished) state = PairState{};
+      // Stage 2, the pair model and the forces, in pair order.
+      for (std::size_t a = 0; a < staged; ++a) {
+        const std::size_t k = slot[a];
+        const PairGeometry& g = geometry[a];
+        PairState& state = list.state(k);
+        const std::uint32_t i = list.first(k);
+        const std::uint32_t j = list.second(k);
+        double film_i = p.liquid_volume[i];
+        double film_j = p.liquid_volume[j];
+        PairLiquid liquid{film_i, film_j};
+        if (!state.active && !within_interaction_range(model, g, liquid)) continue;
+        state.active = true;
+        const bool had_bridge = state.bridge_formed;
+        Vec3 rolling_torque;
+        const PairResponse r =
+            evaluate_pair(model, law, g, materials.of(p.material[i], p.material[j]), state, liquid,
+                          angular_velocity[i] - angular_velocity[j], dt, rolling_torque);
+        const PairForces f = pair_forces(g, r, rolling_torque);
+        force[i] += f.on_i;
+        force[j] -= f.on_i;
+        torque[i] += f.torque_i;
+        torque[j] += f.torque_j;
+        if (liquid_change != nullptr) {
+          liquid_change[i] += film_i - p.liquid_volume[i];
+          liquid_change[j] += film_j - p.liquid_volume[j];
+          if (state.bridge_formed && !had_bridge) {
+            formations.push_back(
+                {k, i, j, p.liquid_volume[i] - film_i, p.liquid_volume[j] - film_j});
+          }
+        }
+        if (r.impulse != 0.0)
+          impulses.push_back({k, i, j, g.normal, r.impulse, r.impulse_lead_time});
+        if (r.finished) state = PairState{};
+      }
     }
+#pragma omp barrier
 
     // Shortages are possible only where one particle has two formations; every thread sees the
     // same counts after the loop's barrier, so all or none enter the single.

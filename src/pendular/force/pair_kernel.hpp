@@ -14,17 +14,15 @@ namespace pendular {
 
 /// The model's response plus Mindlin friction and rolling resistance while the solids overlap.
 template <class Model, ContactLaw Law>
-[[nodiscard]] inline PairResponse evaluate_pair(const Model& model, const Law& law,
-                                                const PairGeometry& g, const PairMaterial& m,
-                                                PairState& state, PairLiquid& liquid,
-                                                const Vec3& relative_spin, double dt,
-                                                Vec3& rolling_torque) noexcept {
+[[nodiscard, gnu::always_inline]] inline PairResponse evaluate_pair(
+    const Model& model, const Law& law, const PairGeometry& g, const PairMaterial& m,
+    PairState& state, PairLiquid& liquid, const Vec3& relative_spin, double dt,
+    Vec3& rolling_torque) noexcept {
   PairResponse r = model.evaluate(law, g, m, state, liquid, dt);
   rolling_torque = {};
   if (g.gap < 0.0) {
     if (m.friction > 0.0) {
-      r.tangential +=
-          mindlin_tangential_force(g, m, -g.gap, r.contact, state.tangential_spring, dt);
+      r.tangential += mindlin_tangential_force(g, m, r.contact, state.tangential_spring, dt);
     }
     if (m.rolling_friction > 0.0) {
       rolling_torque = rolling_resistance_torque(relative_spin, m, g.effective_radius, r.contact);

@@ -22,7 +22,7 @@ inline void form_bridge(PairState& state, PairLiquid& liquid, double from_i,
   liquid.film_i -= from_i;
   liquid.film_j -= from_j;
   state.bridge_formed = true;
-  state.bridge_volume = from_i + from_j;
+  set_bridge_volume(state, from_i + from_j);
 }
 
 /// Returns the bridge to the films in proportion to the particles' volumes: 1/(1 + (r_j/r_i)^3)
@@ -33,7 +33,7 @@ inline void rupture_bridge(PairState& state, PairLiquid& liquid, double r_i, dou
   liquid.film_i += to_i;
   liquid.film_j += state.bridge_volume - to_i;
   state.bridge_formed = false;
-  state.bridge_volume = 0.0;
+  set_bridge_volume(state, 0.0);
 }
 
 }  // namespace pendular

@@ -76,8 +76,8 @@ struct DavisModelBase {
   /// (separating): the lubrication force is the only force, and crossing gaps a..b takes the
   /// momentum int c(h) dh. For davis-pgt h_g only shrinks as the pair slows, so the current h_g
   /// is an upper bound of the gap it must reach.
-  [[nodiscard]] bool provably_bound(const PairGeometry& g, const PairState&,
-                                    const PairLiquid& l) const noexcept {
+  [[nodiscard]] bool provably_bound(const PairGeometry& g, const PairState&, const PairLiquid& l,
+                                    double /*contact_spring_force*/) const noexcept {
     const double film = film_gap(g, l);
     if (film <= 0.0 || g.gap >= film || g.gap <= 0.0) return false;
     const double c = viscous_prefactor(liquid.viscosity, g.effective_radius);

@@ -25,8 +25,8 @@ struct DryModel {
   }
 
   /// A dry pair is never bound: the elastic contact always gives the momentum back.
-  [[nodiscard]] bool provably_bound(const PairGeometry&, const PairState&,
-                                    const PairLiquid&) const noexcept {
+  [[nodiscard]] bool provably_bound(const PairGeometry&, const PairState&, const PairLiquid&,
+                                    double /*contact_spring_force*/) const noexcept {
     return false;
   }
 
@@ -38,7 +38,7 @@ struct DryModel {
     if (g.gap < 0.0) {
       state.in_contact = true;
       state.ever_touched = true;
-      r.contact = law.normal_force(g, m, -g.gap);
+      r.contact = law.normal_force(g, m);
     } else {
       state.in_contact = false;
       r.finished = true;

@@ -35,24 +35,41 @@ struct NaseParameters {
 
 enum class BridgeOnset { first_solid_contact, within_rupture_distance };
 
-/// Common body of easo and washino; `Onset` and the capillary law are what differ.
+/// Common body of easo and washino; `Onset` and the capillary law are what differ. The
+/// parameters are set at construction or through set_params, which also derives the constants
+/// the pair loop would otherwise recompute for every bridge (trigonometric functions of the
+/// contact angle, the logarithm at the lubrication floor).
 template <BridgeOnset Onset>
-struct NaseBridgeModel {
-  NaseParameters params;
+class NaseBridgeModel {
+ public:
+  NaseBridgeModel() { set_params({}); }
+  NaseBridgeModel(const NaseParameters& p) {
+    set_params(p);
+  }  // NOLINT: implicit, as EasoModel{{p}}
+
+  [[nodiscard]] const NaseParameters& params() const noexcept { return params_; }
+  void set_params(const NaseParameters& p) noexcept {
+    params_ = p;
+    cos_contact_angle_ = std::cos(p.liquid.contact_angle);
+    // 8/15 ln(r_eff/h) + 0.9588 at h = S_min r_eff, clamped as tangential_damping.
+    floor_tangential_shape_ =
+        std::max(8.0 / 15.0 * std::log(1.0 / p.min_separation_ratio) + 0.9588, 0.0);
+    inverse_min_separation_ratio_ = 1.0 / p.min_separation_ratio;
+  }
 
   [[nodiscard]] double rupture_distance(const PairGeometry& g,
                                         double bridge_volume) const noexcept {
-    return std::min(lian_rupture_distance(bridge_volume, params.liquid.contact_angle),
-                    (params.max_separation_ratio - 1.0) * (g.radius_i + g.radius_j));
+    return std::min(lian_rupture_distance(bridge_volume, params_.liquid.contact_angle),
+                    (params_.max_separation_ratio - 1.0) * (g.radius_i + g.radius_j));
   }
 
   /// gap < rupture_distance(g, V) without the cube root: (1 + theta/2)^3 V against gap^3, as the
   /// pair loop asks this of every bridge every step.
   [[nodiscard]] bool within_rupture_distance(const PairGeometry& g,
                                              double bridge_volume) const noexcept {
-    if (g.gap >= (params.max_separation_ratio - 1.0) * (g.radius_i + g.radius_j)) return false;
+    if (g.gap >= (params_.max_separation_ratio - 1.0) * (g.radius_i + g.radius_j)) return false;
     if (g.gap <= 0.0) return true;
-    const double s = 1.0 + 0.5 * params.liquid.contact_angle;
+    const double s = 1.0 + 0.5 * params_.liquid.contact_angle;
     return g.gap * g.gap * g.gap < s * s * s * bridge_volume;
   }
 
@@ -61,14 +78,14 @@ struct NaseBridgeModel {
     if constexpr (Onset == BridgeOnset::first_solid_contact) {
       return easo_cap_volume(film_i, g.radius_i, g.radius_j);
     } else {
-      return params.bridge_volume_fraction * film_i;
+      return params_.bridge_volume_fraction * film_i;
     }
   }
   [[nodiscard]] double candidate_share_j(const PairGeometry& g, double film_j) const noexcept {
     if constexpr (Onset == BridgeOnset::first_solid_contact) {
       return easo_cap_volume(film_j, g.radius_j, g.radius_i);
     } else {
-      return params.bridge_volume_fraction * film_j;
+      return params_.bridge_volume_fraction * film_j;
     }
   }
 
@@ -86,9 +103,11 @@ struct NaseBridgeModel {
   /// clamped at zero, since for S_min > e^(0.9588 * 15/8) ~ 6 the formula would drive sliding.
   [[nodiscard]] double tangential_damping(const PairGeometry& g, bool in_contact) const noexcept {
     const double h_floor = floor_gap(g);
-    const double h = in_contact ? h_floor : std::max(g.gap, h_floor);
-    const double shape = 8.0 / 15.0 * std::log(g.effective_radius / h) + 0.9588;
-    return 6.0 * pi * params.liquid.viscosity * g.effective_radius * std::max(shape, 0.0);
+    // At the floor (every contact, and any gap below S_min r_eff) the shape is a constant.
+    double shape = floor_tangential_shape_;
+    if (!in_contact && g.gap > h_floor)
+      shape = std::max(8.0 / 15.0 * std::log(g.effective_radius / g.gap) + 0.9588, 0.0);
+    return 6.0 * pi * params_.liquid.viscosity * g.effective_radius * shape;
   }
 
   /// Bridge onset (washino) and rupture.
@@ -102,14 +121,14 @@ struct NaseBridgeModel {
   /// The law in force: the configured one, or the model's own (Soulie for easo, Rabinovich for
   /// washino, as LIGGGHTS).
   [[nodiscard]] CapillaryLaw capillary_law() const noexcept {
-    if (params.capillary_law != CapillaryLaw::model_default) return params.capillary_law;
+    if (params_.capillary_law != CapillaryLaw::model_default) return params_.capillary_law;
     return Onset == BridgeOnset::first_solid_contact ? CapillaryLaw::soulie
                                                      : CapillaryLaw::rabinovich;
   }
 
   /// A switch, not a virtual call: the law is the same for every pair, so the branch predicts.
   [[nodiscard]] double capillary_force(const PairGeometry& g, double bridge_volume) const noexcept {
-    const LiquidProperties& l = params.liquid;
+    const LiquidProperties& l = params_.liquid;
     switch (capillary_law()) {
       case CapillaryLaw::willett:
         return willett_capillary_force(g.gap, g.effective_radius, bridge_volume, l.surface_tension,
@@ -130,7 +149,7 @@ struct NaseBridgeModel {
 
   /// Viscous damping coefficient c(h) = 6 pi mu r_eff^2 / max(h, S_min r_eff).
   [[nodiscard]] double floor_gap(const PairGeometry& g) const noexcept {
-    return params.min_separation_ratio * g.effective_radius;
+    return params_.min_separation_ratio * g.effective_radius;
   }
 
   template <ContactLaw Law>
@@ -141,10 +160,7 @@ struct NaseBridgeModel {
     state.in_contact = g.gap < 0.0;
     if (state.in_contact) {
       state.ever_touched = true;
-      // The spring part alone bounds the stored elastic energy (provably_bound).
-      const NormalForceParts f = law.normal_force_parts(g, m, -g.gap);
-      r.contact = f.total();
-      state.contact_spring_force = f.spring;
+      r.contact = law.normal_force(g, m);
     }
     if (!state.bridge_formed) {
       const double from_i = candidate_share_i(g, liquid.film_i);
@@ -160,21 +176,35 @@ struct NaseBridgeModel {
       rupture_bridge(state, liquid, g.radius_i, g.radius_j);
     }
     if (state.bridge_formed && state.bridge_volume >= min_active_bridge_volume)
-      add_bridge_forces(g, state.in_contact, state.bridge_volume, r);
+      add_bridge_forces(g, state, r);
     r.finished = !state.bridge_formed && !state.in_contact;
     return r;
+  }
+
+  /// The same as `gap < interaction_range(g, liquid)`, without washino's cube root: the pair
+  /// loop asks it of every candidate pair without history in every step.
+  [[nodiscard]] bool within_interaction_range(const PairGeometry& g,
+                                              const PairLiquid& liquid) const noexcept {
+    if constexpr (Onset == BridgeOnset::first_solid_contact) {
+      return g.gap < 0.0;
+    } else {
+      const double v = candidate_share_i(g, liquid.film_i) + candidate_share_j(g, liquid.film_j);
+      return v > 0.0 ? within_rupture_distance(g, v) : g.gap < 0.0;
+    }
   }
 
   /// True if the pair can provably never separate past the rupture distance d. Outside
   /// contact only viscous (dissipative) and capillary (attractive) forces act, so leaving from
   /// gap a takes at least the momentum C(a) = int_a^d c(h) dh. A pair still approaching or in
   /// contact must first leave the contact, with a kinetic energy at most its kinetic energy now
-  /// plus the elastic energy stored (at most F_spring delta) plus the capillary work on the way
-  /// in; if even that momentum is below C(0), it stays (PHYSICS.md §4, "agglomerate").
+  /// plus the elastic energy stored (at most F_spring delta, `contact_spring_force` being the
+  /// elastic part of the solid contact force now) plus the capillary work on the way in; if even
+  /// that momentum is below C(0), it stays (PHYSICS.md §4, "agglomerate").
   [[nodiscard]] bool provably_bound(const PairGeometry& g, const PairState& state,
-                                    const PairLiquid& /*liquid*/) const noexcept {
+                                    const PairLiquid& /*liquid*/,
+                                    double contact_spring_force) const noexcept {
     if (!state.bridge_formed || state.bridge_volume < min_active_bridge_volume) return false;
-    const double c = viscous_prefactor(params.liquid.viscosity, g.effective_radius);
+    const double c = viscous_prefactor(params_.liquid.viscosity, g.effective_radius);
     const double h_floor = floor_gap(g);
     const double d = rupture_distance(g, state.bridge_volume);
     const double m = g.effective_mass;
@@ -183,8 +213,8 @@ struct NaseBridgeModel {
     if (g.gap >= 0.0 && u < 0.0) return m * -u < c * nase_phi_integral(g.gap, d, h_floor);
     double energy = 0.5 * m * u * u;
     if (g.gap < 0.0) {
-      energy += std::abs(state.contact_spring_force) * -g.gap;
-    } else if (params.capillary) {
+      energy += std::abs(contact_spring_force) * -g.gap;
+    } else if (params_.capillary) {
       energy += 1.1 * capillary_work(g, state.bridge_volume, 0.0, g.gap);  // 10%: quadrature
     }
     return std::sqrt(2.0 * m * energy) < c * nase_phi_integral(0.0, d, h_floor);
@@ -205,16 +235,53 @@ struct NaseBridgeModel {
     return work * step / 3.0;
   }
 
-  /// The liquid forces of a bridge of volume V (viscous, capillary, tangential viscous), shared
-  /// by the pair evaluation and the particle-wall bridge (liquid/wall_liquid.hpp).
-  void add_bridge_forces(const PairGeometry& g, bool in_contact, double bridge_volume,
-                         PairResponse& r) const noexcept {
-    const double h_floor = floor_gap(g);
-    r.viscous = viscous_prefactor(params.liquid.viscosity, g.effective_radius) * g.approach_speed *
-                nase_phi(in_contact ? h_floor : g.gap, h_floor);
-    if (params.capillary) r.capillary = capillary_force(g, bridge_volume);
-    r.tangential = g.tangential_velocity * -tangential_damping(g, in_contact);
+  /// What the capillary force in overlap (gap <= 0) needs of the bridge volume: the force
+  /// itself for the laws that hold their gap-0 value there, sqrt(pi r_eff / (2 V)) for
+  /// Rabinovich's linear overlap branch. Kept per bridge in the pair state.
+  [[nodiscard]] double capillary_overlap_term(const PairGeometry& g,
+                                              double bridge_volume) const noexcept {
+    if (capillary_law() == CapillaryLaw::rabinovich)
+      return std::sqrt(pi * g.effective_radius / (2.0 * bridge_volume));
+    PairGeometry at_contact = g;
+    at_contact.gap = 0.0;
+    return capillary_force(at_contact, bridge_volume);
   }
+
+  /// capillary_force(g, state.bridge_volume), bit for bit, with the volume term of the overlap
+  /// branch computed once per bridge volume: a settled bed's bridges are mostly in contact, where
+  /// this leaves no transcendental function per step.
+  [[nodiscard]] double capillary_force(const PairGeometry& g, PairState& state) const noexcept {
+    if (g.gap > 0.0) return capillary_force(g, state.bridge_volume);
+    if (!state.capillary_term_cached) {
+      state.capillary_overlap_term = capillary_overlap_term(g, state.bridge_volume);
+      state.capillary_term_cached = true;
+    }
+    if (capillary_law() != CapillaryLaw::rabinovich) return state.capillary_overlap_term;
+    const double scale = -2.0 * pi * g.effective_radius * params_.liquid.surface_tension;
+    return scale * cos_contact_angle_ * (1.0 - g.gap * state.capillary_overlap_term);
+  }
+
+  /// The liquid forces of the bridge in `state` (viscous, capillary, tangential viscous), shared
+  /// by the pair evaluation and the particle-wall bridge (liquid/wall_liquid.hpp).
+  void add_bridge_forces(const PairGeometry& g, PairState& state, PairResponse& r) const noexcept {
+    const double h_floor = floor_gap(g);
+    const double mu = params_.liquid.viscosity;
+    if (!state.in_contact && g.gap > h_floor) {
+      r.viscous =
+          viscous_prefactor(mu, g.effective_radius) * g.approach_speed * nase_phi(g.gap, h_floor);
+    } else {  // 6 pi mu r_eff^2 u / (S_min r_eff), without a division
+      r.viscous =
+          6.0 * pi * mu * g.effective_radius * g.approach_speed * inverse_min_separation_ratio_;
+    }
+    if (params_.capillary) r.capillary = capillary_force(g, state);
+    r.tangential = g.tangential_velocity * -tangential_damping(g, state.in_contact);
+  }
+
+ private:
+  NaseParameters params_;
+  double cos_contact_angle_ = 1.0;
+  double floor_tangential_shape_ = 0.0;
+  double inverse_min_separation_ratio_ = 1.0;
 };
 
 struct EasoModel : NaseBridgeModel<BridgeOnset::first_solid_contact> {

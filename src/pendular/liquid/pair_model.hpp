@@ -21,7 +21,7 @@ concept PairModel = requires(const M model, const HertzContact& law, const PairG
   noexcept->std::same_as<double>;
   { model.evaluate(law, g, m, s, l, 1e-7) }
   noexcept->std::same_as<PairResponse>;
-  { model.provably_bound(g, s, l) }
+  { model.provably_bound(g, s, l, 0.0) }
   noexcept->std::same_as<bool>;
   { model.event_gaps(g, &s, l) }
   noexcept->std::same_as<EventGaps>;

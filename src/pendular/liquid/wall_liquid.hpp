@@ -50,7 +50,7 @@ inline void return_wall_bridge(WallLiquidState& s, WallLiquid& l) noexcept {
   l.film += s.particle_share;
   l.taken_from_wall -= s.pair.bridge_volume - s.particle_share;
   s.pair.bridge_formed = false;
-  s.pair.bridge_volume = 0.0;
+  set_bridge_volume(s.pair, 0.0);
   s.particle_share = 0.0;
 }
 
@@ -74,7 +74,7 @@ inline PairResponse wall_liquid_response(const DryModel&, const PairGeometry& g,
 
 template <BridgeOnset Onset>
 double wall_reach(const NaseBridgeModel<Onset>& model, double radius, const WallLiquid&) noexcept {
-  return (model.params.max_separation_ratio - 1.0) * 4.0 * radius;  // the cut-off bounds d_rup
+  return (model.params().max_separation_ratio - 1.0) * 4.0 * radius;  // the cut-off bounds d_rup
 }
 
 template <BridgeOnset Onset>
@@ -95,21 +95,21 @@ PairResponse wall_liquid_response(const NaseBridgeModel<Onset>& model, const Pai
       forms = st.in_contact;
     } else {
       from_particle = model.candidate_share_i(g, l.film);  // f V_L,i
-      from_wall = model.params.bridge_volume_fraction * wall_cap;
+      from_wall = model.params().bridge_volume_fraction * wall_cap;
       forms = model.within_rupture_distance(g, from_particle + from_wall);
     }
     if (forms) {
       l.film -= from_particle;
       l.taken_from_wall += from_wall;
       st.bridge_formed = true;
-      st.bridge_volume = from_particle + from_wall;
+      set_bridge_volume(st, from_particle + from_wall);
       s.particle_share = from_particle;
     }
   } else if (!model.within_rupture_distance(g, st.bridge_volume)) {
     return_wall_bridge(s, l);
   }
   if (st.bridge_formed && st.bridge_volume >= min_active_bridge_volume)
-    model.add_bridge_forces(g, st.in_contact, st.bridge_volume, r);
+    model.add_bridge_forces(g, st, r);
   r.finished = !st.bridge_formed && !st.in_contact;
   return r;
 }
