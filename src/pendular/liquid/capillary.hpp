@@ -33,19 +33,32 @@ inline double soulie_capillary_force(double gap, double r_i, double r_j, double 
 /// Rabinovich et al. (LIGGGHTS washino). Solids apart: -2 pi r_eff gamma [cos theta / (1 +
 /// h/(2 d_sp)) + sin alpha sin(alpha + theta)]; in overlap -2 pi r_eff gamma cos theta
 /// [1 - h sqrt(pi r_eff / (2 V_b))] with h < 0.
+/// The solids-apart branch (gap > 0) with cos theta and sin theta given: the pair loop's models
+/// compute them once. sin(alpha + theta) is expanded, so that one sincos serves both factors.
+inline double rabinovich_capillary_force_apart(double gap, double effective_radius,
+                                               double bridge_volume, double surface_tension,
+                                               double cos_theta, double sin_theta) noexcept {
+  const double scale = -2.0 * pi * effective_radius * surface_tension;
+  const double root =
+      -1.0 + std::sqrt(1.0 + 2.0 * bridge_volume / (pi * effective_radius * gap * gap));
+  // 1 + h/(2 d_sp) with the half-width d_sp = h root / 2.
+  const double width_term = 1.0 + 1.0 / root;
+  const double alpha = std::sqrt(gap / effective_radius * root);
+  const double sin_alpha = std::sin(alpha);
+  const double cos_alpha = std::cos(alpha);
+  return scale *
+         (cos_theta / width_term + sin_alpha * (sin_alpha * cos_theta + cos_alpha * sin_theta));
+}
+
 inline double rabinovich_capillary_force(double gap, double effective_radius, double bridge_volume,
                                          double surface_tension, double contact_angle) noexcept {
-  const double scale = -2.0 * pi * effective_radius * surface_tension;
   if (gap <= 0.0) {
+    const double scale = -2.0 * pi * effective_radius * surface_tension;
     return scale * std::cos(contact_angle) *
            (1.0 - gap * std::sqrt(pi * effective_radius / (2.0 * bridge_volume)));
   }
-  const double root =
-      -1.0 + std::sqrt(1.0 + 2.0 * bridge_volume / (pi * effective_radius * gap * gap));
-  const double d_sp = 0.5 * gap * root;
-  const double alpha = std::sqrt(gap / effective_radius * root);
-  return scale * (std::cos(contact_angle) / (1.0 + gap / (2.0 * d_sp)) +
-                  std::sin(alpha) * std::sin(alpha + contact_angle));
+  return rabinovich_capillary_force_apart(gap, effective_radius, bridge_volume, surface_tension,
+                                          std::cos(contact_angle), std::sin(contact_angle));
 }
 
 inline constexpr double willett_min_half_separation = 1e-4;

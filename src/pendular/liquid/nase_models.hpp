@@ -51,6 +51,7 @@ class NaseBridgeModel {
   void set_params(const NaseParameters& p) noexcept {
     params_ = p;
     cos_contact_angle_ = std::cos(p.liquid.contact_angle);
+    sin_contact_angle_ = std::sin(p.liquid.contact_angle);
     // 8/15 ln(r_eff/h) + 0.9588 at h = S_min r_eff, clamped as tangential_damping.
     floor_tangential_shape_ =
         std::max(8.0 / 15.0 * std::log(1.0 / p.min_separation_ratio) + 0.9588, 0.0);
@@ -248,10 +249,18 @@ class NaseBridgeModel {
   }
 
   /// capillary_force(g, state.bridge_volume), bit for bit, with the volume term of the overlap
-  /// branch computed once per bridge volume: a settled bed's bridges are mostly in contact, where
-  /// this leaves no transcendental function per step.
+  /// branch computed once per bridge volume (a settled bed's bridges are mostly in contact, where
+  /// this leaves no transcendental function per step) and the contact angle's cosine and sine
+  /// computed once per model.
   [[nodiscard]] double capillary_force(const PairGeometry& g, PairState& state) const noexcept {
-    if (g.gap > 0.0) return capillary_force(g, state.bridge_volume);
+    if (g.gap > 0.0) {
+      if (capillary_law() != CapillaryLaw::rabinovich)
+        return capillary_force(g, state.bridge_volume);
+      const LiquidProperties& l = params_.liquid;
+      return rabinovich_capillary_force_apart(g.gap, g.effective_radius, state.bridge_volume,
+                                              l.surface_tension, cos_contact_angle_,
+                                              sin_contact_angle_);
+    }
     if (!state.capillary_term_cached) {
       state.capillary_overlap_term = capillary_overlap_term(g, state.bridge_volume);
       state.capillary_term_cached = true;
@@ -280,6 +289,7 @@ class NaseBridgeModel {
  private:
   NaseParameters params_;
   double cos_contact_angle_ = 1.0;
+  double sin_contact_angle_ = 0.0;
   double floor_tangential_shape_ = 0.0;
   double inverse_min_separation_ratio_ = 1.0;
 };
