@@ -43,38 +43,30 @@ inline void set_contact_roots(PairGeometry& g) noexcept {
   }
 }
 
-/// 1 / (|d| (r_i + r_j)(m_i + m_j)): one division for the three reciprocals the geometry needs
-/// (the divider is the pair loop's narrowest unit; the product stays far inside the double range
-/// for any grain).
-inline double inverse_distance_radius_mass(double distance, double radius_sum,
-                                           double mass_sum) noexcept {
-  return 1.0 / (distance * radius_sum * mass_sum);
-}
-
-/// The geometry from the centre separation d = x_j - x_i, its length and
-/// inverse_distance_radius_mass(); the contact roots are left to the caller (set_contact_roots).
-/// The pair loop computes the square root and the division for several pairs at once.
-inline PairGeometry pair_geometry_from_separation(const Vec3& d, double distance,
-                                                  double inverse_product, const Vec3& v_i,
-                                                  const Vec3& v_j, double r_i, double r_j,
-                                                  double m_i, double m_j) noexcept {
-  PairGeometry g;
-  g.distance = distance;
+/// Fills g from the centre separation d = x_j - x_i, the velocities, radii and masses, contact
+/// roots included. In place: the pair loop fills a block of geometries, and a returned struct
+/// copied into the block costs a store-forwarding stall per field. The square roots of the
+/// distance and of the overlap form the pair's longest dependency chain, so nothing else waits
+/// in it: the effective radius and mass come from their own division, the normal from another.
+inline void fill_pair_geometry(PairGeometry& g, const Vec3& d, const Vec3& v_i, const Vec3& v_j,
+                               double r_i, double r_j, double m_i, double m_j) noexcept {
   const double radius_sum = r_i + r_j;
   const double mass_sum = m_i + m_j;
-  const double inverse_radius_sum = inverse_product * distance * mass_sum;
-  g.normal = d * (inverse_product * radius_sum * mass_sum);
-  g.gap = distance - r_i - r_j;
-  g.relative_velocity = v_i - v_j;
-  g.approach_speed = dot(g.relative_velocity, g.normal);
+  const double inverse_sums = 1.0 / (radius_sum * mass_sum);  // one division for both sums
+  const double inverse_radius_sum = inverse_sums * mass_sum;
   g.radius_i = r_i;
   g.radius_j = r_j;
   g.effective_radius = r_i * r_j * inverse_radius_sum;
-  g.effective_mass = m_i * m_j * (inverse_product * distance * radius_sum);
-  g.lever_arm_i = distance * r_i * inverse_radius_sum;
-  g.lever_arm_j = distance * r_j * inverse_radius_sum;
+  g.effective_mass = m_i * m_j * (inverse_sums * radius_sum);
+  g.distance = norm(d);
+  g.gap = g.distance - r_i - r_j;
+  set_contact_roots(g);
+  g.normal = d * (1.0 / g.distance);
+  g.relative_velocity = v_i - v_j;
+  g.approach_speed = dot(g.relative_velocity, g.normal);
+  g.lever_arm_i = g.distance * r_i * inverse_radius_sum;
+  g.lever_arm_j = g.distance * r_j * inverse_radius_sum;
   g.tangential_velocity = g.relative_velocity - g.normal * g.approach_speed;
-  return g;
 }
 
 /// The spins' part of the sliding velocity at the contact point.
@@ -86,12 +78,8 @@ inline void add_spin_sliding(PairGeometry& g, const Vec3& w_i, const Vec3& w_j) 
 inline PairGeometry make_pair_geometry(const Vec3& x_i, const Vec3& x_j, const Vec3& v_i,
                                        const Vec3& v_j, double r_i, double r_j, double m_i,
                                        double m_j) noexcept {
-  const Vec3 d = x_j - x_i;
-  const double distance = norm(d);
-  PairGeometry g = pair_geometry_from_separation(
-      d, distance, inverse_distance_radius_mass(distance, r_i + r_j, m_i + m_j), v_i, v_j, r_i, r_j,
-      m_i, m_j);
-  set_contact_roots(g);
+  PairGeometry g;
+  fill_pair_geometry(g, x_j - x_i, v_i, v_j, r_i, r_j, m_i, m_j);
   return g;
 }
 

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <tuple>
@@ -198,15 +199,15 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
       for (std::size_t k = block_start; k < block_end; ++k) {
         const std::uint32_t i = list.first(k);
         const std::uint32_t j = list.second(k);
-        const Vec3 x_j = p.position[j] + list.shift(k);
-        if (!list.state(k).active) {
-          const Vec3 d = x_j - p.position[i];
-          const double limit = p.radius[i] + p.radius[j] + reach;
-          if (dot(d, d) >= limit * limit) continue;
-        }
-        geometry[staged] =
-            make_pair_geometry(p.position[i], x_j, velocity[i], velocity[j], angular_velocity[i],
-                               angular_velocity[j], p.radius[i], p.radius[j], p.mass[i], p.mass[j]);
+        const Vec3 d = p.position[j] + list.shift(k) - p.position[i];
+        const double squared = dot(d, d);
+        const double radius_sum = p.radius[i] + p.radius[j];
+        if (!list.state(k).active && squared >= (radius_sum + reach) * (radius_sum + reach))
+          continue;
+        PairGeometry& g = geometry[staged];
+        fill_pair_geometry(g, d, velocity[i], velocity[j], p.radius[i], p.radius[j], p.mass[i],
+                           p.mass[j]);
+        add_spin_sliding(g, angular_velocity[i], angular_velocity[j]);
         slot[staged++] = k;
       }
       // Stage 2, the pair model and the forces, in pair order.
