@@ -131,13 +131,16 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
   ParticleStore& p = particles_;
   WallJump jump;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
-    const auto contact = wall_contact(walls_[w].shape, p.position[k], p.radius[k], time_);
-    if (!contact) continue;  // on a cylinder's axis: a link there ends (end_wall_links)
     WallLiquid liquid{p.liquid_volume[k], walls_[w].film_thickness, taken[w]};
     // A non-wettable wall meets every particle through the dry contact alone.
     const bool wet_link = walls_[w].wettable;
-    // Beyond the reach no link can exist (one that did ends in end_wall_links): no lookup.
-    if (contact->gap >= (wet_link ? wall_reach(model, p.radius[k], liquid) : 0.0)) continue;
+    // Beyond the reach no link can exist (one that did ends in end_wall_links): no lookup, and
+    // for most particles not even the full contact geometry.
+    const double reach = wet_link ? wall_reach(model, p.radius[k], liquid) : 0.0;
+    if (wall_gap_lower_bound(walls_[w].shape, p.position[k], p.radius[k], time_) >= reach) continue;
+    const auto contact = wall_contact(walls_[w].shape, p.position[k], p.radius[k], time_);
+    if (!contact) continue;  // on a cylinder's axis: a link there ends (end_wall_links)
+    if (contact->gap >= reach) continue;
     const PairMaterial& m = wall_materials_[w][p.material[k]];
     // The wall is a sphere of infinite radius and mass (liquid/wall_liquid.hpp), and the contact
     // point lies one radius from the centre.

@@ -5,6 +5,8 @@
 // infinite radius and mass: r_eff = r, m_eff = m.
 // A plane may have a circular hole (a silo's orifice): it is then a plate of zero thickness,
 // touched on either face, and a particle over the hole touches the nearest point of the rim.
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <variant>
@@ -65,5 +67,18 @@ struct WallContactGeometry {
 /// when the centre is on the axis of a cylinder (no defined normal).
 std::optional<WallContactGeometry> wall_contact(const WallShape& wall, const Vec3& x, double r,
                                                 double t) noexcept;
+
+/// A lower bound of wall_contact(wall, x, r, t)->gap, cheap enough for every particle in every
+/// step: a wall is skipped when even the bound is beyond its reach. Exact for a plate without a
+/// hole; over a hole the nearest rim point is farther than the plane. Cylinders: -infinity
+/// (always computed in full).
+inline double wall_gap_lower_bound(const WallShape& wall, const Vec3& x, double r,
+                                   double t) noexcept {
+  if (const auto* plane = std::get_if<PlaneWall>(&wall)) {
+    const double height = dot(x - (plane->point + plane->velocity * t), plane->normal);
+    return (plane->hole_radius > 0.0 ? std::abs(height) : height) - r;
+  }
+  return -std::numeric_limits<double>::infinity();
+}
 
 }  // namespace pendular
