@@ -43,6 +43,9 @@ struct PairState {
   /// current bridge_volume. Cleared by every change of the volume (set_bridge_volume); not
   /// checkpointed, as recomputing it gives the same bits.
   bool capillary_term_cached = false;
+  /// The bridge formed in the last evaluation (the many-particle loop's shortage check); not
+  /// checkpointed, as it matters only within one evaluation.
+  bool bridge_formed_now = false;
   double bridge_volume = 0.0;  ///< m^3 of liquid in the bridge; written through set_bridge_volume
   // One model-specific slot (no model uses both): easo/washino cache the part of the capillary
   // force in overlap that depends on the bridge volume (NaseBridgeModel::capillary_overlap_term),
@@ -53,6 +56,9 @@ struct PairState {
   };
   Vec3 tangential_spring;  ///< m, Mindlin tangential displacement of the solid contact
 };
+
+// One sits beside every neighbour-list candidate: the flags fill one word.
+static_assert(sizeof(PairState) == 48, "PairState grew: the engine's memory per pair grows with it");
 
 /// Every change of a bridge's volume goes through here, so that no cached volume term outlives it.
 /// An uncached slot of easo/washino holds 0, so checkpoints do not depend on the cache.

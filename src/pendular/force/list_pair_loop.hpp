@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "pendular/contact/contact_law.hpp"
@@ -57,7 +58,7 @@ struct PendingImpulse {
 };
 
 /// A bridge formed in the loop: what it took from each film (the exact amounts the film-change
-/// buffers received, negated), kept for the shortage check.
+/// buffers received, negated), rebuilt for the shortage check.
 struct PendingFormation {
   std::size_t pair = 0;  ///< list index, for a fixed resolution order
   std::uint32_t i = 0;
@@ -66,11 +67,18 @@ struct PendingFormation {
   double from_j = 0.0;
 };
 
+/// A film's share in a new bridge as the film-change buffer received it (negated): the film
+/// minus the film after form_bridge, which is not always the share itself in floating point.
+[[nodiscard]] inline double taken_from_film(double film, double share) noexcept {
+  return film - (film - share);
+}
+
 struct ListLoopScratch {
-  std::vector<ThreadAccumulators> threads;                ///< index t - 1 for thread t >= 1
-  std::vector<double> liquid;                             ///< thread 0's film changes
-  std::vector<std::vector<PendingImpulse>> impulses;      ///< per thread
-  std::vector<std::vector<PendingFormation>> formations;  ///< per thread
+  std::vector<ThreadAccumulators> threads;            ///< index t - 1 for thread t >= 1
+  std::vector<double> liquid;                         ///< thread 0's film changes
+  std::vector<std::vector<PendingImpulse>> impulses;  ///< per thread
+  std::vector<std::size_t> formed;                    ///< bridges formed, per thread
+  std::vector<PendingFormation> formations;  ///< of particles short of liquid, in pair order
   /// (particle, formation in pair order, side 0 = i / 1 = j), for the shortage check.
   std::vector<std::tuple<std::uint32_t, std::size_t, int>> requests;
   std::uint64_t shortages = 0;  ///< particles whose bridges were scaled down, all steps so far
@@ -89,12 +97,37 @@ template <class Model>
 
 /// Caps every particle's bridge formations of this evaluation at what it holds (see the file
 /// comment). `film` holds the films at the start of the evaluation; the film changes are in
-/// `scratch.liquid` and the per-thread buffers. Serial; deterministic for a fixed thread count.
-inline void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
-                                     ListLoopScratch& scratch) {
-  std::vector<PendingFormation*> order;  // pair order: threads hold increasing ranges of pairs
-  for (auto& per_thread : scratch.formations)
-    for (PendingFormation& f : per_thread) order.push_back(&f);
+/// `scratch.liquid` and the per-thread buffers; `shares(k)` gives the two films' shares in the
+/// bridge formed at list slot k (they depend on the films at the start and the radii only).
+/// Nothing is stored for a step without a particle short of liquid, the usual case: the
+/// formations are found again, by their `bridge_formed_now` mark, only where one is short.
+/// Serial; deterministic for a fixed thread count.
+template <class Shares>
+void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
+                              ListLoopScratch& scratch, Shares&& shares) {
+  const auto film_change = [&](std::size_t q) {
+    double change = scratch.liquid[q];
+    for (const ThreadAccumulators& acc : scratch.threads) change += acc.liquid[q];
+    return change;
+  };
+  std::vector<bool> short_of_liquid(film.size(), false);
+  bool any_short = false;
+  for (std::size_t q = 0; q < film.size(); ++q) {
+    if (film[q] + film_change(q) < 0.0) short_of_liquid[q] = any_short = true;
+  }
+  if (!any_short) return;
+  auto& formations = scratch.formations;
+  formations.clear();
+  for (std::size_t k = 0; k < list.pair_count(); ++k) {
+    const std::uint32_t i = list.first(k);
+    const std::uint32_t j = list.second(k);
+    if (!list.state(k).bridge_formed_now || !(short_of_liquid[i] || short_of_liquid[j])) continue;
+    const auto [share_i, share_j] = shares(k);
+    formations.push_back(
+        {k, i, j, taken_from_film(film[i], share_i), taken_from_film(film[j], share_j)});
+  }
+  std::vector<PendingFormation*> order;  // pair order
+  for (PendingFormation& f : formations) order.push_back(&f);
   auto& requests = scratch.requests;
   requests.clear();
   for (std::size_t k = 0; k < order.size(); ++k) {
@@ -109,8 +142,7 @@ inline void resolve_liquid_shortages(const std::vector<double>& film, VerletList
     while (b < requests.size() && std::get<0>(requests[b]) == q) ++b;
     // One formation takes at most the starting film (f <= 1, the easo cap is below half of it).
     if (b - a >= 2) {
-      double change = scratch.liquid[q];
-      for (const ThreadAccumulators& acc : scratch.threads) change += acc.liquid[q];
+      const double change = film_change(q);
       if (film[q] + change < 0.0) {
         double requested = 0.0;
         for (std::size_t r = a; r < b; ++r) {
@@ -160,7 +192,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
                        : 1;
   scratch.threads.resize(static_cast<std::size_t>(team - 1));
   scratch.impulses.resize(static_cast<std::size_t>(team));
-  scratch.formations.resize(static_cast<std::size_t>(team));
+  scratch.formed.assign(static_cast<std::size_t>(team), 0);
   if (wet) scratch.liquid.assign(n, 0.0);
 
 #pragma omp parallel num_threads(team)
@@ -180,8 +212,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
     }
     std::vector<PendingImpulse>& impulses = scratch.impulses[t];
     impulses.clear();
-    std::vector<PendingFormation>& formations = scratch.formations[t];
-    formations.clear();
+    std::size_t& formed = scratch.formed[t];
 
     // Thread t takes one contiguous range of pairs, increasing with t: the rebound and
     // formation lists then hold their pairs in list order.
@@ -235,10 +266,8 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
         if (liquid_change != nullptr) {
           liquid_change[i] += film_i - p.liquid_volume[i];
           liquid_change[j] += film_j - p.liquid_volume[j];
-          if (state.bridge_formed && !had_bridge) {
-            formations.push_back(
-                {k, i, j, p.liquid_volume[i] - film_i, p.liquid_volume[j] - film_j});
-          }
+          state.bridge_formed_now = state.bridge_formed && !had_bridge;
+          if (state.bridge_formed_now) ++formed;
         }
         if (r.impulse != 0.0)
           impulses.push_back({k, i, j, g.normal, r.impulse, r.impulse_lead_time});
@@ -249,12 +278,21 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
 
     // Shortages are possible only where one particle has two formations; every thread sees the
     // same counts after the loop's barrier, so all or none enter the single.
-    if (wet) {
-      std::size_t formed = 0;
-      for (const std::vector<PendingFormation>& f : scratch.formations) formed += f.size();
-      if (formed >= 2) {
+    if constexpr (requires(const PairGeometry& g) { model.candidate_share_i(g, 0.0); }) {
+      std::size_t formed_in_all = 0;
+      for (const std::size_t count : scratch.formed) formed_in_all += count;
+      if (wet && formed_in_all >= 2) {
 #pragma omp single
-        resolve_liquid_shortages(p.liquid_volume, list, scratch);
+        resolve_liquid_shortages(p.liquid_volume, list, scratch, [&](std::size_t k) {
+          // The shares of the loop's evaluation: the films at its start and the radii.
+          const std::uint32_t i = list.first(k);
+          const std::uint32_t j = list.second(k);
+          PairGeometry radii;
+          radii.radius_i = p.radius[i];
+          radii.radius_j = p.radius[j];
+          return std::pair{model.candidate_share_i(radii, p.liquid_volume[i]),
+                           model.candidate_share_j(radii, p.liquid_volume[j])};
+        });
       }
     }
 
