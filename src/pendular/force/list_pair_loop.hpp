@@ -10,11 +10,12 @@
 //
 // Liquid shortage: several bridges of one particle may form in the same step, each taking its
 // share of the film as it was at the start, so together they can ask for more than the particle
-// holds. Formations are recorded per thread; where a particle's requests exceed what it holds (its
-// starting film plus what bridges rupturing in the same step return to it), every forming bridge's
-// share from that particle is scaled by available/requested, in pair order, the last share taking
-// the exact remainder, and the film ends at exactly 0. This runs serially before the per-particle
-// summation (and `finish`), only in steps where some particle has two or more formations.
+// holds. Formations are counted per thread and marked in their pair state; where a particle's
+// requests exceed what it holds (its starting film plus what bridges rupturing in the same step
+// return to it), every forming bridge's share from that particle is scaled by available/requested,
+// in pair order, the last share taking the exact remainder, and the film ends at exactly 0. This
+// runs serially before the per-particle summation (and `finish`), only in steps with two or more
+// formations, and stores the formations only of particles that are short.
 #include <omp.h>
 
 #include <algorithm>
@@ -126,16 +127,14 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
     formations.push_back(
         {k, i, j, taken_from_film(film[i], share_i), taken_from_film(film[j], share_j)});
   }
-  std::vector<PendingFormation*> order;  // pair order
-  for (PendingFormation& f : formations) order.push_back(&f);
   auto& requests = scratch.requests;
   requests.clear();
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    requests.emplace_back(order[k]->i, k, 0);
-    requests.emplace_back(order[k]->j, k, 1);
+  for (std::size_t k = 0; k < formations.size(); ++k) {
+    requests.emplace_back(formations[k].i, k, 0);
+    requests.emplace_back(formations[k].j, k, 1);
   }
   std::sort(requests.begin(), requests.end());
-  std::vector<bool> changed(order.size(), false);
+  std::vector<bool> changed(formations.size(), false);
   for (std::size_t a = 0; a < requests.size();) {
     const std::uint32_t q = std::get<0>(requests[a]);
     std::size_t b = a + 1;
@@ -146,14 +145,14 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
       if (film[q] + change < 0.0) {
         double requested = 0.0;
         for (std::size_t r = a; r < b; ++r) {
-          const PendingFormation& f = *order[std::get<1>(requests[r])];
+          const PendingFormation& f = formations[std::get<1>(requests[r])];
           requested += std::get<2>(requests[r]) == 0 ? f.from_i : f.from_j;
         }
         const double available = std::max(0.0, film[q] + change + requested);
         const double scale = available / requested;
         double given = 0.0;
         for (std::size_t r = a; r < b; ++r) {
-          PendingFormation& f = *order[std::get<1>(requests[r])];
+          PendingFormation& f = formations[std::get<1>(requests[r])];
           double& share = std::get<2>(requests[r]) == 0 ? f.from_i : f.from_j;
           share = r + 1 < b ? share * scale : std::max(0.0, available - given);
           given += share;
@@ -167,9 +166,10 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
     }
     a = b;
   }
-  for (std::size_t k = 0; k < order.size(); ++k) {
+  for (std::size_t k = 0; k < formations.size(); ++k) {
     if (changed[k])
-      set_bridge_volume(list.state(order[k]->pair), order[k]->from_i + order[k]->from_j);
+      set_bridge_volume(list.state(formations[k].pair),
+                        formations[k].from_i + formations[k].from_j);
   }
 }
 
