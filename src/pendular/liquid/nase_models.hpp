@@ -43,9 +43,8 @@ template <BridgeOnset Onset>
 class NaseBridgeModel {
  public:
   NaseBridgeModel() { set_params({}); }
-  NaseBridgeModel(const NaseParameters& p) {
-    set_params(p);
-  }  // NOLINT: implicit, as EasoModel{{p}}
+  // Implicit, so that EasoModel{{params}} builds one.
+  NaseBridgeModel(const NaseParameters& p) { set_params(p); }
 
   [[nodiscard]] const NaseParameters& params() const noexcept { return params_; }
   void set_params(const NaseParameters& p) noexcept {
