@@ -58,7 +58,8 @@ struct PairState {
 };
 
 // One sits beside every neighbour-list candidate: the flags fill one word.
-static_assert(sizeof(PairState) == 48, "PairState grew: the engine's memory per pair grows with it");
+static_assert(sizeof(PairState) == 48,
+              "PairState grew: the engine's memory per pair grows with it");
 
 /// Every change of a bridge's volume goes through here, so that no cached volume term outlives it.
 /// An uncached slot of easo/washino holds 0, so checkpoints do not depend on the cache.

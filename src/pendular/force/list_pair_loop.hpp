@@ -82,6 +82,7 @@ struct ListLoopScratch {
   std::vector<PendingFormation> formations;  ///< of particles short of liquid, in pair order
   /// (particle, formation in pair order, side 0 = i / 1 = j), for the shortage check.
   std::vector<std::tuple<std::uint32_t, std::size_t, int>> requests;
+  std::vector<bool> short_of_liquid;  ///< per particle, for the shortage check
   std::uint64_t shortages = 0;  ///< particles whose bridges were scaled down, all steps so far
 };
 
@@ -111,7 +112,8 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
     for (const ThreadAccumulators& acc : scratch.threads) change += acc.liquid[q];
     return change;
   };
-  std::vector<bool> short_of_liquid(film.size(), false);
+  std::vector<bool>& short_of_liquid = scratch.short_of_liquid;  // reused: no allocation per step
+  short_of_liquid.assign(film.size(), false);
   bool any_short = false;
   for (std::size_t q = 0; q < film.size(); ++q) {
     if (film[q] + film_change(q) < 0.0) short_of_liquid[q] = any_short = true;

@@ -137,6 +137,11 @@ class NaseBridgeModel {
         return lian_seville_capillary_force(g.gap, g.effective_radius, bridge_volume,
                                             l.surface_tension, l.contact_angle);
       case CapillaryLaw::rabinovich:
+        if (g.gap > 0.0) {  // the contact angle's cosine and sine once per model
+          return rabinovich_capillary_force_apart(g.gap, g.effective_radius, bridge_volume,
+                                                  l.surface_tension, cos_contact_angle_,
+                                                  sin_contact_angle_);
+        }
         return rabinovich_capillary_force(g.gap, g.effective_radius, bridge_volume,
                                           l.surface_tension, l.contact_angle);
       case CapillaryLaw::soulie:
@@ -249,17 +254,9 @@ class NaseBridgeModel {
 
   /// capillary_force(g, state.bridge_volume), bit for bit, with the volume term of the overlap
   /// branch computed once per bridge volume (a settled bed's bridges are mostly in contact, where
-  /// this leaves no transcendental function per step) and the contact angle's cosine and sine
-  /// computed once per model.
+  /// this leaves no transcendental function per step).
   [[nodiscard]] double capillary_force(const PairGeometry& g, PairState& state) const noexcept {
-    if (g.gap > 0.0) {
-      if (capillary_law() != CapillaryLaw::rabinovich)
-        return capillary_force(g, state.bridge_volume);
-      const LiquidProperties& l = params_.liquid;
-      return rabinovich_capillary_force_apart(g.gap, g.effective_radius, state.bridge_volume,
-                                              l.surface_tension, cos_contact_angle_,
-                                              sin_contact_angle_);
-    }
+    if (g.gap > 0.0) return capillary_force(g, state.bridge_volume);
     if (!state.capillary_term_cached) {
       state.capillary_overlap_term = capillary_overlap_term(g, state.bridge_volume);
       state.capillary_term_cached = true;
