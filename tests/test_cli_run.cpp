@@ -143,9 +143,14 @@ TEST(CliRun, InterruptedRunKeepsACheckpointAndItsRestartMatchesAStraightRun) {
   // equals an uninterrupted run to that step byte for byte.
   TempFile scenario("bed.toml", small_bed());
   const auto split = scenario.dir() / "split";
+  // SIGINT goes out only once the first checkpoint exists, so the run is stepping and its
+  // handler installed however slow the start (a fixed delay failed under ASan on a loaded CI).
+  // The wait is capped at 120 s so that a broken run cannot hang the test.
+  const std::string checkpoint = (split / "checkpoint.bin").string();
   const auto interrupted = testing::run_command(
-      "timeout --preserve-status -s INT 1 " + std::string{PENDULAR_BINARY} + " " +
-      fmt_args(scenario.path(), split) + " --set simulation.steps=10000000");
+      std::string{PENDULAR_BINARY} + " " + fmt_args(scenario.path(), split) +
+      " --set simulation.steps=10000000 2>&1 & pid=$!; i=0; while [ ! -e '" + checkpoint +
+      "' ] && [ $i -lt 2400 ]; do sleep 0.05; i=$((i+1)); done; kill -INT $pid; wait $pid");
   ASSERT_EQ(interrupted.exit_code, 130) << interrupted.output;
   EXPECT_NE(interrupted.output.find("--restart"), std::string::npos) << interrupted.output;
   const auto summary = nlohmann::json::parse(slurp(split / "summary.json"));

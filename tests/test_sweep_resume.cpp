@@ -31,11 +31,12 @@ const std::string slow_sweep =
 TEST(SweepResume, InterruptedSweepResumesToTheSameTable) {
   TempFile dir("unused", "");
   const auto out = dir.dir() / "interrupted";
-  // Start the sweep, wait for its first finished point, then send SIGINT.
+  // Start the sweep, wait (at most 60 s, for slow sanitizer builds) for its first finished
+  // point, then send SIGINT.
   const std::string script =
       "sh -c '" + std::string{PENDULAR_BINARY} + " " + slow_sweep + out.string() +
       " > /dev/null 2>" + (dir.dir() / "err.txt").string() +
-      " & pid=$!; for i in $(seq 1 400); do ls " + (out / "points").string() +
+      " & pid=$!; for i in $(seq 1 3000); do ls " + (out / "points").string() +
       "/*.csv >/dev/null 2>&1 && break; sleep 0.02; done; kill -INT $pid; wait $pid; "
       "echo rc=$?'";
   FILE* pipe = ::popen(script.c_str(), "r");
