@@ -24,13 +24,17 @@
 #include <cstddef>
 #include <cstdint>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "pendular/contact/contact_law.hpp"
+#include "pendular/contact/hertz.hpp"
 #include "pendular/contact/material.hpp"
 #include "pendular/core/particle_store.hpp"
+#include "pendular/force/dry_contact_simd.hpp"
 #include "pendular/force/pair_kernel.hpp"
+#include "pendular/liquid/dry_model.hpp"
 #include "pendular/neighbor/verlet_list.hpp"
 
 namespace pendular {
@@ -196,6 +200,12 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
   scratch.impulses.resize(static_cast<std::size_t>(team));
   scratch.formed.assign(static_cast<std::size_t>(team), 0);
   if (wet) scratch.liquid.assign(n, 0.0);
+  // Dry Hertz-Mindlin pairs take the vectorised kernel where the processor has one; it gives
+  // the same bits as the loop below (dry_contact_simd.hpp).
+  bool vectorised = false;
+  if constexpr (std::is_same_v<Model, DryModel> && std::is_same_v<Law, HertzContact>) {
+    vectorised = dry_contact_simd_available();
+  }
 
 #pragma omp parallel num_threads(team)
   {
@@ -219,10 +229,21 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
     // Thread t takes one contiguous range of pairs, increasing with t: the rebound and
     // formation lists then hold their pairs in list order.
     const auto team_size = static_cast<std::size_t>(team);
+    const std::size_t begin = pairs * t / team_size;
     const std::size_t end = pairs * (t + 1) / team_size;
+    if (vectorised) {
+      const auto& arrays = list.snapshot();
+      accumulate_dry_hertz_pairs_simd(
+          DryContactArrays{p.position.data(), velocity.data(), angular_velocity.data(),
+                           p.radius.data(), p.mass.data(), p.material.data(), arrays.pair_i.data(),
+                           arrays.pair_j.data(), arrays.pair_shift.data(), arrays.shifts.data(),
+                           pairs > 0 ? &list.state(0) : nullptr, &materials.of(0, 0),
+                           materials.material_count(), dt, reach, force, torque},
+          begin, end);
+    }
     std::array<PairGeometry, pair_block> geometry;
     std::array<std::size_t, pair_block> slot{};
-    for (std::size_t block_start = pairs * t / team_size; block_start < end;
+    for (std::size_t block_start = vectorised ? end : begin; block_start < end;
          block_start += pair_block) {
       const std::size_t block_end = std::min(end, block_start + pair_block);
       // Stage 1, the geometry of every pair that may interact. Each pair's square roots and

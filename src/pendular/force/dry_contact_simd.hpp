@@ -1,0 +1,53 @@
+#pragma once
+// The many-particle pair loop's vectorised path for the commonest flow: dry spheres with the
+// Hertz law, Mindlin friction and rolling resistance. Four pairs go through every AVX2
+// instruction. Each operation is the scalar path's, in its order and without fused
+// multiply-adds, and IEEE square roots and divisions round the same in every lane, so the
+// forces, torques and pair states equal the scalar loop's bit for bit (tested). Restarts,
+// thread-count reproducibility and checkpoints therefore do not depend on the processor.
+// Chosen at run time: the build stays generic x86-64, and processors without AVX2 (or with
+// PENDULAR_SIMD=0 in the environment) take the scalar path.
+#include <cstddef>
+#include <cstdint>
+
+#include "pendular/contact/material.hpp"
+#include "pendular/core/pair_state_store.hpp"
+#include "pendular/core/vec3.hpp"
+
+namespace pendular {
+
+/// What the dry kernel reads and writes: the particle store's arrays, the Verlet list's and the
+/// thread's force and torque buffers.
+struct DryContactArrays {
+  const Vec3* position = nullptr;
+  const Vec3* velocity = nullptr;  ///< the loop's velocity estimate
+  const Vec3* angular_velocity = nullptr;
+  const double* radius = nullptr;
+  const double* mass = nullptr;
+  const MaterialIndex* material = nullptr;
+  const std::uint32_t* pair_i = nullptr;
+  const std::uint32_t* pair_j = nullptr;
+  const std::uint8_t* pair_shift = nullptr;
+  const Vec3* shifts = nullptr;  ///< periodic image shifts, indexed by pair_shift
+  PairState* state = nullptr;
+  const PairMaterial* materials = nullptr;  ///< material_count^2 entries, row a, column b
+  std::size_t material_count = 0;
+  double time_step = 0.0;
+  double reach = 0.0;  ///< gap beyond which a pair without history is skipped
+  Vec3* force = nullptr;
+  Vec3* torque = nullptr;
+};
+
+/// True where the processor runs the vectorised kernel and it is not switched off.
+[[nodiscard]] bool dry_contact_simd_available() noexcept;
+
+/// Switches the vectorised kernel off or on again (tests compare it with the scalar path).
+/// Not thread-safe against a running pair loop.
+void set_dry_contact_simd_enabled(bool enabled) noexcept;
+
+/// The dry Hertz-Mindlin forces of list pairs [begin, end), as the scalar loop computes them.
+/// Only call where dry_contact_simd_available().
+void accumulate_dry_hertz_pairs_simd(const DryContactArrays& a, std::size_t begin,
+                                     std::size_t end) noexcept;
+
+}  // namespace pendular

@@ -1,0 +1,142 @@
+// The vectorised dry Hertz-Mindlin kernel against the scalar pair loop it replaces: forces,
+// torques and every pair state equal bit for bit over several evaluations of a dense random
+// packing with sticking and sliding contacts, rolling resistance, spins at rest, pairs whose
+// history ends, periodic images, one and two materials, and one and two threads.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "pendular/force/dry_contact_simd.hpp"
+#include "pendular/force/list_pair_loop.hpp"
+#include "pendular/neighbor/domain.hpp"
+
+namespace pendular {
+namespace {
+
+constexpr double time_step = 1e-6;
+
+struct Packing {
+  ParticleStore particles;
+  VerletList list;
+  MaterialPairTable materials;
+};
+
+/// 1500 spheres of radius 0.4-0.6 mm placed at random in a periodic 10.3 mm cube (solid fraction
+/// ~0.75, so most neighbours overlap; enough pairs for the loop to use two threads), random
+/// velocities and spins, a fifth of them not spinning. Contacts start with random tangential
+/// springs, a third of them past the Coulomb limit, and some pairs apart carry history that ends in
+/// the first evaluation.
+Packing make_packing(bool two_materials, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto symmetric = [&](double scale) { return scale * (2.0 * unit(rng) - 1.0); };
+  Packing pk;
+  const std::vector<Material> materials =
+      two_materials ? std::vector<Material>{{2500.0, 1e7, 0.3}, {7800.0, 2e8, 0.28}}
+                    : std::vector<Material>{{2500.0, 1e7, 0.3}};
+  pk.materials = two_materials ? MaterialPairTable(materials, {{0.5, 0.7}, {0.7, 0.9}})
+                               : MaterialPairTable(materials, {{0.5}});
+  pk.materials.set_friction(0, 0, 0.5, 0.02);
+  if (two_materials) {
+    pk.materials.set_friction(0, 1, 0.0, 0.0);  // frictionless lanes beside frictional ones
+    pk.materials.set_friction(1, 1, 0.3, 0.0);
+  }
+  constexpr double side = 10.3e-3;
+  for (int k = 0; k < 1500; ++k) {
+    ParticleInit init;
+    init.position = {side * unit(rng), side * unit(rng), side * unit(rng)};
+    init.velocity = {symmetric(0.1), symmetric(0.1), symmetric(0.1)};
+    if (unit(rng) > 0.2)
+      init.angular_velocity = {symmetric(50.0), symmetric(50.0), symmetric(50.0)};
+    init.radius = 4e-4 + 2e-4 * unit(rng);
+    init.material = two_materials && unit(rng) < 0.5 ? 1 : 0;
+    init.density = materials[init.material].density;
+    pk.particles.add(init);
+  }
+  const Domain domain{{0.0, 0.0, 0.0}, {side, side, side}, {true, true, true}};
+  pk.list.build(pk.particles, domain, 0.0, 1e-4);
+  for (std::size_t k = 0; k < pk.list.pair_count(); ++k) {
+    const ParticleStore& p = pk.particles;
+    const std::uint32_t i = pk.list.first(k);
+    const std::uint32_t j = pk.list.second(k);
+    const Vec3 d = p.position[j] + pk.list.shift(k) - p.position[i];
+    const double gap = norm(d) - p.radius[i] - p.radius[j];
+    PairState& s = pk.list.state(k);
+    if (gap < 0.0) {
+      s.active = unit(rng) < 0.8;
+      const double size = unit(rng) < 0.3 ? 1e-4 : 1e-7;  // the large ones slide
+      if (s.active) s.tangential_spring = {symmetric(size), symmetric(size), symmetric(size)};
+    } else if (unit(rng) < 0.3) {
+      s.active = true;
+      s.in_contact = true;
+      s.ever_touched = true;
+    }
+  }
+  return pk;
+}
+
+/// `evaluations` force evaluations, moving the particles by v dt between them.
+void evaluate(Packing& pk, bool vectorised, int threads, int evaluations) {
+  set_dry_contact_simd_enabled(vectorised);
+  ListLoopScratch scratch;
+  ParticleStore& p = pk.particles;
+  for (int e = 0; e < evaluations; ++e) {
+    std::fill(p.force.begin(), p.force.end(), Vec3{});
+    std::fill(p.torque.begin(), p.torque.end(), Vec3{});
+    accumulate_list_pair_forces(DryModel{}, HertzContact{}, p, p.velocity, p.angular_velocity,
+                                pk.list, pk.materials, time_step, 0.0, false, threads, scratch,
+                                [](std::size_t, std::size_t) {});
+    if (e + 1 < evaluations)
+      for (std::size_t q = 0; q < p.size(); ++q) p.position[q] += p.velocity[q] * time_step;
+  }
+  set_dry_contact_simd_enabled(true);
+}
+
+template <class T>
+bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+void expect_kernel_matches_scalar_loop(bool two_materials, int threads) {
+  if (!dry_contact_simd_available()) GTEST_SKIP() << "no AVX2 on this processor";
+  const Packing start = make_packing(two_materials, 42);
+  Packing scalar = start;
+  Packing vector = start;
+  evaluate(scalar, false, threads, 3);
+  evaluate(vector, true, threads, 3);
+  const ParticleStore& a = scalar.particles;
+  const ParticleStore& b = vector.particles;
+  EXPECT_TRUE(same_bytes(a.force, b.force));
+  EXPECT_TRUE(same_bytes(a.torque, b.torque));
+  EXPECT_TRUE(same_bytes(scalar.list.snapshot().state, vector.list.snapshot().state));
+  // The packing exercises what it should: many contacts, sliding ones, ended histories.
+  std::size_t contacts = 0;
+  std::size_t sliding = 0;
+  std::size_t ended = 0;
+  for (std::size_t k = 0; k < scalar.list.pair_count(); ++k) {
+    const PairState& s = scalar.list.state(k);
+    contacts += s.in_contact ? 1 : 0;
+    ended += !s.active && start.list.state(k).active ? 1 : 0;
+    sliding += s.in_contact && norm(s.tangential_spring) > 1e-5 ? 1 : 0;
+  }
+  EXPECT_GT(scalar.list.pair_count(), 4096u);  // two threads take part
+  EXPECT_GT(contacts, 1500u);
+  EXPECT_GT(sliding, 30u);
+  EXPECT_GT(ended, 10u);
+}
+
+TEST(DryContactSimd, EqualsTheScalarLoopBitForBitWithOneMaterial) {
+  expect_kernel_matches_scalar_loop(false, 1);
+}
+
+TEST(DryContactSimd, EqualsTheScalarLoopBitForBitWithTwoMaterials) {
+  expect_kernel_matches_scalar_loop(true, 1);
+}
+
+TEST(DryContactSimd, EqualsTheScalarLoopBitForBitOnTwoThreads) {
+  expect_kernel_matches_scalar_loop(true, 2);
+}
+
+}  // namespace
+}  // namespace pendular
