@@ -114,12 +114,12 @@ PENDULAR_AVX2_INLINE V3 transpose_lanes(const Vec3* p0, const Vec3* p1, const Ve
 }
 
 /// The Vec3s of particles index[0..3] in `base`.
-PENDULAR_AVX2_INLINE V3 load_lanes(const Vec3* base, const std::int32_t* index) {
+PENDULAR_AVX2_INLINE V3 load_lanes(const Vec3* base, const std::uint32_t* index) {
   return transpose_lanes(base + index[0], base + index[1], base + index[2], base + index[3]);
 }
 
 /// The doubles of particles index[0..3] in `base`.
-PENDULAR_AVX2_INLINE V load_lanes(const double* base, const std::int32_t* index) {
+PENDULAR_AVX2_INLINE V load_lanes(const double* base, const std::uint32_t* index) {
   return _mm256_set_pd(base[index[3]], base[index[2]], base[index[1]], base[index[0]]);
 }
 
@@ -130,8 +130,8 @@ struct StagedPairs {
   alignas(32) double dx[size];
   alignas(32) double dy[size];
   alignas(32) double dz[size];
-  alignas(16) std::int32_t i[size];
-  alignas(16) std::int32_t j[size];
+  std::uint32_t i[size];  ///< particle slots
+  std::uint32_t j[size];
   std::size_t slot[size];  ///< list index
   // PairGeometry's fields that the laws read.
   alignas(32) double normal_x[size];
@@ -181,9 +181,9 @@ PENDULAR_AVX2_INLINE LaneMaterial lane_material(const PairMaterial* const (&m)[l
           lane_field(m, &PairMaterial::mindlin_damping_scale)};
 }
 
-/// Stage 1: fill_pair_geometry and add_spin_sliding of the staged pairs from `first`, lane by
-/// lane. The geometries of a block are computed before any force law: their square-root chains
-/// are independent, so the processor overlaps them instead of waiting for each.
+/// Stage 2 (after the filter): fill_pair_geometry and add_spin_sliding of the staged pairs from
+/// `first`, lane by lane. The geometries of a block are computed before any force law: their
+/// square-root chains are independent, so the processor overlaps them instead of waiting for each.
 PENDULAR_AVX2_INLINE void geometry_lanes(const DryContactArrays& a, StagedPairs& s,
                                          std::size_t first) {
   const V3 d{_mm256_load_pd(s.dx + first), _mm256_load_pd(s.dy + first),
@@ -232,7 +232,7 @@ PENDULAR_AVX2_INLINE void geometry_lanes(const DryContactArrays& a, StagedPairs&
   _mm256_store_pd(s.effective_radius + first, effective_radius);
 }
 
-/// Stage 2: the laws, pair states and forces of the staged pairs from `first`; `count` (1..4)
+/// Stage 3: the laws, pair states and forces of the staged pairs from `first`; `count` (1..4)
 /// of the lanes are real pairs.
 PENDULAR_AVX2_INLINE void force_lanes(const DryContactArrays& a, const StagedPairs& s,
                                       std::size_t first, std::size_t count,
@@ -333,8 +333,8 @@ PENDULAR_AVX2_INLINE void force_lanes(const DryContactArrays& a, const StagedPai
     } else {
       state = PairState{};  // DryModel: a pair apart has finished
     }
-    const auto i = static_cast<std::uint32_t>(s.i[first + l]);
-    const auto j = static_cast<std::uint32_t>(s.j[first + l]);
+    const std::uint32_t i = s.i[first + l];
+    const std::uint32_t j = s.j[first + l];
     const Vec3 f{out[0][l], out[1][l], out[2][l]};
     a.force[i] += f;
     a.force[j] -= f;
@@ -354,7 +354,7 @@ PENDULAR_AVX2 void accumulate_dry_hertz_pairs_simd(const DryContactArrays& a, st
   StagedPairs& s = staged_pairs;
   for (std::size_t block_start = begin; block_start < end; block_start += block) {
     const std::size_t block_end = std::min(end, block_start + block);
-    // The scalar loop's first filter, unchanged: a pair without history is skipped when its
+    // Stage 1, the scalar loop's filter unchanged: a pair without history is skipped when its
     // centres are farther apart than the radii plus the reach.
     std::size_t staged = 0;
     for (std::size_t k = block_start; k < block_end; ++k) {
@@ -368,8 +368,8 @@ PENDULAR_AVX2 void accumulate_dry_hertz_pairs_simd(const DryContactArrays& a, st
       s.dx[staged] = d.x;
       s.dy[staged] = d.y;
       s.dz[staged] = d.z;
-      s.i[staged] = static_cast<std::int32_t>(i);
-      s.j[staged] = static_cast<std::int32_t>(j);
+      s.i[staged] = i;
+      s.j[staged] = j;
       s.slot[staged] = k;
       ++staged;
     }
