@@ -363,15 +363,17 @@ PENDULAR_AVX2 void accumulate_dry_hertz_pairs_simd(const DryContactArrays& a, st
       const Vec3 d = a.position[j] + a.shifts[a.pair_shift[k]] - a.position[i];
       const double squared = pendular::dot(d, d);
       const double radius_sum = a.radius[i] + a.radius[j];
-      if (!a.state[k].active && squared >= (radius_sum + a.reach) * (radius_sum + a.reach))
-        continue;
+      // Written always and kept or overwritten: a quarter of a bed's candidates fail the test
+      // in no pattern, and a branch on it would be mispredicted for many of them.
       s.dx[staged] = d.x;
       s.dy[staged] = d.y;
       s.dz[staged] = d.z;
       s.i[staged] = i;
       s.j[staged] = j;
       s.slot[staged] = k;
-      ++staged;
+      const bool keep =
+          a.state[k].active || squared < (radius_sum + a.reach) * (radius_sum + a.reach);
+      staged += keep ? 1 : 0;
     }
     if (staged == 0) continue;
     // Pad with copies of the last pair: the padding lanes are computed and never stored.
