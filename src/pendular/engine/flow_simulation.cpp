@@ -90,12 +90,17 @@ void FlowSimulation::rebuild() {
 }
 
 void FlowSimulation::start_force_evaluation(std::size_t k) noexcept {
+  const double h = 0.5 * settings_.time_step;
+  start_force_evaluation(k, h * particles_.inverse_mass[k], h * particles_.inverse_inertia(k));
+}
+
+void FlowSimulation::start_force_evaluation(std::size_t k, double half_kick,
+                                            double half_spin_kick) noexcept {
   // v(t + dt) predicted from the half-step velocity and the previous force (see
   // integrate/velocity_verlet.hpp), then the force restarts from gravity.
   ParticleStore& p = particles_;
-  const double h = 0.5 * settings_.time_step;
-  velocity_estimate_[k] = p.velocity[k] + p.force[k] * (h * p.inverse_mass[k]);
-  angular_velocity_estimate_[k] = p.angular_velocity[k] + p.torque[k] * (h * p.inverse_inertia(k));
+  velocity_estimate_[k] = p.velocity[k] + p.force[k] * half_kick;
+  angular_velocity_estimate_[k] = p.angular_velocity[k] + p.torque[k] * half_spin_kick;
   p.force[k] = settings_.gravity * p.mass[k];
   p.torque[k] = {};
 }
@@ -111,11 +116,14 @@ void FlowSimulation::step() {
                                                     : moved) \
     num_threads(settings_.threads) if (n >= parallel_particle_threshold)
   for (std::size_t k = 0; k < n; ++k) {
-    p.velocity[k] += p.force[k] * (h * p.inverse_mass[k]);
-    p.angular_velocity[k] += p.torque[k] * (h * p.inverse_inertia(k));
+    // The kick factors serve the half kick and the prediction (one division, not two).
+    const double half_kick = h * p.inverse_mass[k];
+    const double half_spin_kick = h * p.inverse_inertia(k);
+    p.velocity[k] += p.force[k] * half_kick;
+    p.angular_velocity[k] += p.torque[k] * half_spin_kick;
     p.position[k] += p.velocity[k] * dt;
     moved = moved || list_.moved_too_far(k, p.position[k]);
-    start_force_evaluation(k);
+    start_force_evaluation(k, half_kick, half_spin_kick);
   }
   time_ += dt;
   ++step_count_;

@@ -102,6 +102,8 @@ class FlowSimulation {
   };
   void rebuild();
   void start_force_evaluation(std::size_t k) noexcept;
+  /// The same with the kick factors h/m and h/I already computed.
+  void start_force_evaluation(std::size_t k, double half_kick, double half_spin_kick) noexcept;
   /// Pair and wall forces; with `closing_kick` also the step's second half kick.
   void compute_forces(bool closing_kick);
   /// Velocity and position jumps of one particle from wall rebounds (Davis impulses).
