@@ -1,15 +1,20 @@
 // The vectorised dry Hertz-Mindlin kernel against the scalar pair loop it replaces: forces,
 // torques and every pair state equal bit for bit over several evaluations of a dense random
 // packing with sticking and sliding contacts, rolling resistance, spins at rest, pairs whose
-// history ends, periodic images, one and two materials, and one and two threads.
+// history ends, periodic images, one and two materials, and one and two threads; and a whole
+// `pendular run` of the shipped settling bed (walls, insertion, output) gives the same files
+// with the kernel and with PENDULAR_SIMD=0.
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "pendular/force/dry_contact_simd.hpp"
 #include "pendular/force/list_pair_loop.hpp"
 #include "pendular/neighbor/domain.hpp"
+#include "test_support.hpp"
 
 namespace pendular {
 namespace {
@@ -136,6 +141,36 @@ TEST(DryContactSimd, EqualsTheScalarLoopBitForBitWithTwoMaterials) {
 
 TEST(DryContactSimd, EqualsTheScalarLoopBitForBitOnTwoThreads) {
   expect_kernel_matches_scalar_loop(true, 2);
+}
+
+TEST(DryContactSimd, SettlingBedRunWritesTheSameFilesAsTheScalarLoop) {
+  if (!dry_contact_simd_available()) GTEST_SKIP() << "no AVX2 on this processor";
+  // 6000 steps of the shipped example: its 1200 spheres land on the floor and on each other.
+  testing::TempFile marker("x", "");
+  const auto run = [&](const std::string& environment, const std::string& name) {
+    const auto out = marker.dir() / name;
+    const auto r = testing::run_command(
+        environment + std::string{PENDULAR_BINARY} + " run " + PENDULAR_SOURCE_DIR +
+        "/examples/scenarios/settling-bed.toml --quiet --set simulation.steps=6000 --set "
+        "'output.directory=\"" +
+        out.string() + "\"'");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return out;
+  };
+  const auto vector = run("", "vector");
+  const auto scalar = run("PENDULAR_SIMD=0 ", "scalar");
+  for (const char* file : {"checkpoint.bin", "series.csv", "particles_0000006000.vtp"}) {
+    const std::string a = testing::slurp(vector / file);
+    EXPECT_FALSE(a.empty()) << file;
+    EXPECT_TRUE(a == testing::slurp(scalar / file)) << file;
+  }
+  // The run has contacts to compare: the last row's contact count (column 7) is in the hundreds.
+  const std::string series = testing::slurp(vector / "series.csv");
+  const std::string last = series.substr(series.rfind('\n', series.size() - 2) + 1);
+  std::stringstream row(last);
+  std::string cell;
+  for (int column = 0; column < 7; ++column) std::getline(row, cell, ',');
+  EXPECT_GT(std::stoi(cell), 200) << last;
 }
 
 }  // namespace
