@@ -125,25 +125,44 @@ PENDULAR_AVX2_INLINE V load_lanes(const double* base, const std::uint32_t* index
 
 /// The pairs that passed the block's filter and then their geometry, structure of arrays;
 /// padded to whole vectors.
+constexpr std::size_t staged_size = block + lanes;
+
+/// One staged vector quantity, component arrays side by side.
+struct StagedVec3 {
+  alignas(32) double x[staged_size];
+  alignas(32) double y[staged_size];
+  alignas(32) double z[staged_size];
+
+  void set(std::size_t k, const Vec3& v) noexcept {
+    x[k] = v.x;
+    y[k] = v.y;
+    z[k] = v.z;
+  }
+  [[nodiscard]] Vec3 at(std::size_t k) const noexcept { return {x[k], y[k], z[k]}; }
+};
+
+PENDULAR_AVX2_INLINE V3 load(const StagedVec3& v, std::size_t first) {
+  return {_mm256_load_pd(v.x + first), _mm256_load_pd(v.y + first), _mm256_load_pd(v.z + first)};
+}
+PENDULAR_AVX2_INLINE void store(StagedVec3& v, std::size_t first, const V3& value) {
+  _mm256_store_pd(v.x + first, value.x);
+  _mm256_store_pd(v.y + first, value.y);
+  _mm256_store_pd(v.z + first, value.z);
+}
+
 struct StagedPairs {
-  static constexpr std::size_t size = block + lanes;
-  alignas(32) double dx[size];
-  alignas(32) double dy[size];
-  alignas(32) double dz[size];
+  static constexpr std::size_t size = staged_size;
+  StagedVec3 separation;  ///< x_j + shift - x_i
   std::uint32_t i[size];  ///< particle slots
   std::uint32_t j[size];
   std::size_t slot[size];  ///< list index
   // PairGeometry's fields that the laws read.
-  alignas(32) double normal_x[size];
-  alignas(32) double normal_y[size];
-  alignas(32) double normal_z[size];
+  StagedVec3 normal;
   alignas(32) double overlap[size];  ///< -gap
   alignas(32) double contact_root[size];
   alignas(32) double contact_root_mass[size];
   alignas(32) double approach_speed[size];
-  alignas(32) double sliding_x[size];
-  alignas(32) double sliding_y[size];
-  alignas(32) double sliding_z[size];
+  StagedVec3 sliding;
   alignas(32) double lever_i[size];
   alignas(32) double lever_j[size];
   alignas(32) double effective_radius[size];
@@ -186,8 +205,7 @@ PENDULAR_AVX2_INLINE LaneMaterial lane_material(const PairMaterial* const (&m)[l
 /// square-root chains are independent, so the processor overlaps them instead of waiting for each.
 PENDULAR_AVX2_INLINE void geometry_lanes(const DryContactArrays& a, StagedPairs& s,
                                          std::size_t first) {
-  const V3 d{_mm256_load_pd(s.dx + first), _mm256_load_pd(s.dy + first),
-             _mm256_load_pd(s.dz + first)};
+  const V3 d = load(s.separation, first);
   const V zero = _mm256_setzero_pd();
   const V one = _mm256_set1_pd(1.0);
   const V r_i = load_lanes(a.radius, s.i + first);
@@ -217,16 +235,12 @@ PENDULAR_AVX2_INLINE void geometry_lanes(const DryContactArrays& a, StagedPairs&
   const V3 spin_j = load_lanes(a.angular_velocity, s.j + first);
   const V3 sliding = add(sub(relative_velocity, scale(normal, approach_speed)),
                          cross(add(scale(spin_i, lever_i), scale(spin_j, lever_j)), normal));
-  _mm256_store_pd(s.normal_x + first, normal.x);
-  _mm256_store_pd(s.normal_y + first, normal.y);
-  _mm256_store_pd(s.normal_z + first, normal.z);
+  store(s.normal, first, normal);
   _mm256_store_pd(s.overlap + first, overlap);
   _mm256_store_pd(s.contact_root + first, contact_root);
   _mm256_store_pd(s.contact_root_mass + first, contact_root_mass);
   _mm256_store_pd(s.approach_speed + first, approach_speed);
-  _mm256_store_pd(s.sliding_x + first, sliding.x);
-  _mm256_store_pd(s.sliding_y + first, sliding.y);
-  _mm256_store_pd(s.sliding_z + first, sliding.z);
+  store(s.sliding, first, sliding);
   _mm256_store_pd(s.lever_i + first, lever_i);
   _mm256_store_pd(s.lever_j + first, lever_j);
   _mm256_store_pd(s.effective_radius + first, effective_radius);
@@ -238,15 +252,13 @@ PENDULAR_AVX2_INLINE void force_lanes(const DryContactArrays& a, const StagedPai
                                       std::size_t first, std::size_t count,
                                       const LaneMaterial* uniform) {
   const V zero = _mm256_setzero_pd();
-  const V3 normal{_mm256_load_pd(s.normal_x + first), _mm256_load_pd(s.normal_y + first),
-                  _mm256_load_pd(s.normal_z + first)};
+  const V3 normal = load(s.normal, first);
   const V overlap = _mm256_load_pd(s.overlap + first);
   const V contact = _mm256_cmp_pd(overlap, zero, _CMP_GT_OQ);  // gap < 0
   const V contact_root = _mm256_load_pd(s.contact_root + first);
   const V contact_root_mass = _mm256_load_pd(s.contact_root_mass + first);
   const V approach_speed = _mm256_load_pd(s.approach_speed + first);
-  const V3 sliding{_mm256_load_pd(s.sliding_x + first), _mm256_load_pd(s.sliding_y + first),
-                   _mm256_load_pd(s.sliding_z + first)};
+  const V3 sliding = load(s.sliding, first);
   const V lever_i = _mm256_load_pd(s.lever_i + first);
   const V lever_j = _mm256_load_pd(s.lever_j + first);
 
@@ -365,9 +377,7 @@ PENDULAR_AVX2 void accumulate_dry_hertz_pairs_simd(const DryContactArrays& a, st
       const double radius_sum = a.radius[i] + a.radius[j];
       // Written always and kept or overwritten: a quarter of a bed's candidates fail the test
       // in no pattern, and a branch on it would be mispredicted for many of them.
-      s.dx[staged] = d.x;
-      s.dy[staged] = d.y;
-      s.dz[staged] = d.z;
+      s.separation.set(staged, d);
       s.i[staged] = i;
       s.j[staged] = j;
       s.slot[staged] = k;
@@ -378,9 +388,7 @@ PENDULAR_AVX2 void accumulate_dry_hertz_pairs_simd(const DryContactArrays& a, st
     if (staged == 0) continue;
     // Pad with copies of the last pair: the padding lanes are computed and never stored.
     for (std::size_t q = staged; q % lanes != 0; ++q) {
-      s.dx[q] = s.dx[staged - 1];
-      s.dy[q] = s.dy[staged - 1];
-      s.dz[q] = s.dz[staged - 1];
+      s.separation.set(q, s.separation.at(staged - 1));
       s.i[q] = s.i[staged - 1];
       s.j[q] = s.j[staged - 1];
       s.slot[q] = s.slot[staged - 1];
