@@ -243,6 +243,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
     }
     std::array<PairGeometry, pair_block> geometry;
     std::array<std::size_t, pair_block> slot{};
+    // The scalar blocks start at `end` (none) where the kernel has done the thread's pairs.
     for (std::size_t block_start = vectorised ? end : begin; block_start < end;
          block_start += pair_block) {
       const std::size_t block_end = std::min(end, block_start + pair_block);
