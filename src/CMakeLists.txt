@@ -57,7 +57,9 @@ add_library(pendular_core
 )
 # Nothing reads errno after a math call; without it sqrt is one instruction and can be shared
 # between the force laws of a pair.
-target_compile_options(pendular_core PUBLIC -fno-math-errno)
+# No contraction of a product and a sum into a fused multiply-add: results must not depend on
+# whether the processor (or a function's target, as the AVX-512 kernel's) has FMA.
+target_compile_options(pendular_core PUBLIC -fno-math-errno -ffp-contract=off)
 target_include_directories(pendular_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -3,7 +3,8 @@
 // packing with sticking and sliding contacts, rolling resistance, spins at rest, pairs whose
 // history ends, periodic images, one and two materials, and one and two threads; and a whole
 // `pendular run` of the shipped settling bed (walls, insertion, output) gives the same files
-// with the kernel and with PENDULAR_SIMD=0.
+// with the kernel and with PENDULAR_SIMD=0. Both instruction sets (AVX2, AVX-512) are compared
+// where the processor has them.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -82,8 +83,8 @@ Packing make_packing(bool two_materials, std::uint64_t seed) {
 }
 
 /// `evaluations` force evaluations, moving the particles by v dt between them.
-void evaluate(Packing& pk, bool vectorised, int threads, int evaluations) {
-  set_dry_contact_simd_enabled(vectorised);
+void evaluate(Packing& pk, DryContactSimd simd, int threads, int evaluations) {
+  set_dry_contact_simd_limit(simd);
   ListLoopScratch scratch;
   ParticleStore& p = pk.particles;
   for (int e = 0; e < evaluations; ++e) {
@@ -95,7 +96,7 @@ void evaluate(Packing& pk, bool vectorised, int threads, int evaluations) {
     if (e + 1 < evaluations)
       for (std::size_t q = 0; q < p.size(); ++q) p.position[q] += p.velocity[q] * time_step;
   }
-  set_dry_contact_simd_enabled(true);
+  set_dry_contact_simd_limit(DryContactSimd::avx512);
 }
 
 template <class T>
@@ -103,13 +104,19 @@ bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
-void expect_kernel_matches_scalar_loop(bool two_materials, int threads) {
-  if (!dry_contact_simd_available()) GTEST_SKIP() << "no AVX2 on this processor";
+/// The instruction set the processor gives the kernel (none under PENDULAR_SIMD=0).
+DryContactSimd processor_simd() {
+  set_dry_contact_simd_limit(DryContactSimd::avx512);
+  return dry_contact_simd();
+}
+
+void expect_kernel_matches_scalar_loop(DryContactSimd simd, bool two_materials, int threads) {
+  if (processor_simd() < simd) GTEST_SKIP() << "this processor lacks the instruction set";
   const Packing start = make_packing(two_materials, 42);
   Packing scalar = start;
   Packing vector = start;
-  evaluate(scalar, false, threads, 3);
-  evaluate(vector, true, threads, 3);
+  evaluate(scalar, DryContactSimd::none, threads, 3);
+  evaluate(vector, simd, threads, 3);
   const ParticleStore& a = scalar.particles;
   const ParticleStore& b = vector.particles;
   EXPECT_TRUE(same_bytes(a.force, b.force));
@@ -131,20 +138,32 @@ void expect_kernel_matches_scalar_loop(bool two_materials, int threads) {
   EXPECT_GT(ended, 10u);
 }
 
-TEST(DryContactSimd, EqualsTheScalarLoopBitForBitWithOneMaterial) {
-  expect_kernel_matches_scalar_loop(false, 1);
+TEST(DryContactSimd, Avx2EqualsTheScalarLoopBitForBitWithOneMaterial) {
+  expect_kernel_matches_scalar_loop(DryContactSimd::avx2, false, 1);
 }
 
-TEST(DryContactSimd, EqualsTheScalarLoopBitForBitWithTwoMaterials) {
-  expect_kernel_matches_scalar_loop(true, 1);
+TEST(DryContactSimd, Avx2EqualsTheScalarLoopBitForBitWithTwoMaterials) {
+  expect_kernel_matches_scalar_loop(DryContactSimd::avx2, true, 1);
 }
 
-TEST(DryContactSimd, EqualsTheScalarLoopBitForBitOnTwoThreads) {
-  expect_kernel_matches_scalar_loop(true, 2);
+TEST(DryContactSimd, Avx2EqualsTheScalarLoopBitForBitOnTwoThreads) {
+  expect_kernel_matches_scalar_loop(DryContactSimd::avx2, true, 2);
+}
+
+TEST(DryContactSimd, Avx512EqualsTheScalarLoopBitForBitWithOneMaterial) {
+  expect_kernel_matches_scalar_loop(DryContactSimd::avx512, false, 1);
+}
+
+TEST(DryContactSimd, Avx512EqualsTheScalarLoopBitForBitWithTwoMaterials) {
+  expect_kernel_matches_scalar_loop(DryContactSimd::avx512, true, 1);
+}
+
+TEST(DryContactSimd, Avx512EqualsTheScalarLoopBitForBitOnTwoThreads) {
+  expect_kernel_matches_scalar_loop(DryContactSimd::avx512, true, 2);
 }
 
 TEST(DryContactSimd, SettlingBedRunWritesTheSameFilesAsTheScalarLoop) {
-  if (!dry_contact_simd_available()) GTEST_SKIP() << "no AVX2 on this processor";
+  if (processor_simd() == DryContactSimd::none) GTEST_SKIP() << "no AVX2 on this processor";
   // 6000 steps of the shipped example: its 1200 spheres land on the floor and on each other.
   testing::TempFile marker("x", "");
   const auto run = [&](const std::string& environment, const std::string& name) {
@@ -157,12 +176,15 @@ TEST(DryContactSimd, SettlingBedRunWritesTheSameFilesAsTheScalarLoop) {
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return out;
   };
+  // The processor's best set, AVX2 at most (the same where AVX2 is the best) and none.
   const auto vector = run("", "vector");
+  const auto avx2 = run("PENDULAR_SIMD=avx2 ", "avx2");
   const auto scalar = run("PENDULAR_SIMD=0 ", "scalar");
   for (const char* file : {"checkpoint.bin", "series.csv", "particles_0000006000.vtp"}) {
     const std::string a = testing::slurp(vector / file);
     EXPECT_FALSE(a.empty()) << file;
     EXPECT_TRUE(a == testing::slurp(scalar / file)) << file;
+    EXPECT_TRUE(a == testing::slurp(avx2 / file)) << file;
   }
   // The run has contacts to compare: the last row's contact count (column 7) is in the hundreds.
   const std::string series = testing::slurp(vector / "series.csv");

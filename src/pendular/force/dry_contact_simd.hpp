@@ -1,12 +1,13 @@
 #pragma once
 // The many-particle pair loop's vectorised path for the commonest flow: dry spheres with the
-// Hertz law, Mindlin friction and rolling resistance. Four pairs go through every AVX2
-// instruction. Each operation is the scalar path's, in its order and without fused
-// multiply-adds, and IEEE square roots and divisions round the same in every lane, so the
-// forces, torques and pair states equal the scalar loop's bit for bit (tested). Restarts,
-// thread-count reproducibility and checkpoints therefore do not depend on the processor.
-// Chosen at run time: the build stays generic x86-64, and processors without AVX2 (or with
-// PENDULAR_SIMD=0 in the environment) take the scalar path.
+// Hertz law, Mindlin friction and rolling resistance. Eight pairs go through every AVX-512
+// instruction, or four through every AVX2 one. Each operation is the scalar path's, in its order
+// and without fused multiply-adds, and IEEE square roots and divisions round the same in every
+// lane, so the forces, torques and pair states equal the scalar loop's bit for bit (tested).
+// Restarts, thread-count reproducibility and checkpoints therefore do not depend on the processor.
+// Chosen at run time: the build stays generic x86-64; processors with AVX-512F take the eight
+// lanes, those with AVX2 the four, others (or PENDULAR_SIMD=0 in the environment) the scalar
+// path.
 #include <cstddef>
 #include <cstdint>
 
@@ -38,12 +39,21 @@ struct DryContactArrays {
   Vec3* torque = nullptr;
 };
 
-/// True where the processor runs the vectorised kernel and it is not switched off.
-[[nodiscard]] bool dry_contact_simd_available() noexcept;
+/// The instruction sets of the vectorised kernel, in order.
+enum class DryContactSimd { none, avx2, avx512 };
 
-/// Switches the vectorised kernel off or on again (tests compare it with the scalar path).
-/// Not thread-safe against a running pair loop.
-void set_dry_contact_simd_enabled(bool enabled) noexcept;
+/// The set the kernel uses: the best the processor runs, at most what PENDULAR_SIMD allows
+/// ("0": none, "avx2": AVX2 at most) and set_dry_contact_simd_limit.
+[[nodiscard]] DryContactSimd dry_contact_simd() noexcept;
+
+/// True where the vectorised kernel runs.
+[[nodiscard]] inline bool dry_contact_simd_available() noexcept {
+  return dry_contact_simd() != DryContactSimd::none;
+}
+
+/// Caps the set the kernel uses (tests compare every set with the scalar path); `none` switches
+/// it off. Not thread-safe against a running pair loop.
+void set_dry_contact_simd_limit(DryContactSimd limit) noexcept;
 
 /// The dry Hertz-Mindlin forces of list pairs [begin, end), as the scalar loop computes them.
 /// Only call where dry_contact_simd_available().

@@ -1,0 +1,324 @@
+// The dry Hertz-Mindlin kernel's stages, written once in the lane operations of
+// lane_ops_avx2.inc or lane_ops_avx512.inc (V, M, lanes, add, pick, gather, ...), which the
+// includer has included just before, inside the same namespace. PENDULAR_LANES_INLINE and
+// PENDULAR_LANES_TARGET carry that instruction set's target attribute (a function with vector
+// code must carry it, so the stages cannot be one template for both sets).
+//
+// Every operation is the scalar path's, in its order (contact/hertz.hpp, contact/friction.hpp,
+// contact/pair_geometry.hpp, force/pair_response.hpp), so the results are the same bits.
+
+/// Pairs filtered per block before the vector stages: long enough that the stages' vector loads
+/// find the filter's scalar stores already written back.
+constexpr std::size_t block = 64;
+
+/// Three lanes-wide components; every operation as Vec3's, component by component.
+struct V3 {
+  V x, y, z;
+};
+PENDULAR_LANES_INLINE V3 add(const V3& a, const V3& b) {
+  return {add(a.x, b.x), add(a.y, b.y), add(a.z, b.z)};
+}
+PENDULAR_LANES_INLINE V3 sub(const V3& a, const V3& b) {
+  return {sub(a.x, b.x), sub(a.y, b.y), sub(a.z, b.z)};
+}
+PENDULAR_LANES_INLINE V3 scale(const V3& a, V s) {
+  return {mul(a.x, s), mul(a.y, s), mul(a.z, s)};
+}
+PENDULAR_LANES_INLINE V dot(const V3& a, const V3& b) {
+  return add(add(mul(a.x, b.x), mul(a.y, b.y)), mul(a.z, b.z));
+}
+PENDULAR_LANES_INLINE V3 cross(const V3& a, const V3& b) {
+  return {sub(mul(a.y, b.z), mul(a.z, b.y)), sub(mul(a.z, b.x), mul(a.x, b.z)),
+          sub(mul(a.x, b.y), mul(a.y, b.x))};
+}
+PENDULAR_LANES_INLINE V3 pick(M mask, const V3& when_false, const V3& when_true) {
+  return {pick(mask, when_false.x, when_true.x), pick(mask, when_false.y, when_true.y),
+          pick(mask, when_false.z, when_true.z)};
+}
+PENDULAR_LANES_INLINE V3 both(M mask, const V3& a) {
+  return {both(mask, a.x), both(mask, a.y), both(mask, a.z)};
+}
+/// The Vec3s at p[0 .. lanes - 1].
+PENDULAR_LANES_INLINE V3 gather(const Vec3* const* p) {
+  V3 v;
+  gather(p, v.x, v.y, v.z);
+  return v;
+}
+/// The Vec3s of particles index[0 .. lanes - 1] in `base`.
+PENDULAR_LANES_INLINE V3 gather(const Vec3* base, const std::uint32_t* index) {
+  const Vec3* p[lanes];
+  for (std::size_t l = 0; l < lanes; ++l) p[l] = base + index[l];
+  return gather(p);
+}
+
+/// The pairs that passed the block's filter and then their geometry, structure of arrays;
+/// padded to whole vectors.
+constexpr std::size_t staged_size = block + lanes;
+
+/// One staged vector quantity, component arrays side by side.
+struct StagedVec3 {
+  alignas(64) double x[staged_size];
+  alignas(64) double y[staged_size];
+  alignas(64) double z[staged_size];
+
+  void set(std::size_t k, const Vec3& v) noexcept {
+    x[k] = v.x;
+    y[k] = v.y;
+    z[k] = v.z;
+  }
+  [[nodiscard]] Vec3 at(std::size_t k) const noexcept { return {x[k], y[k], z[k]}; }
+};
+
+PENDULAR_LANES_INLINE V3 load(const StagedVec3& v, std::size_t first) {
+  return {load(v.x + first), load(v.y + first), load(v.z + first)};
+}
+PENDULAR_LANES_INLINE void store(StagedVec3& v, std::size_t first, const V3& value) {
+  store(v.x + first, value.x);
+  store(v.y + first, value.y);
+  store(v.z + first, value.z);
+}
+
+struct StagedPairs {
+  static constexpr std::size_t size = staged_size;
+  StagedVec3 separation;  ///< x_j + shift - x_i
+  std::uint32_t i[size];  ///< particle slots
+  std::uint32_t j[size];
+  std::size_t slot[size];  ///< list index
+  // PairGeometry's fields that the laws read.
+  StagedVec3 normal;
+  alignas(64) double overlap[size];  ///< -gap
+  alignas(64) double contact_root[size];
+  alignas(64) double contact_root_mass[size];
+  alignas(64) double approach_speed[size];
+  StagedVec3 sliding;
+  alignas(64) double lever_i[size];
+  alignas(64) double lever_j[size];
+  alignas(64) double effective_radius[size];
+};
+
+/// Material constants of the lanes' pairs, as the scalar laws combine them.
+struct LaneMaterial {
+  V normal_stiffness_scale;      ///< 4/3 E*
+  V tangential_stiffness_scale;  ///< 8 G*
+  V friction, rolling_friction, hertz_damping_scale, mindlin_damping_scale;
+};
+
+PENDULAR_LANES_INLINE LaneMaterial lane_material(const PairMaterial* m) {
+  // The scalar laws evaluate 4.0 / 3.0 * E* * root and 8.0 * G* * root left to right.
+  return {broadcast(4.0 / 3.0 * m->effective_modulus),
+          broadcast(8.0 * m->effective_shear_modulus),
+          broadcast(m->friction),
+          broadcast(m->rolling_friction),
+          broadcast(m->hertz_damping_scale),
+          broadcast(m->mindlin_damping_scale)};
+}
+
+PENDULAR_LANES_INLINE LaneMaterial lane_material(const PairMaterial* const* m) {
+  return {mul(broadcast(4.0 / 3.0), gather(m, &PairMaterial::effective_modulus)),
+          mul(broadcast(8.0), gather(m, &PairMaterial::effective_shear_modulus)),
+          gather(m, &PairMaterial::friction),
+          gather(m, &PairMaterial::rolling_friction),
+          gather(m, &PairMaterial::hertz_damping_scale),
+          gather(m, &PairMaterial::mindlin_damping_scale)};
+}
+
+/// Stage 2 (after the filter): fill_pair_geometry and add_spin_sliding of the staged pairs from
+/// `first`, lane by lane. The geometries of a block are computed before any force law: their
+/// square-root chains are independent, so the processor overlaps them instead of waiting for each.
+PENDULAR_LANES_INLINE void geometry_lanes(const DryContactArrays& a, StagedPairs& s,
+                                          std::size_t first) {
+  const V3 d = load(s.separation, first);
+  const V zero = zeros();
+  const V one = broadcast(1.0);
+  const V r_i = gather(a.radius, s.i + first);
+  const V r_j = gather(a.radius, s.j + first);
+  const V m_i = gather(a.mass, s.i + first);
+  const V m_j = gather(a.mass, s.j + first);
+  const V radius_sum = add(r_i, r_j);
+  const V mass_sum = add(m_i, m_j);
+  const V inverse_sums = div(one, mul(radius_sum, mass_sum));
+  const V inverse_radius_sum = mul(inverse_sums, mass_sum);
+  const V effective_radius = mul(mul(r_i, r_j), inverse_radius_sum);
+  const V effective_mass = mul(mul(m_i, m_j), mul(inverse_sums, radius_sum));
+  const V distance = root(dot(d, d));
+  const V gap = sub(sub(distance, r_i), r_j);
+  const M contact = less(gap, zero);
+  const V overlap = negate(gap);
+  // Lanes apart take the root of a negative number here; the mask makes them 0, as the scalar
+  // path.
+  const V contact_root = both(contact, root(mul(effective_radius, overlap)));
+  const V contact_root_mass = both(contact, root(mul(contact_root, effective_mass)));
+  const V3 normal = scale(d, div(one, distance));
+  const V3 relative_velocity =
+      sub(gather(a.velocity, s.i + first), gather(a.velocity, s.j + first));
+  const V approach_speed = dot(relative_velocity, normal);
+  const V lever_i = mul(mul(distance, r_i), inverse_radius_sum);
+  const V lever_j = mul(mul(distance, r_j), inverse_radius_sum);
+  const V3 spin_i = gather(a.angular_velocity, s.i + first);
+  const V3 spin_j = gather(a.angular_velocity, s.j + first);
+  const V3 sliding = add(sub(relative_velocity, scale(normal, approach_speed)),
+                         cross(add(scale(spin_i, lever_i), scale(spin_j, lever_j)), normal));
+  store(s.normal, first, normal);
+  store(s.overlap + first, overlap);
+  store(s.contact_root + first, contact_root);
+  store(s.contact_root_mass + first, contact_root_mass);
+  store(s.approach_speed + first, approach_speed);
+  store(s.sliding, first, sliding);
+  store(s.lever_i + first, lever_i);
+  store(s.lever_j + first, lever_j);
+  store(s.effective_radius + first, effective_radius);
+}
+
+/// Stage 3: the laws, pair states and forces of the staged pairs from `first`; `count`
+/// (1 .. lanes) of the lanes are real pairs.
+PENDULAR_LANES_INLINE void force_lanes(const DryContactArrays& a, const StagedPairs& s,
+                                       std::size_t first, std::size_t count,
+                                       const LaneMaterial* uniform) {
+  const V zero = zeros();
+  const V3 normal = load(s.normal, first);
+  const V overlap = load(s.overlap + first);
+  const M contact = greater(overlap, zero);  // gap < 0
+  const V contact_root = load(s.contact_root + first);
+  const V contact_root_mass = load(s.contact_root_mass + first);
+  const V approach_speed = load(s.approach_speed + first);
+  const V3 sliding = load(s.sliding, first);
+  const V lever_i = load(s.lever_i + first);
+  const V lever_j = load(s.lever_j + first);
+
+  LaneMaterial per_lane;
+  if (uniform == nullptr) {
+    const PairMaterial* m[lanes];
+    for (std::size_t l = 0; l < lanes; ++l) {
+      m[l] =
+          &a.materials[a.material[s.i[first + l]] * a.material_count + a.material[s.j[first + l]]];
+    }
+    per_lane = lane_material(m);
+  }
+  const LaneMaterial& mat = uniform != nullptr ? *uniform : per_lane;
+
+  // HertzContact::normal_force (DryModel: the contact force alone, 0 apart).
+  const V spring_force = mul(mul(mat.normal_stiffness_scale, contact_root), overlap);
+  const V damping_force = mul(mul(mat.hertz_damping_scale, contact_root_mass), approach_speed);
+  const V normal_force = both(contact, add(spring_force, damping_force));
+  const V normal_magnitude = magnitude(normal_force);
+
+  // mindlin_tangential_force where friction > 0 and the solids overlap.
+  const Vec3* spring_at[lanes];
+  for (std::size_t l = 0; l < lanes; ++l)
+    spring_at[l] = &a.state[s.slot[first + l]].tangential_spring;
+  const V3 spring_old = gather(spring_at);
+  const V3 spring_turned = sub(spring_old, scale(normal, dot(spring_old, normal)));
+  const V3 spring = add(spring_turned, scale(sliding, broadcast(a.time_step)));
+  const V stiffness = mul(mat.tangential_stiffness_scale, contact_root);
+  const V3 elastic = scale(spring, negate(stiffness));
+  const V limit = mul(mat.friction, normal_magnitude);
+  const V squared = dot(elastic, elastic);
+  const M slips = greater(squared, mul(limit, limit));
+  const V tangential_damping = mul(mat.mindlin_damping_scale, contact_root_mass);
+  V3 mindlin = sub(elastic, scale(sliding, tangential_damping));
+  V3 spring_new = spring;
+  if (lane_bits(slips) != 0) {  // the Coulomb branch's root and division only if used
+    const V coulomb_scale = div(limit, root(squared));
+    mindlin = pick(slips, mindlin, scale(elastic, coulomb_scale));
+    spring_new = pick(slips, spring, scale(spring, coulomb_scale));
+  }
+  const M rubs = both_true(contact, greater(mat.friction, zero));
+  // The response's tangential force starts at +0 and the Mindlin force is added to it.
+  const V3 tangential = both(rubs, add(V3{zero, zero, zero}, mindlin));
+  const V3 spring_kept = pick(rubs, spring_old, spring_new);
+
+  // rolling_resistance_torque where mu_r > 0, the solids overlap and the spins differ.
+  V3 rolling{zero, zero, zero};
+  const M resists = both_true(contact, greater(mat.rolling_friction, zero));
+  if (lane_bits(resists) != 0) {
+    const V3 relative_spin =
+        sub(gather(a.angular_velocity, s.i + first), gather(a.angular_velocity, s.j + first));
+    const V spin = root(dot(relative_spin, relative_spin));
+    const V rolling_scale = div(
+        mul(mul(negate(mat.rolling_friction), normal_magnitude), load(s.effective_radius + first)),
+        spin);
+    const M rolls = both_true(resists, differs(spin, zero));
+    rolling = both(rolls, scale(relative_spin, rolling_scale));
+  }
+
+  // pair_forces: the normal total is contact + viscous (0) + capillary (0).
+  const V normal_total = add(add(normal_force, zero), zero);
+  const V3 on_i = sub(tangential, scale(normal, normal_total));
+  const V3 arm_cross_force = cross(normal, tangential);
+  const V3 torque_i = add(scale(arm_cross_force, lever_i), rolling);
+  const V3 torque_j = sub(scale(arm_cross_force, lever_j), rolling);
+
+  alignas(64) double out[12][lanes];
+  const V* parts[12] = {&on_i.x,     &on_i.y,        &on_i.z,        &torque_i.x,
+                        &torque_i.y, &torque_i.z,    &torque_j.x,    &torque_j.y,
+                        &torque_j.z, &spring_kept.x, &spring_kept.y, &spring_kept.z};
+  for (std::size_t c = 0; c < 12; ++c) store(out[c], *parts[c]);
+  const int touching = lane_bits(contact);
+
+  // Pair states and the scatter, in pair order as the scalar loop.
+  for (std::size_t l = 0; l < count; ++l) {
+    PairState& state = a.state[s.slot[first + l]];
+    const bool in_contact = ((touching >> l) & 1) != 0;
+    if (!state.active && !in_contact) continue;
+    if (in_contact) {
+      state.active = true;
+      state.in_contact = true;
+      state.ever_touched = true;
+      state.tangential_spring = {out[9][l], out[10][l], out[11][l]};
+    } else {
+      state = PairState{};  // DryModel: a pair apart has finished
+    }
+    const std::uint32_t i = s.i[first + l];
+    const std::uint32_t j = s.j[first + l];
+    const Vec3 f{out[0][l], out[1][l], out[2][l]};
+    a.force[i] += f;
+    a.force[j] -= f;
+    a.torque[i] += Vec3{out[3][l], out[4][l], out[5][l]};
+    a.torque[j] += Vec3{out[6][l], out[7][l], out[8][l]};
+  }
+}
+
+/// The forces of list pairs [begin, end), in blocks: filter, geometry, laws.
+PENDULAR_LANES_TARGET void accumulate_pairs(const DryContactArrays& a, std::size_t begin,
+                                            std::size_t end) noexcept {
+  LaneMaterial uniform_material;
+  const bool uniform = a.material_count == 1;
+  if (uniform) uniform_material = lane_material(a.materials);
+  StagedPairs staged_pairs;
+  StagedPairs& s = staged_pairs;
+  for (std::size_t block_start = begin; block_start < end; block_start += block) {
+    const std::size_t block_end = std::min(end, block_start + block);
+    // Stage 1, the scalar loop's filter unchanged: a pair without history is skipped when its
+    // centres are farther apart than the radii plus the reach.
+    std::size_t staged = 0;
+    for (std::size_t k = block_start; k < block_end; ++k) {
+      const std::uint32_t i = a.pair_i[k];
+      const std::uint32_t j = a.pair_j[k];
+      const Vec3 d = a.position[j] + a.shifts[a.pair_shift[k]] - a.position[i];
+      const double squared = pendular::dot(d, d);
+      const double radius_sum = a.radius[i] + a.radius[j];
+      // Written always and kept or overwritten: a quarter of a bed's candidates fail the test
+      // in no pattern, and a branch on it would be mispredicted for many of them.
+      s.separation.set(staged, d);
+      s.i[staged] = i;
+      s.j[staged] = j;
+      s.slot[staged] = k;
+      const bool keep =
+          a.state[k].active || squared < (radius_sum + a.reach) * (radius_sum + a.reach);
+      staged += keep ? 1 : 0;
+    }
+    if (staged == 0) continue;
+    // Pad with copies of the last pair: the padding lanes are computed and never stored.
+    for (std::size_t q = staged; q % lanes != 0; ++q) {
+      s.separation.set(q, s.separation.at(staged - 1));
+      s.i[q] = s.i[staged - 1];
+      s.j[q] = s.j[staged - 1];
+      s.slot[q] = s.slot[staged - 1];
+    }
+    for (std::size_t first = 0; first < staged; first += lanes) geometry_lanes(a, s, first);
+    for (std::size_t first = 0; first < staged; first += lanes) {
+      force_lanes(a, s, first, std::min(lanes, staged - first),
+                  uniform ? &uniform_material : nullptr);
+    }
+  }
+}
