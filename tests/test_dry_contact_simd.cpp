@@ -4,7 +4,8 @@
 // history ends, periodic images, one and two materials, and one and two threads; and a whole
 // `pendular run` of the shipped settling bed (walls, insertion, output) gives the same files
 // with the kernel and with PENDULAR_SIMD=0. Both instruction sets (AVX2, AVX-512) are compared
-// where the processor has them.
+// where the processor has them, and so is the vectorised step opening (AVX-512) over a gas whose
+// skin test triggers rebuilds.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -12,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "pendular/engine/flow_simulation.hpp"
 #include "pendular/force/dry_contact_simd.hpp"
 #include "pendular/force/list_pair_loop.hpp"
 #include "pendular/neighbor/domain.hpp"
@@ -160,6 +162,61 @@ TEST(DryContactSimd, Avx512EqualsTheScalarLoopBitForBitWithTwoMaterials) {
 
 TEST(DryContactSimd, Avx512EqualsTheScalarLoopBitForBitOnTwoThreads) {
   expect_kernel_matches_scalar_loop(DryContactSimd::avx512, true, 2);
+}
+
+/// `steps` steps of a dense frictional gas of 9^3 spheres (not a whole number of the opening's
+/// blocks) in a periodic box, with the kernel and opening capped at `simd`.
+FlowSimulation run_gas(DryContactSimd simd, int steps) {
+  set_dry_contact_simd_limit(simd);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal(0.0, 0.3);
+  constexpr double diameter = 1e-3;
+  constexpr double spacing = 1.05 * diameter;
+  constexpr int side = 9;
+  ParticleStore p;
+  for (int z = 0; z < side; ++z) {
+    for (int y = 0; y < side; ++y) {
+      for (int x = 0; x < side; ++x) {
+        ParticleInit init;
+        init.position = {(x + 0.5) * spacing, (y + 0.5) * spacing, (z + 0.5) * spacing};
+        init.velocity = {normal(rng), normal(rng), normal(rng)};
+        init.angular_velocity = {1e3 * normal(rng), 1e3 * normal(rng), 1e3 * normal(rng)};
+        init.radius = 0.5 * diameter * (1.0 + 0.05 * normal(rng));
+        init.density = 2500.0;
+        p.add(init);
+      }
+    }
+  }
+  MaterialPairTable materials({{2500.0, 1e7, 0.3}}, {{0.5}});
+  materials.set_friction(0, 0, 0.5, 0.01);
+  FlowSettings settings;
+  settings.domain = {
+      {0.0, 0.0, 0.0}, {side * spacing, side * spacing, side * spacing}, {true, true, true}};
+  settings.gravity = {0.0, 0.0, -9.81};
+  settings.time_step = 2e-7;
+  settings.skin = 0.1 * diameter;
+  FlowSimulation sim(std::move(p), materials, HertzContact{}, DryModel{}, {}, settings);
+  for (int k = 0; k < steps; ++k) sim.step();
+  set_dry_contact_simd_limit(DryContactSimd::avx512);
+  return sim;
+}
+
+TEST(StepOpeningSimd, EqualsTheScalarPassBitForBit) {
+  if (processor_simd() < DryContactSimd::avx512) GTEST_SKIP() << "no AVX-512F on this processor";
+  const FlowSimulation scalar = run_gas(DryContactSimd::none, 3000);
+  const FlowSimulation vector = run_gas(DryContactSimd::avx512, 3000);
+  const ParticleStore& a = scalar.particles();
+  const ParticleStore& b = vector.particles();
+  ASSERT_EQ(a.size() % step_opening_block, 1u);  // the scalar tail runs too
+  EXPECT_TRUE(same_bytes(a.position, b.position));
+  EXPECT_TRUE(same_bytes(a.velocity, b.velocity));
+  EXPECT_TRUE(same_bytes(a.angular_velocity, b.angular_velocity));
+  EXPECT_TRUE(same_bytes(a.force, b.force));
+  EXPECT_TRUE(same_bytes(a.torque, b.torque));
+  // The skin test decided the same rebuilds, and there were several.
+  EXPECT_EQ(scalar.neighbors().build_count(), vector.neighbors().build_count());
+  EXPECT_GT(scalar.neighbors().build_count(), 3u);
+  EXPECT_GT(scalar.statistics().contacts, 100u);
 }
 
 TEST(DryContactSimd, SettlingBedRunWritesTheSameFilesAsTheScalarLoop) {

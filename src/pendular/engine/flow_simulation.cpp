@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "pendular/core/error.hpp"
+#include "pendular/integrate/step_opening_simd.hpp"
 #include "pendular/liquid/davis_models.hpp"
 
 namespace pendular {
@@ -105,17 +106,46 @@ void FlowSimulation::start_force_evaluation(std::size_t k, double half_kick,
   p.torque[k] = {};
 }
 
+StepOpeningArrays FlowSimulation::step_opening_arrays() noexcept {
+  ParticleStore& p = particles_;
+  const VerletList::Snapshot& built = list_.snapshot();
+  return {p.position.data(),
+          p.velocity.data(),
+          p.angular_velocity.data(),
+          p.force.data(),
+          p.torque.data(),
+          p.inverse_mass.data(),
+          p.radius.data(),
+          p.mass.data(),
+          velocity_estimate_.data(),
+          angular_velocity_estimate_.data(),
+          built.position_at_build.data(),
+          built.build_origin,
+          built.skin,
+          settings_.gravity,
+          settings_.time_step};
+}
+
 void FlowSimulation::step() {
   const double dt = settings_.time_step;
   const double h = 0.5 * dt;
   ParticleStore& p = particles_;
   const std::size_t n = p.size();
   bool moved = false;
-  // Half kick, drift, the skin test and the start of the force evaluation in one pass.
+  // Half kick, drift, the skin test and the start of the force evaluation in one pass; whole
+  // blocks of particles through the vectorised pass where the processor has it (the same bits).
+  const std::size_t vectorised =
+      step_opening_simd_available() && list_.built_for(n) ? n - n % step_opening_block : 0;
+  const StepOpeningArrays arrays = step_opening_arrays();
 #pragma omp parallel for schedule(static) reduction(||       \
                                                     : moved) \
     num_threads(settings_.threads) if (n >= parallel_particle_threshold)
-  for (std::size_t k = 0; k < n; ++k) {
+  for (std::size_t first = 0; first < vectorised; first += step_opening_block)
+    moved = open_step_block(arrays, first) || moved;
+#pragma omp parallel for schedule(static) reduction(||       \
+                                                    : moved) \
+    num_threads(settings_.threads) if (n - vectorised >= parallel_particle_threshold)
+  for (std::size_t k = vectorised; k < n; ++k) {
     // The kick factors serve the half kick and the prediction (one division, not two).
     const double half_kick = h * p.inverse_mass[k];
     const double half_spin_kick = h * p.inverse_inertia(k);
