@@ -14,7 +14,7 @@ add_library(pendular_core
   pendular/engine/invariant_monitor.cpp
   pendular/engine/flow_simulation.cpp
   pendular/force/dry_contact_simd.cpp
-  pendular/integrate/step_opening_simd.cpp
+  pendular/integrate/verlet_passes_simd.cpp
   pendular/engine/flow_checkpoint.cpp
   pendular/neighbor/verlet_list.cpp
   pendular/walls/wall.cpp

@@ -4,8 +4,8 @@
 // history ends, periodic images, one and two materials, and one and two threads; and a whole
 // `pendular run` of the shipped settling bed (walls, insertion, output) gives the same files
 // with the kernel and with PENDULAR_SIMD=0. Both instruction sets (AVX2, AVX-512) are compared
-// where the processor has them, and so is the vectorised step opening (AVX-512) over a gas whose
-// skin test triggers rebuilds.
+// where the processor has them, and so are a step's vectorised opening and closing passes
+// (AVX-512), over a gas whose skin test triggers rebuilds.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -94,7 +94,7 @@ void evaluate(Packing& pk, DryContactSimd simd, int threads, int evaluations) {
     std::fill(p.torque.begin(), p.torque.end(), Vec3{});
     accumulate_list_pair_forces(DryModel{}, HertzContact{}, p, p.velocity, p.angular_velocity,
                                 pk.list, pk.materials, time_step, 0.0, false, threads, scratch,
-                                [](std::size_t, std::size_t) {});
+                                [](std::size_t, std::size_t, std::size_t) {});
     if (e + 1 < evaluations)
       for (std::size_t q = 0; q < p.size(); ++q) p.position[q] += p.velocity[q] * time_step;
   }
@@ -201,13 +201,13 @@ FlowSimulation run_gas(DryContactSimd simd, int steps) {
   return sim;
 }
 
-TEST(StepOpeningSimd, EqualsTheScalarPassBitForBit) {
+TEST(VerletPassesSimd, EqualTheScalarPassesBitForBit) {
   if (processor_simd() < DryContactSimd::avx512) GTEST_SKIP() << "no AVX-512F on this processor";
   const FlowSimulation scalar = run_gas(DryContactSimd::none, 3000);
   const FlowSimulation vector = run_gas(DryContactSimd::avx512, 3000);
   const ParticleStore& a = scalar.particles();
   const ParticleStore& b = vector.particles();
-  ASSERT_EQ(a.size() % step_opening_block, 1u);  // the scalar tail runs too
+  ASSERT_EQ(a.size() % verlet_pass_block, 1u);  // the scalar tail runs too
   EXPECT_TRUE(same_bytes(a.position, b.position));
   EXPECT_TRUE(same_bytes(a.velocity, b.velocity));
   EXPECT_TRUE(same_bytes(a.angular_velocity, b.angular_velocity));

@@ -3,11 +3,12 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <type_traits>
 #include <utility>
 
 #include "pendular/core/error.hpp"
-#include "pendular/integrate/step_opening_simd.hpp"
+#include "pendular/integrate/verlet_passes_simd.hpp"
 #include "pendular/liquid/davis_models.hpp"
 
 namespace pendular {
@@ -106,7 +107,7 @@ void FlowSimulation::start_force_evaluation(std::size_t k, double half_kick,
   p.torque[k] = {};
 }
 
-StepOpeningArrays FlowSimulation::step_opening_arrays() noexcept {
+VerletPassArrays FlowSimulation::verlet_pass_arrays() noexcept {
   ParticleStore& p = particles_;
   const VerletList::Snapshot& built = list_.snapshot();
   return {p.position.data(),
@@ -135,12 +136,12 @@ void FlowSimulation::step() {
   // Half kick, drift, the skin test and the start of the force evaluation in one pass; whole
   // blocks of particles through the vectorised pass where the processor has it (the same bits).
   const std::size_t vectorised =
-      step_opening_simd_available() && list_.built_for(n) ? n - n % step_opening_block : 0;
-  const StepOpeningArrays arrays = step_opening_arrays();
+      verlet_passes_simd_available() && list_.built_for(n) ? n - n % verlet_pass_block : 0;
+  const VerletPassArrays arrays = verlet_pass_arrays();
 #pragma omp parallel for schedule(static) reduction(||       \
                                                     : moved) \
     num_threads(settings_.threads) if (n >= parallel_particle_threshold)
-  for (std::size_t first = 0; first < vectorised; first += step_opening_block)
+  for (std::size_t first = 0; first < vectorised; first += verlet_pass_block)
     moved = open_step_block(arrays, first) || moved;
 #pragma omp parallel for schedule(static) reduction(||       \
                                                     : moved) \
@@ -258,26 +259,44 @@ void FlowSimulation::end_wall_links() {
   for (const auto& [id, volume] : returned) particles_.liquid_volume[slot.at(id)] += volume;
 }
 
-void FlowSimulation::compute_forces(bool closing_kick) {
+void FlowSimulation::close_step(std::size_t first, std::size_t last, const VerletPassArrays& arrays,
+                                bool vectorised) noexcept {
   ParticleStore& p = particles_;
   const double h = 0.5 * settings_.time_step;
+  const std::size_t whole =
+      vectorised ? first + (last - first) / verlet_pass_block * verlet_pass_block : first;
+  for (std::size_t block = first; block < whole; block += verlet_pass_block)
+    close_step_block(arrays, block);
+  for (std::size_t q = whole; q < last; ++q) {
+    p.velocity[q] += p.force[q] * (h * p.inverse_mass[q]);
+    p.angular_velocity[q] += p.torque[q] * (h * p.inverse_inertia(q));
+  }
+}
+
+void FlowSimulation::compute_forces(bool closing_kick) {
+  ParticleStore& p = particles_;
+  const VerletPassArrays arrays = verlet_pass_arrays();
+  const bool vectorised = verlet_passes_simd_available();
   created_.resize(static_cast<std::size_t>(settings_.threads));
   for (auto& c : created_) c.clear();
   wall_taken_change_.resize(static_cast<std::size_t>(settings_.threads));
   for (auto& c : wall_taken_change_) c.assign(walls_.size(), 0.0);
   std::visit(
       [&](const auto& model, const auto& law) {
-        const auto finish = [&](std::size_t q, std::size_t thread) {
-          WallJump jump;
-          if (!walls_.empty())
-            jump = add_wall_forces(q, model, law, created_[thread], wall_taken_change_[thread]);
-          if (closing_kick) {
-            p.velocity[q] += p.force[q] * (h * p.inverse_mass[q]);
-            p.angular_velocity[q] += p.torque[q] * (h * p.inverse_inertia(q));
+        const auto finish = [&](std::size_t first, std::size_t last, std::size_t thread) {
+          std::array<WallJump, finish_block> jumps{};
+          if (!walls_.empty()) {
+            for (std::size_t q = first; q < last; ++q) {
+              jumps[q - first] =
+                  add_wall_forces(q, model, law, created_[thread], wall_taken_change_[thread]);
+            }
           }
+          if (closing_kick) close_step(first, last, arrays, vectorised);
           // A rebound is a jump, not a force of the step: after the closing kick, as the pairs'.
-          p.velocity[q] += jump.velocity;
-          p.position[q] += jump.position;
+          for (std::size_t q = first; q < last; ++q) {
+            p.velocity[q] += jumps[q - first].velocity;
+            p.position[q] += jumps[q - first].position;
+          }
         };
         accumulate_list_pair_forces(model, law, p, velocity_estimate_, angular_velocity_estimate_,
                                     list_, materials_, settings_.time_step, reach_, wet_,

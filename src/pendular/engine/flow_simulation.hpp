@@ -13,7 +13,7 @@
 #include "pendular/contact/material.hpp"
 #include "pendular/core/particle_store.hpp"
 #include "pendular/force/list_pair_loop.hpp"
-#include "pendular/integrate/step_opening_simd.hpp"
+#include "pendular/integrate/verlet_passes_simd.hpp"
 #include "pendular/liquid/pair_model.hpp"
 #include "pendular/liquid/wall_liquid.hpp"
 #include "pendular/neighbor/domain.hpp"
@@ -103,10 +103,14 @@ class FlowSimulation {
   };
   void rebuild();
   void start_force_evaluation(std::size_t k) noexcept;
-  /// The arrays of the vectorised step opening (integrate/step_opening_simd.hpp).
-  [[nodiscard]] StepOpeningArrays step_opening_arrays() noexcept;
+  /// The arrays of the vectorised step opening (integrate/verlet_passes_simd.hpp).
+  [[nodiscard]] VerletPassArrays verlet_pass_arrays() noexcept;
   /// The same with the kick factors h/m and h/I already computed.
   void start_force_evaluation(std::size_t k, double half_kick, double half_spin_kick) noexcept;
+  /// The closing half kick of particles [first, last), whole blocks through the vectorised pass
+  /// where `vectorised`.
+  void close_step(std::size_t first, std::size_t last, const VerletPassArrays& arrays,
+                  bool vectorised) noexcept;
   /// Pair and wall forces; with `closing_kick` also the step's second half kick.
   void compute_forces(bool closing_kick);
   /// Velocity and position jumps of one particle from wall rebounds (Davis impulses).

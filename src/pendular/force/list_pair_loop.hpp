@@ -44,6 +44,8 @@ inline constexpr std::size_t parallel_pair_threshold = 4096;
 inline constexpr std::size_t parallel_particle_threshold = 8192;
 /// Pairs whose geometry is computed ahead of their force laws (see the loop).
 inline constexpr std::size_t pair_block = 16;
+/// Most particles per call of the loop's `finish`.
+inline constexpr std::size_t finish_block = 64;
 
 /// Per-thread accumulators of the threads other than the first.
 struct ThreadAccumulators {
@@ -180,9 +182,10 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
 }
 
 /// Adds every candidate pair's forces to the store. `reach` is the gap beyond which a pair
-/// without history is skipped without computing its geometry. `finish(q, t)` runs once per
-/// particle q, on thread t, after all pair forces on q are summed (walls, the closing half kick:
-/// one pass over the particles instead of three).
+/// without history is skipped without computing its geometry. `finish(first, last, t)` runs on
+/// thread t for the particles [first, last), at most finish_block of them, once all pair forces
+/// on them are summed (walls, the closing half kick: one pass over the particles instead of
+/// three); every particle is in exactly one call.
 template <class Model, ContactLaw Law, class Finish>
 void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleStore& p,
                                  const std::vector<Vec3>& velocity,
@@ -320,19 +323,24 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
       }
     }
 
-    // Sum the other threads' buffers into the store, particle by particle in thread order.
-#pragma omp for schedule(static)
-    for (std::size_t q = 0; q < n; ++q) {
-      for (const ThreadAccumulators& acc : scratch.threads) {
-        p.force[q] += acc.force[q];
-        p.torque[q] += acc.torque[q];
+    // Sum the other threads' buffers into the store, particle by particle in thread order, and
+    // finish the particles a block at a time; thread t takes one contiguous range.
+    const std::size_t finish_begin = n * t / team_size;
+    const std::size_t finish_end = n * (t + 1) / team_size;
+    for (std::size_t first = finish_begin; first < finish_end; first += finish_block) {
+      const std::size_t last = std::min(finish_end, first + finish_block);
+      for (std::size_t q = first; q < last; ++q) {
+        for (const ThreadAccumulators& acc : scratch.threads) {
+          p.force[q] += acc.force[q];
+          p.torque[q] += acc.torque[q];
+        }
+        if (wet) {
+          double change = scratch.liquid[q];
+          for (const ThreadAccumulators& acc : scratch.threads) change += acc.liquid[q];
+          p.liquid_volume[q] += change;
+        }
       }
-      if (wet) {
-        double change = scratch.liquid[q];
-        for (const ThreadAccumulators& acc : scratch.threads) change += acc.liquid[q];
-        p.liquid_volume[q] += change;
-      }
-      finish(q, t);
+      finish(first, last, t);
     }
   }
 

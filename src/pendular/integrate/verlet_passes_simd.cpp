@@ -1,4 +1,4 @@
-#include "pendular/integrate/step_opening_simd.hpp"
+#include "pendular/integrate/verlet_passes_simd.hpp"
 
 #include <cstdlib>
 
@@ -10,7 +10,7 @@
 
 namespace pendular {
 
-bool step_opening_simd_available() noexcept {
+bool verlet_passes_simd_available() noexcept {
   return dry_contact_simd() == DryContactSimd::avx512;
 }
 
@@ -18,7 +18,7 @@ bool step_opening_simd_available() noexcept {
 
 // As the dry kernel: AVX-512F without contraction into fused multiply-adds (-ffp-contract=off
 // for the whole library), so each lane rounds as the scalar pass.
-#define PENDULAR_OPENING_INLINE __attribute__((target("avx512f"), always_inline)) inline
+#define PENDULAR_PASS_INLINE __attribute__((target("avx512f"), always_inline)) inline
 
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd(), which -Wmaybe-uninitialized and
 // -Wuninitialized take for an uninitialised read (a false positive in the compiler's own header).
@@ -37,42 +37,42 @@ struct Triplets {
   V part[3];
 };
 
-PENDULAR_OPENING_INLINE Triplets load(const Vec3* p) {
+PENDULAR_PASS_INLINE Triplets load(const Vec3* p) {
   const auto* d = reinterpret_cast<const double*>(p);
   return {{_mm512_loadu_pd(d), _mm512_loadu_pd(d + 8), _mm512_loadu_pd(d + 16)}};
 }
-PENDULAR_OPENING_INLINE void store(Vec3* p, const Triplets& t) {
+PENDULAR_PASS_INLINE void store(Vec3* p, const Triplets& t) {
   auto* d = reinterpret_cast<double*>(p);
   _mm512_storeu_pd(d, t.part[0]);
   _mm512_storeu_pd(d + 8, t.part[1]);
   _mm512_storeu_pd(d + 16, t.part[2]);
 }
-PENDULAR_OPENING_INLINE Triplets add(const Triplets& a, const Triplets& b) {
+PENDULAR_PASS_INLINE Triplets add(const Triplets& a, const Triplets& b) {
   return {{_mm512_add_pd(a.part[0], b.part[0]), _mm512_add_pd(a.part[1], b.part[1]),
            _mm512_add_pd(a.part[2], b.part[2])}};
 }
-PENDULAR_OPENING_INLINE Triplets sub(const Triplets& a, const Triplets& b) {
+PENDULAR_PASS_INLINE Triplets sub(const Triplets& a, const Triplets& b) {
   return {{_mm512_sub_pd(a.part[0], b.part[0]), _mm512_sub_pd(a.part[1], b.part[1]),
            _mm512_sub_pd(a.part[2], b.part[2])}};
 }
-PENDULAR_OPENING_INLINE Triplets mul(const Triplets& a, const Triplets& b) {
+PENDULAR_PASS_INLINE Triplets mul(const Triplets& a, const Triplets& b) {
   return {{_mm512_mul_pd(a.part[0], b.part[0]), _mm512_mul_pd(a.part[1], b.part[1]),
            _mm512_mul_pd(a.part[2], b.part[2])}};
 }
 /// Each particle's scalar s[l] in its three components.
-PENDULAR_OPENING_INLINE Triplets spread(V s) {
+PENDULAR_PASS_INLINE Triplets spread(V s) {
   return {{_mm512_permutexvar_pd(_mm512_set_epi64(2, 2, 1, 1, 1, 0, 0, 0), s),
            _mm512_permutexvar_pd(_mm512_set_epi64(5, 4, 4, 4, 3, 3, 3, 2), s),
            _mm512_permutexvar_pd(_mm512_set_epi64(7, 7, 7, 6, 6, 6, 5, 5), s)}};
 }
 /// One Vec3 in every particle's components.
-PENDULAR_OPENING_INLINE Triplets repeat(const Vec3& v) {
+PENDULAR_PASS_INLINE Triplets repeat(const Vec3& v) {
   return {{_mm512_set_pd(v.y, v.x, v.z, v.y, v.x, v.z, v.y, v.x),
            _mm512_set_pd(v.x, v.z, v.y, v.x, v.z, v.y, v.x, v.z),
            _mm512_set_pd(v.z, v.y, v.x, v.z, v.y, v.x, v.z, v.y)}};
 }
 /// The eight particles' x, y or z (component c): lanes from the three parts.
-PENDULAR_OPENING_INLINE V component(const Triplets& t, int c) {
+PENDULAR_PASS_INLINE V component(const Triplets& t, int c) {
   // Component c of particle l is element 3 l + c; the first permute takes those in parts 0 and
   // 1 (indices 0-15), the second the rest from part 2 (indices 8-15 there).
   const __m512i from_first_two[3] = {_mm512_set_epi64(0, 0, 15, 12, 9, 6, 3, 0),
@@ -85,19 +85,27 @@ PENDULAR_OPENING_INLINE V component(const Triplets& t, int c) {
   return _mm512_permutex2var_pd(first_two, with_last[c], t.part[2]);
 }
 
-}  // namespace
+/// h / m and h / I of the block's particles, spread to their components.
+struct KickFactors {
+  Triplets kick, spin_kick;
+};
 
-__attribute__((target("avx512f"))) bool open_step_block(const StepOpeningArrays& a,
-                                                        std::size_t first) noexcept {
+PENDULAR_PASS_INLINE KickFactors kick_factors(const VerletPassArrays& a, std::size_t first) {
   const double h = 0.5 * a.time_step;
   const V inverse_mass = _mm512_loadu_pd(a.inverse_mass + first);
   const V radius = _mm512_loadu_pd(a.radius + first);
-  // h / m and h / I, I^-1 = 2.5 m^-1 / (r r) as ParticleStore::inverse_inertia.
-  const V half_kick = _mm512_mul_pd(_mm512_set1_pd(h), inverse_mass);
+  // I^-1 = 2.5 m^-1 / (r r) as ParticleStore::inverse_inertia.
   const V inverse_inertia = _mm512_div_pd(_mm512_mul_pd(_mm512_set1_pd(2.5), inverse_mass),
                                           _mm512_mul_pd(radius, radius));
-  const Triplets kick = spread(half_kick);
-  const Triplets spin_kick = spread(_mm512_mul_pd(_mm512_set1_pd(h), inverse_inertia));
+  return {spread(_mm512_mul_pd(_mm512_set1_pd(h), inverse_mass)),
+          spread(_mm512_mul_pd(_mm512_set1_pd(h), inverse_inertia))};
+}
+
+}  // namespace
+
+__attribute__((target("avx512f"))) bool open_step_block(const VerletPassArrays& a,
+                                                        std::size_t first) noexcept {
+  const auto [kick, spin_kick] = kick_factors(a, first);
   const Triplets force = load(a.force + first);
   const Triplets torque = load(a.torque + first);
   const Triplets velocity = add(load(a.velocity + first), mul(force, kick));
@@ -130,14 +138,26 @@ __attribute__((target("avx512f"))) bool open_step_block(const StepOpeningArrays&
   return too_far != 0;
 }
 
+__attribute__((target("avx512f"))) void close_step_block(const VerletPassArrays& a,
+                                                         std::size_t first) noexcept {
+  const auto [kick, spin_kick] = kick_factors(a, first);
+  store(a.velocity + first, add(load(a.velocity + first), mul(load(a.force + first), kick)));
+  store(a.angular_velocity + first,
+        add(load(a.angular_velocity + first), mul(load(a.torque + first), spin_kick)));
+}
+
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
 
 #else
 
-bool open_step_block(const StepOpeningArrays&, std::size_t) noexcept {
-  std::abort();  // never called: step_opening_simd_available() is false off x86-64
+bool open_step_block(const VerletPassArrays&, std::size_t) noexcept {
+  std::abort();  // never called: verlet_passes_simd_available() is false off x86-64
+}
+
+void close_step_block(const VerletPassArrays&, std::size_t) noexcept {
+  std::abort();
 }
 
 #endif
