@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <array>
 #include <type_traits>
 #include <utility>
 
@@ -230,6 +229,7 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
       const Vec3 dv = g.normal * (-r.impulse * p.inverse_mass[k]);
       jump.velocity += dv;
       jump.position += dv * r.impulse_lead_time;
+      jump.happened = true;
     }
   }
   return jump;
@@ -281,21 +281,24 @@ void FlowSimulation::compute_forces(bool closing_kick) {
   for (auto& c : created_) c.clear();
   wall_taken_change_.resize(static_cast<std::size_t>(settings_.threads));
   for (auto& c : wall_taken_change_) c.assign(walls_.size(), 0.0);
+  wall_jumps_.resize(static_cast<std::size_t>(settings_.threads));
   std::visit(
       [&](const auto& model, const auto& law) {
         const auto finish = [&](std::size_t first, std::size_t last, std::size_t thread) {
-          std::array<WallJump, finish_block> jumps{};
+          std::vector<std::pair<std::size_t, WallJump>>& jumps = wall_jumps_[thread];
+          jumps.clear();
           if (!walls_.empty()) {
             for (std::size_t q = first; q < last; ++q) {
-              jumps[q - first] =
+              const WallJump jump =
                   add_wall_forces(q, model, law, created_[thread], wall_taken_change_[thread]);
+              if (jump.happened) jumps.emplace_back(q, jump);
             }
           }
           if (closing_kick) close_step(first, last, arrays, vectorised);
           // A rebound is a jump, not a force of the step: after the closing kick, as the pairs'.
-          for (std::size_t q = first; q < last; ++q) {
-            p.velocity[q] += jumps[q - first].velocity;
-            p.position[q] += jumps[q - first].position;
+          for (const auto& [q, jump] : jumps) {
+            p.velocity[q] += jump.velocity;
+            p.position[q] += jump.position;
           }
         };
         accumulate_list_pair_forces(model, law, p, velocity_estimate_, angular_velocity_estimate_,

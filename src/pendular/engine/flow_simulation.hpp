@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "pendular/contact/contact_law.hpp"
@@ -117,6 +118,7 @@ class FlowSimulation {
   struct WallJump {
     Vec3 velocity;
     Vec3 position;
+    bool happened = false;  ///< a rebound fired (only then are the jumps applied)
   };
   template <class Model, ContactLaw Law>
   WallJump add_wall_forces(std::size_t k, const Model& model, const Law& law,
@@ -136,7 +138,9 @@ class FlowSimulation {
   ListLoopScratch scratch_;
   std::vector<std::vector<CreatedWallContact>> created_;  ///< per thread, this evaluation
   std::vector<std::vector<double>> wall_taken_change_;    ///< [thread][wall], this evaluation
-  std::vector<double> wall_film_taken_;                   ///< [wall], m^3
+  /// Per thread, the particles of the block being finished that rebound off a wall.
+  std::vector<std::vector<std::pair<std::size_t, WallJump>>> wall_jumps_;
+  std::vector<double> wall_film_taken_;  ///< [wall], m^3
   std::vector<Vec3> velocity_estimate_;
   std::vector<Vec3> angular_velocity_estimate_;
   double reach_ = 0.0;
