@@ -164,8 +164,8 @@ TEST(DryContactSimd, Avx512EqualsTheScalarLoopBitForBitOnTwoThreads) {
   expect_kernel_matches_scalar_loop(DryContactSimd::avx512, true, 2);
 }
 
-/// `steps` steps of a dense frictional gas of 9^3 spheres (not a whole number of the opening's
-/// blocks) in a periodic box, with the kernel and opening capped at `simd`.
+/// `steps` steps of a dense frictional gas of 9^3 spheres (not a whole number of the vector
+/// passes' blocks) in a periodic box, with the kernel and the passes capped at `simd`.
 FlowSimulation run_gas(DryContactSimd simd, int steps) {
   set_dry_contact_simd_limit(simd);
   std::mt19937_64 rng(5);

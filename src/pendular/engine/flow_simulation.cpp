@@ -139,7 +139,7 @@ void FlowSimulation::step() {
   const VerletPassArrays arrays = verlet_pass_arrays();
 #pragma omp parallel for schedule(static) reduction(||       \
                                                     : moved) \
-    num_threads(settings_.threads) if (n >= parallel_particle_threshold)
+    num_threads(settings_.threads) if (vectorised >= parallel_particle_threshold)
   for (std::size_t first = 0; first < vectorised; first += verlet_pass_block)
     moved = open_step_block(arrays, first) || moved;
 #pragma omp parallel for schedule(static) reduction(||       \

@@ -104,10 +104,10 @@ class FlowSimulation {
   };
   void rebuild();
   void start_force_evaluation(std::size_t k) noexcept;
-  /// The arrays of the vectorised step opening (integrate/verlet_passes_simd.hpp).
-  [[nodiscard]] VerletPassArrays verlet_pass_arrays() noexcept;
   /// The same with the kick factors h/m and h/I already computed.
   void start_force_evaluation(std::size_t k, double half_kick, double half_spin_kick) noexcept;
+  /// The arrays of the step's vectorised passes (integrate/verlet_passes_simd.hpp).
+  [[nodiscard]] VerletPassArrays verlet_pass_arrays() noexcept;
   /// The closing half kick of particles [first, last), whole blocks through the vectorised pass
   /// where `vectorised`.
   void close_step(std::size_t first, std::size_t last, const VerletPassArrays& arrays,
