@@ -14,6 +14,7 @@ add_library(pendular_core
   pendular/engine/invariant_monitor.cpp
   pendular/engine/flow_simulation.cpp
   pendular/force/dry_contact_simd.cpp
+  pendular/force/nase_contact_simd.cpp
   pendular/integrate/verlet_passes_simd.cpp
   pendular/engine/flow_checkpoint.cpp
   pendular/neighbor/verlet_list.cpp

@@ -47,6 +47,8 @@ namespace avx2_lanes {
 #define PENDULAR_LANES_TARGET __attribute__((target("avx2")))
 #include "pendular/force/simd/lane_ops_avx2.inc"
 // The stages after the operations they use:
+#include "pendular/force/simd/pair_stages.inc"
+// The kernel after the stages it shares:
 #include "pendular/force/simd/dry_contact_stages.inc"
 #undef PENDULAR_LANES_INLINE
 #undef PENDULAR_LANES_TARGET
@@ -63,6 +65,8 @@ namespace avx512_lanes {
 #define PENDULAR_LANES_TARGET __attribute__((target("avx512f")))
 #include "pendular/force/simd/lane_ops_avx512.inc"
 // The stages after the operations they use:
+#include "pendular/force/simd/pair_stages.inc"
+// The kernel after the stages it shares:
 #include "pendular/force/simd/dry_contact_stages.inc"
 #undef PENDULAR_LANES_INLINE
 #undef PENDULAR_LANES_TARGET

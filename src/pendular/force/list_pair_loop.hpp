@@ -33,8 +33,10 @@
 #include "pendular/contact/material.hpp"
 #include "pendular/core/particle_store.hpp"
 #include "pendular/force/dry_contact_simd.hpp"
-#include "pendular/force/pair_kernel.hpp"
+#include "pendular/force/list_pair_evaluation.hpp"
+#include "pendular/force/nase_contact_simd.hpp"
 #include "pendular/liquid/dry_model.hpp"
+#include "pendular/liquid/nase_models.hpp"
 #include "pendular/neighbor/verlet_list.hpp"
 
 namespace pendular {
@@ -52,16 +54,6 @@ struct ThreadAccumulators {
   std::vector<Vec3> force;
   std::vector<Vec3> torque;
   std::vector<double> liquid;  ///< film changes (m^3)
-};
-
-/// A hard-sphere rebound found in the loop, applied after it.
-struct PendingImpulse {
-  std::size_t pair = 0;  ///< list index, for a fixed application order
-  std::uint32_t i = 0;
-  std::uint32_t j = 0;
-  Vec3 normal;
-  double impulse = 0.0;
-  double lead_time = 0.0;
 };
 
 /// A bridge formed in the loop: what it took from each film (the exact amounts the film-change
@@ -91,17 +83,6 @@ struct ListLoopScratch {
   std::vector<bool> short_of_liquid;  ///< per particle, for the shortage check
   std::uint64_t shortages = 0;  ///< particles whose bridges were scaled down, all steps so far
 };
-
-/// gap < interaction_range, through the model's cheaper test where it has one.
-template <class Model>
-[[nodiscard]] bool within_interaction_range(const Model& model, const PairGeometry& g,
-                                            const PairLiquid& liquid) noexcept {
-  if constexpr (requires { model.within_interaction_range(g, liquid); }) {
-    return model.within_interaction_range(g, liquid);
-  } else {
-    return g.gap < model.interaction_range(g, liquid);
-  }
-}
 
 /// Caps every particle's bridge formations of this evaluation at what it holds (see the file
 /// comment). `film` holds the films at the start of the evaluation; the film changes are in
@@ -203,10 +184,14 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
   scratch.impulses.resize(static_cast<std::size_t>(team));
   scratch.formed.assign(static_cast<std::size_t>(team), 0);
   if (wet) scratch.liquid.assign(n, 0.0);
-  // Dry Hertz-Mindlin pairs take the vectorised kernel where the processor has one; it gives
-  // the same bits as the loop below (dry_contact_simd.hpp).
+  // Hertz pairs of the dry, easo and washino models take the vectorised kernels where the
+  // processor has them; they give the same bits as the loop below (dry_contact_simd.hpp,
+  // nase_contact_simd.hpp).
   bool vectorised = false;
-  if constexpr (std::is_same_v<Model, DryModel> && std::is_same_v<Law, HertzContact>) {
+  constexpr bool nase_model =
+      std::is_same_v<Model, EasoModel> || std::is_same_v<Model, WashinoModel>;
+  if constexpr ((std::is_same_v<Model, DryModel> || nase_model) &&
+                std::is_same_v<Law, HertzContact>) {
     vectorised = dry_contact_simd_available();
   }
 
@@ -227,7 +212,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
     }
     std::vector<PendingImpulse>& impulses = scratch.impulses[t];
     impulses.clear();
-    std::size_t& formed = scratch.formed[t];
+    const ListPairSinks sinks{force, torque, liquid_change, &scratch.formed[t], &impulses};
 
     // Thread t takes one contiguous range of pairs, increasing with t: the rebound and
     // formation lists then hold their pairs in list order.
@@ -236,13 +221,30 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
     const std::size_t end = pairs * (t + 1) / team_size;
     if (vectorised) {
       const auto& arrays = list.snapshot();
-      accumulate_dry_hertz_pairs_simd(
-          DryContactArrays{p.position.data(), velocity.data(), angular_velocity.data(),
-                           p.radius.data(), p.mass.data(), p.material.data(), arrays.pair_i.data(),
-                           arrays.pair_j.data(), arrays.pair_shift.data(), arrays.shifts.data(),
-                           pairs > 0 ? &list.state(0) : nullptr, &materials.of(0, 0),
-                           materials.material_count(), dt, reach, force, torque},
-          begin, end);
+      const DryContactArrays contact{p.position.data(),
+                                     velocity.data(),
+                                     angular_velocity.data(),
+                                     p.radius.data(),
+                                     p.mass.data(),
+                                     p.material.data(),
+                                     arrays.pair_i.data(),
+                                     arrays.pair_j.data(),
+                                     arrays.pair_shift.data(),
+                                     arrays.shifts.data(),
+                                     pairs > 0 ? &list.state(0) : nullptr,
+                                     &materials.of(0, 0),
+                                     materials.material_count(),
+                                     dt,
+                                     reach,
+                                     force,
+                                     torque};
+      if constexpr (nase_model) {
+        accumulate_nase_hertz_pairs_simd(
+            model, WetContactArrays{contact, p.liquid_volume.data(), liquid_change, sinks.formed},
+            begin, end);
+      } else {
+        accumulate_dry_hertz_pairs_simd(contact, begin, end);
+      }
     }
     std::array<PairGeometry, pair_block> geometry;
     std::array<std::size_t, pair_block> slot{};
@@ -271,34 +273,11 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
       // Stage 2, the pair model and the forces, in pair order.
       for (std::size_t a = 0; a < staged; ++a) {
         const std::size_t k = slot[a];
-        const PairGeometry& g = geometry[a];
-        PairState& state = list.state(k);
         const std::uint32_t i = list.first(k);
         const std::uint32_t j = list.second(k);
-        double film_i = p.liquid_volume[i];
-        double film_j = p.liquid_volume[j];
-        PairLiquid liquid{film_i, film_j};
-        if (!state.active && !within_interaction_range(model, g, liquid)) continue;
-        state.active = true;
-        const bool had_bridge = state.bridge_formed;
-        Vec3 rolling_torque;
-        const PairResponse r =
-            evaluate_pair(model, law, g, materials.of(p.material[i], p.material[j]), state, liquid,
-                          angular_velocity[i] - angular_velocity[j], dt, rolling_torque);
-        const PairForces f = pair_forces(g, r, rolling_torque);
-        force[i] += f.on_i;
-        force[j] -= f.on_i;
-        torque[i] += f.torque_i;
-        torque[j] += f.torque_j;
-        if (liquid_change != nullptr) {
-          liquid_change[i] += film_i - p.liquid_volume[i];
-          liquid_change[j] += film_j - p.liquid_volume[j];
-          state.bridge_formed_now = state.bridge_formed && !had_bridge;
-          if (state.bridge_formed_now) ++formed;
-        }
-        if (r.impulse != 0.0)
-          impulses.push_back({k, i, j, g.normal, r.impulse, r.impulse_lead_time});
-        if (r.finished) state = PairState{};
+        evaluate_list_pair(model, law, geometry[a], k, i, j, list.state(k), p.liquid_volume.data(),
+                           materials.of(p.material[i], p.material[j]),
+                           angular_velocity[i] - angular_velocity[j], dt, sinks);
       }
     }
 #pragma omp barrier

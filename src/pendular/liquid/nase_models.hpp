@@ -52,8 +52,7 @@ class NaseBridgeModel {
     cos_contact_angle_ = std::cos(p.liquid.contact_angle);
     sin_contact_angle_ = std::sin(p.liquid.contact_angle);
     // 8/15 ln(r_eff/h) + 0.9588 at h = S_min r_eff, clamped as tangential_damping.
-    floor_tangential_shape_ =
-        std::max(8.0 / 15.0 * std::log(1.0 / p.min_separation_ratio) + 0.9588, 0.0);
+    floor_tangential_shape_ = tangential_shape(1.0, p.min_separation_ratio);
     inverse_min_separation_ratio_ = 1.0 / p.min_separation_ratio;
   }
 
@@ -105,10 +104,22 @@ class NaseBridgeModel {
     const double h_floor = floor_gap(g);
     // At the floor (every contact, and any gap below S_min r_eff) the shape is a constant.
     double shape = floor_tangential_shape_;
-    if (!in_contact && g.gap > h_floor)
-      shape = std::max(8.0 / 15.0 * std::log(g.effective_radius / g.gap) + 0.9588, 0.0);
+    if (!in_contact && g.gap > h_floor) shape = tangential_shape(g.effective_radius, g.gap);
     return 6.0 * pi * params_.liquid.viscosity * g.effective_radius * shape;
   }
+
+  /// 8/15 ln(r_eff/h) + 0.9588, clamped at zero: tangential_damping's factor at gap h.
+  [[nodiscard]] static double tangential_shape(double effective_radius, double gap) noexcept {
+    return std::max(8.0 / 15.0 * std::log(effective_radius / gap) + 0.9588, 0.0);
+  }
+
+  // The constants set_params derives, for the vectorised kernel (nase_contact_simd.hpp), which
+  // restates add_bridge_forces lane by lane.
+  [[nodiscard]] double floor_tangential_shape() const noexcept { return floor_tangential_shape_; }
+  [[nodiscard]] double inverse_min_separation_ratio() const noexcept {
+    return inverse_min_separation_ratio_;
+  }
+  [[nodiscard]] double cos_contact_angle() const noexcept { return cos_contact_angle_; }
 
   /// Bridge onset (washino) and rupture.
   [[nodiscard]] EventGaps event_gaps(const PairGeometry& g, const PairState* state,

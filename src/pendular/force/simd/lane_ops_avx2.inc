@@ -1,6 +1,7 @@
-// Lane operations of the dry kernel for AVX2: four doubles per vector, compare masks held in
-// vectors. Included by dry_contact_simd.cpp inside its namespace, after PENDULAR_LANES_INLINE
-// (target "avx2", always_inline) is defined; dry_contact_stages.inc is written in these terms.
+// Lane operations of the contact kernels for AVX2: four doubles per vector, compare masks held
+// in vectors. Included by dry_contact_simd.cpp and nase_contact_simd.cpp inside a namespace,
+// after PENDULAR_LANES_INLINE (target "avx2", always_inline) is defined; the kernels' stages
+// (pair_stages.inc and the kernels' own) are written in these terms.
 // No "fma" in the target: the compiler must not fuse a product into a sum, or the lanes would
 // round differently from the scalar path.
 
@@ -48,6 +49,12 @@ PENDULAR_LANES_INLINE M less(V a, V b) {
 PENDULAR_LANES_INLINE M greater(V a, V b) {
   return _mm256_cmp_pd(a, b, _CMP_GT_OQ);
 }
+PENDULAR_LANES_INLINE M at_least(V a, V b) {
+  return _mm256_cmp_pd(a, b, _CMP_GE_OQ);
+}
+PENDULAR_LANES_INLINE M at_most(V a, V b) {
+  return _mm256_cmp_pd(a, b, _CMP_LE_OQ);
+}
 /// a != b as the scalar operator: true where either is NaN.
 PENDULAR_LANES_INLINE M differs(V a, V b) {
   return _mm256_cmp_pd(a, b, _CMP_NEQ_UQ);
@@ -58,6 +65,12 @@ PENDULAR_LANES_INLINE M both_true(M a, M b) {
 /// Bit l set where lane l is true.
 PENDULAR_LANES_INLINE int lane_bits(M a) {
   return _mm256_movemask_pd(a);
+}
+/// The mask with lane l true where bit l of `bits` is set.
+PENDULAR_LANES_INLINE M mask_of(int bits) {
+  const __m256i lane_bit = _mm256_set_epi64x(8, 4, 2, 1);
+  const __m256i set = _mm256_and_si256(_mm256_set1_epi64x(bits), lane_bit);
+  return _mm256_castsi256_pd(_mm256_cmpeq_epi64(set, lane_bit));
 }
 /// a where the mask is true, else +0.
 PENDULAR_LANES_INLINE V both(M mask, V a) {

@@ -1,6 +1,7 @@
-// Lane operations of the dry kernel for AVX-512F: eight doubles per vector, compare results in
-// mask registers. Included by dry_contact_simd.cpp inside its namespace, after
-// PENDULAR_LANES_INLINE (target "avx512f", always_inline) is defined; dry_contact_stages.inc is
+// Lane operations of the contact kernels for AVX-512F: eight doubles per vector, compare
+// results in mask registers. Included by dry_contact_simd.cpp and nase_contact_simd.cpp inside a
+// namespace, after PENDULAR_LANES_INLINE (target "avx512f", always_inline) is defined; the
+// kernels' stages (pair_stages.inc and the kernels' own) are
 // written in these terms. The operations round as the AVX2 ones and the scalar path (IEEE
 // square root and division, no fused multiply-add).
 
@@ -50,6 +51,12 @@ PENDULAR_LANES_INLINE M less(V a, V b) {
 PENDULAR_LANES_INLINE M greater(V a, V b) {
   return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ);
 }
+PENDULAR_LANES_INLINE M at_least(V a, V b) {
+  return _mm512_cmp_pd_mask(a, b, _CMP_GE_OQ);
+}
+PENDULAR_LANES_INLINE M at_most(V a, V b) {
+  return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ);
+}
 /// a != b as the scalar operator: true where either is NaN.
 PENDULAR_LANES_INLINE M differs(V a, V b) {
   return _mm512_cmp_pd_mask(a, b, _CMP_NEQ_UQ);
@@ -59,6 +66,10 @@ PENDULAR_LANES_INLINE M both_true(M a, M b) {
 }
 PENDULAR_LANES_INLINE int lane_bits(M a) {
   return a;
+}
+/// The mask with lane l true where bit l of `bits` is set.
+PENDULAR_LANES_INLINE M mask_of(int bits) {
+  return static_cast<M>(bits);
 }
 /// a where the mask is true, else +0.
 PENDULAR_LANES_INLINE V both(M mask, V a) {

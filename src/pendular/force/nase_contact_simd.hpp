@@ -1,0 +1,32 @@
+#pragma once
+// The many-particle pair loop's vectorised path for the wet models easo and washino with the
+// Hertz law, Mindlin friction and rolling resistance: the dry kernel's filter and geometry
+// (dry_contact_simd.hpp), then the bridges' viscous, capillary and tangential viscous forces in
+// eight (AVX-512) or four (AVX2) lanes. A pair whose bridge forms or ruptures in the step leaves
+// the lanes for the scalar loop's own code, at its place in pair order; libm's transcendental
+// functions are called lane by lane. The forces, torques, film changes and pair states therefore
+// equal the scalar loop's bit for bit (tested), as the dry kernel's. It runs where the dry kernel
+// does (dry_contact_simd(): the processor, PENDULAR_SIMD, set_dry_contact_simd_limit).
+#include <cstddef>
+
+#include "pendular/force/dry_contact_simd.hpp"
+#include "pendular/liquid/nase_models.hpp"
+
+namespace pendular {
+
+/// What the wet kernel reads and writes beyond the dry kernel's arrays.
+struct WetContactArrays {
+  DryContactArrays contact;
+  const double* film = nullptr;     ///< the films (m^3) at the start of the evaluation
+  double* liquid_change = nullptr;  ///< the thread's film-change buffer
+  std::size_t* formed = nullptr;    ///< the thread's count of bridges formed in the evaluation
+};
+
+/// The forces of list pairs [begin, end) under `model`, as the scalar loop computes them. Only
+/// call where dry_contact_simd_available().
+void accumulate_nase_hertz_pairs_simd(const EasoModel& model, const WetContactArrays& a,
+                                      std::size_t begin, std::size_t end) noexcept;
+void accumulate_nase_hertz_pairs_simd(const WashinoModel& model, const WetContactArrays& a,
+                                      std::size_t begin, std::size_t end) noexcept;
+
+}  // namespace pendular

@@ -1,0 +1,313 @@
+// The easo/washino kernel's stages (NaseBridgeModel with the Hertz law, Mindlin friction and
+// rolling resistance), written in the lane operations of lane_ops_avx2.inc or lane_ops_avx512.inc
+// and on the staged geometry of pair_stages.inc, which the includer has included just before,
+// inside the same namespace. PENDULAR_LANES_INLINE and PENDULAR_LANES_TARGET carry that
+// instruction set's target attribute.
+//
+// The lanes take the common path of a wet bed: a pair without history out of range (skipped),
+// and a bridge that neither forms nor ruptures in this step (add_bridge_forces, the Hertz
+// contact and friction). A lane off that path (a bridge forming or rupturing, a contact without a
+// bridge, a capillary term not yet cached, a gap of exactly 0) runs evaluate_list_pair, the
+// scalar loop's own code, at its place in pair order. The transcendental functions of the path
+// (the capillary law apart, the logarithm of the tangential damping) are libm's, called lane by
+// lane, as a vector version would round differently. Every other operation is the scalar path's,
+// in its order (liquid/nase_models.hpp, liquid/viscous.hpp, contact/hertz.hpp,
+// contact/friction.hpp, force/pair_kernel.hpp), so the results are the same bits.
+
+/// The model's constants as the lanes use them; each is the value the scalar expression
+/// computes before its first per-pair operand.
+struct NaseLaneConstants {
+  V min_separation_ratio;          ///< S_min
+  V rupture_cut_scale;             ///< S_max - 1
+  V rupture_cube_scale;            ///< (1 + theta/2)^3
+  V bridge_volume_fraction;        ///< washino: f
+  V six_pi_viscosity;              ///< 6 pi mu
+  V inverse_min_separation_ratio;  ///< 1 / S_min
+  V floor_shape;                   ///< the tangential damping's shape at the floor
+  V capillary_scale;               ///< -2 pi (Rabinovich in overlap)
+  V surface_tension;
+  V cos_contact_angle;
+  V min_active_volume;
+  bool capillary = true;
+  bool rabinovich = false;  ///< Rabinovich's overlap branch, else the cached gap-0 force
+};
+
+template <class Model>
+PENDULAR_LANES_INLINE NaseLaneConstants nase_lane_constants(const Model& model) {
+  const NaseParameters& p = model.params();
+  const double s = 1.0 + 0.5 * p.liquid.contact_angle;
+  NaseLaneConstants c;
+  c.min_separation_ratio = broadcast(p.min_separation_ratio);
+  c.rupture_cut_scale = broadcast(p.max_separation_ratio - 1.0);
+  c.rupture_cube_scale = broadcast(s * s * s);
+  c.bridge_volume_fraction = broadcast(p.bridge_volume_fraction);
+  c.six_pi_viscosity = broadcast(6.0 * pi * p.liquid.viscosity);
+  c.inverse_min_separation_ratio = broadcast(model.inverse_min_separation_ratio());
+  c.floor_shape = broadcast(model.floor_tangential_shape());
+  c.capillary_scale = broadcast(-2.0 * pi);
+  c.surface_tension = broadcast(p.liquid.surface_tension);
+  c.cos_contact_angle = broadcast(model.cos_contact_angle());
+  c.min_active_volume = broadcast(min_active_bridge_volume);
+  c.capillary = p.capillary;
+  c.rabinovich = model.capillary_law() == CapillaryLaw::rabinovich;
+  return c;
+}
+
+/// Bits of the lanes where within_rupture_distance(g, volume) holds: the gap below the cut-off
+/// (S_max - 1)(r_i + r_j), and either in overlap or gap^3 < (1 + theta/2)^3 volume.
+PENDULAR_LANES_INLINE int within_rupture_bits(const NaseLaneConstants& c, V gap, V cut, V volume) {
+  const int beyond_cut = lane_bits(at_least(gap, cut));
+  const int closed = lane_bits(at_most(gap, zeros()));
+  const int inside = lane_bits(less(mul(mul(gap, gap), gap), mul(c.rupture_cube_scale, volume)));
+  return ~beyond_cut & (closed | inside);
+}
+
+/// Stage 3: the model, pair states and forces of the staged pairs from `first`; `count`
+/// (1 .. lanes) of the lanes are real pairs.
+template <class Model>
+PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneConstants& c,
+                                            const WetContactArrays& w, const StagedPairs& s,
+                                            std::size_t first, std::size_t count,
+                                            const LaneMaterial* uniform) {
+  const DryContactArrays& a = w.contact;
+  const V zero = zeros();
+  const V one = broadcast(1.0);
+  const V overlap = load(s.overlap + first);
+  const V gap = negate(overlap);             // the geometry's gap, bit for bit
+  const M contact = greater(overlap, zero);  // gap < 0
+  const V r_i = gather(a.radius, s.i + first);
+  const V r_j = gather(a.radius, s.j + first);
+  const V cut = mul(c.rupture_cut_scale, add(r_i, r_j));
+
+  // The lanes' history.
+  alignas(64) double volume_of[lanes];
+  alignas(64) double term_of[lanes];
+  int active = 0;
+  int bridged = 0;
+  int cached = 0;
+  for (std::size_t l = 0; l < lanes; ++l) {
+    const PairState& state = a.state[s.slot[first + l]];
+    volume_of[l] = state.bridge_volume;
+    term_of[l] = state.capillary_overlap_term;
+    active |= state.active ? 1 << l : 0;
+    bridged |= state.bridge_formed ? 1 << l : 0;
+    cached |= state.capillary_term_cached ? 1 << l : 0;
+  }
+  const V volume = load(volume_of);
+  const int real = (1 << count) - 1;
+  const int touching = lane_bits(contact);
+  const int apart = lane_bits(greater(gap, zero));
+  const int within = within_rupture_bits(c, gap, cut, volume);
+  // within_interaction_range: easo's bridge forms at contact, washino's within the rupture
+  // distance of the volume it would take.
+  int in_range = touching;
+  if constexpr (std::is_same_v<Model, WashinoModel>) {
+    const V share_i = mul(c.bridge_volume_fraction, gather(w.film, s.i + first));
+    const V share_j = mul(c.bridge_volume_fraction, gather(w.film, s.j + first));
+    const V candidate = add(share_i, share_j);
+    const int has_liquid = lane_bits(greater(candidate, zero));
+    in_range =
+        (has_liquid & within_rupture_bits(c, gap, cut, candidate)) | (~has_liquid & touching);
+  }
+  const int skipped = ~active & ~in_range;
+  const int liquid_acts = lane_bits(at_least(volume, c.min_active_volume));
+  // The capillary force in overlap needs the cached term; apart it is the law itself; at a gap
+  // of exactly 0 the scalar code decides.
+  const int capillary_ready = c.capillary ? (touching & cached) | apart : ~0;
+  const int steady = real & active & bridged & within & (~liquid_acts | capillary_ready);
+
+  alignas(64) double out[12][lanes];
+  if (steady != 0) {
+    const V3 normal = load(s.normal, first);
+    const V contact_root = load(s.contact_root + first);
+    const V contact_root_mass = load(s.contact_root_mass + first);
+    const V approach_speed = load(s.approach_speed + first);
+    const V3 sliding = load(s.sliding, first);
+    const V lever_i = load(s.lever_i + first);
+    const V lever_j = load(s.lever_j + first);
+    const V effective_radius = load(s.effective_radius + first);
+    const M acts = mask_of(liquid_acts);
+
+    LaneMaterial per_lane;
+    if (uniform == nullptr) {
+      const PairMaterial* m[lanes];
+      for (std::size_t l = 0; l < lanes; ++l) {
+        m[l] = &a.materials[a.material[s.i[first + l]] * a.material_count +
+                            a.material[s.j[first + l]]];
+      }
+      per_lane = lane_material(m);
+    }
+    const LaneMaterial& mat = uniform != nullptr ? *uniform : per_lane;
+
+    // add_bridge_forces. Viscous: the Nase force above the floor S_min r_eff, apart; at the
+    // floor, in overlap too, 6 pi mu r_eff u / S_min.
+    const V floor_gap = mul(c.min_separation_ratio, effective_radius);
+    const int beyond_floor = ~touching & lane_bits(greater(gap, floor_gap));
+    const V prefactor = mul(mul(c.six_pi_viscosity, effective_radius), effective_radius);
+    const V viscous_far = mul(mul(prefactor, approach_speed), div(one, gap));
+    const V viscous_near = mul(mul(mul(c.six_pi_viscosity, effective_radius), approach_speed),
+                               c.inverse_min_separation_ratio);
+    const V viscous = both(acts, pick(mask_of(beyond_floor), viscous_near, viscous_far));
+
+    alignas(64) double gap_of[lanes];
+    alignas(64) double radius_of[lanes];
+    store(gap_of, gap);
+    store(radius_of, effective_radius);
+    V capillary = zero;
+    if (c.capillary) {
+      alignas(64) double capillary_of[lanes];
+      if (c.rabinovich) {
+        const V overlap_scale = mul(mul(c.capillary_scale, effective_radius), c.surface_tension);
+        store(capillary_of,
+              mul(mul(overlap_scale, c.cos_contact_angle), sub(one, mul(gap, load(term_of)))));
+      } else {
+        store(capillary_of, load(term_of));
+      }
+      // Apart, the law itself, lane by lane.
+      const int law_lanes = steady & apart & liquid_acts;
+      if (law_lanes != 0) {
+        alignas(64) double r_i_of[lanes];
+        alignas(64) double r_j_of[lanes];
+        store(r_i_of, r_i);
+        store(r_j_of, r_j);
+        for (std::size_t l = 0; l < lanes; ++l) {
+          if (((law_lanes >> l) & 1) == 0) continue;
+          PairGeometry g;
+          g.gap = gap_of[l];
+          g.effective_radius = radius_of[l];
+          g.radius_i = r_i_of[l];
+          g.radius_j = r_j_of[l];
+          capillary_of[l] = model.capillary_force(g, volume_of[l]);
+        }
+      }
+      capillary = both(acts, load(capillary_of));
+    }
+
+    // Tangential viscous force: the damping's shape is a constant at the floor.
+    alignas(64) double shape_of[lanes];
+    store(shape_of, c.floor_shape);
+    const int shape_lanes = steady & beyond_floor & liquid_acts;
+    for (std::size_t l = 0; l < lanes; ++l) {
+      if (((shape_lanes >> l) & 1) != 0)
+        shape_of[l] = Model::tangential_shape(radius_of[l], gap_of[l]);
+    }
+    const V tangential_damping = mul(mul(c.six_pi_viscosity, effective_radius), load(shape_of));
+    const V3 viscous_tangential = both(acts, scale(sliding, negate(tangential_damping)));
+
+    // HertzContact::normal_force while the solids overlap.
+    const V spring_force = mul(mul(mat.normal_stiffness_scale, contact_root), overlap);
+    const V damping_force = mul(mul(mat.hertz_damping_scale, contact_root_mass), approach_speed);
+    const V normal_force = both(contact, add(spring_force, damping_force));
+    const V normal_magnitude = magnitude(normal_force);
+
+    // mindlin_tangential_force where friction > 0 and the solids overlap, as the dry kernel.
+    const Vec3* spring_at[lanes];
+    for (std::size_t l = 0; l < lanes; ++l)
+      spring_at[l] = &a.state[s.slot[first + l]].tangential_spring;
+    const V3 spring_old = gather(spring_at);
+    const V3 spring_turned = sub(spring_old, scale(normal, dot(spring_old, normal)));
+    const V3 spring = add(spring_turned, scale(sliding, broadcast(a.time_step)));
+    const V stiffness = mul(mat.tangential_stiffness_scale, contact_root);
+    const V3 elastic = scale(spring, negate(stiffness));
+    const V limit = mul(mat.friction, normal_magnitude);
+    const V squared = dot(elastic, elastic);
+    const M slips = greater(squared, mul(limit, limit));
+    const V mindlin_damping = mul(mat.mindlin_damping_scale, contact_root_mass);
+    V3 mindlin = sub(elastic, scale(sliding, mindlin_damping));
+    V3 spring_new = spring;
+    if (lane_bits(slips) != 0) {
+      const V coulomb_scale = div(limit, root(squared));
+      mindlin = pick(slips, mindlin, scale(elastic, coulomb_scale));
+      spring_new = pick(slips, spring, scale(spring, coulomb_scale));
+    }
+    const M rubs = both_true(contact, greater(mat.friction, zero));
+    // evaluate_pair adds the Mindlin force to the response's (viscous) tangential force.
+    const V3 tangential = pick(rubs, viscous_tangential, add(viscous_tangential, mindlin));
+    const V3 spring_kept = pick(rubs, spring_old, spring_new);
+
+    V3 rolling{zero, zero, zero};
+    const M resists = both_true(contact, greater(mat.rolling_friction, zero));
+    if (lane_bits(resists) != 0) {
+      const V3 relative_spin =
+          sub(gather(a.angular_velocity, s.i + first), gather(a.angular_velocity, s.j + first));
+      const V spin = root(dot(relative_spin, relative_spin));
+      const V rolling_scale =
+          div(mul(mul(negate(mat.rolling_friction), normal_magnitude), effective_radius), spin);
+      const M rolls = both_true(resists, differs(spin, zero));
+      rolling = both(rolls, scale(relative_spin, rolling_scale));
+    }
+
+    // pair_forces: the normal total is contact + viscous + capillary.
+    const V normal_total = add(add(normal_force, viscous), capillary);
+    const V3 on_i = sub(tangential, scale(normal, normal_total));
+    const V3 arm_cross_force = cross(normal, tangential);
+    const V3 torque_i = add(scale(arm_cross_force, lever_i), rolling);
+    const V3 torque_j = sub(scale(arm_cross_force, lever_j), rolling);
+    const V* parts[12] = {&on_i.x,     &on_i.y,        &on_i.z,        &torque_i.x,
+                          &torque_i.y, &torque_i.z,    &torque_j.x,    &torque_j.y,
+                          &torque_j.z, &spring_kept.x, &spring_kept.y, &spring_kept.z};
+    for (std::size_t part = 0; part < 12; ++part) store(out[part], *parts[part]);
+  }
+
+  // Pair states and the scatter, in pair order as the scalar loop.
+  const HertzContact law;
+  for (std::size_t l = 0; l < count; ++l) {
+    const int bit = 1 << l;
+    if ((skipped & bit) != 0) continue;
+    PairState& state = a.state[s.slot[first + l]];
+    const std::uint32_t i = s.i[first + l];
+    const std::uint32_t j = s.j[first + l];
+    if ((steady & bit) == 0) {
+      // Off the common path: the scalar loop's geometry and evaluation. Neither model gives a
+      // hard-sphere rebound, so there is no rebound list.
+      PairGeometry g;
+      fill_pair_geometry(g, s.separation.at(first + l), a.velocity[i], a.velocity[j], a.radius[i],
+                         a.radius[j], a.mass[i], a.mass[j]);
+      add_spin_sliding(g, a.angular_velocity[i], a.angular_velocity[j]);
+      const PairMaterial& m = a.materials[a.material[i] * a.material_count + a.material[j]];
+      evaluate_list_pair(model, law, g, s.slot[first + l], i, j, state, w.film, m,
+                         a.angular_velocity[i] - a.angular_velocity[j], a.time_step,
+                         ListPairSinks{a.force, a.torque, w.liquid_change, w.formed, nullptr});
+      continue;
+    }
+    // The bridge stays: no liquid moves (the scalar loop adds film - film = +0 to the buffers,
+    // which changes none of them: a buffer never holds -0), and none formed now.
+    const bool in_contact = (touching & bit) != 0;
+    state.in_contact = in_contact;
+    state.bridge_formed_now = false;
+    if (in_contact) {
+      state.ever_touched = true;
+      state.tangential_spring = {out[9][l], out[10][l], out[11][l]};
+    } else {
+      state.tangential_spring = {};
+    }
+    const Vec3 f{out[0][l], out[1][l], out[2][l]};
+    a.force[i] += f;
+    a.force[j] -= f;
+    a.torque[i] += Vec3{out[3][l], out[4][l], out[5][l]};
+    a.torque[j] += Vec3{out[6][l], out[7][l], out[8][l]};
+  }
+}
+
+/// The forces of list pairs [begin, end), in blocks: filter, geometry, model.
+template <class Model>
+PENDULAR_LANES_TARGET void accumulate_nase_pairs(const Model& model, const WetContactArrays& w,
+                                                 std::size_t begin, std::size_t end) noexcept {
+  const DryContactArrays& a = w.contact;
+  const NaseLaneConstants constants = nase_lane_constants(model);
+  LaneMaterial uniform_material;
+  const bool uniform = a.material_count == 1;
+  if (uniform) uniform_material = lane_material(a.materials);
+  StagedPairs staged_pairs;
+  StagedPairs& s = staged_pairs;
+  for (std::size_t block_start = begin; block_start < end; block_start += block) {
+    const std::size_t block_end = std::min(end, block_start + block);
+    const std::size_t staged = filter_block(a, s, block_start, block_end);
+    if (staged == 0) continue;
+    for (std::size_t first = 0; first < staged; first += lanes) geometry_lanes(a, s, first);
+    for (std::size_t first = 0; first < staged; first += lanes) {
+      nase_force_lanes(model, constants, w, s, first, std::min(lanes, staged - first),
+                       uniform ? &uniform_material : nullptr);
+    }
+  }
+}

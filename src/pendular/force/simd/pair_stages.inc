@@ -1,0 +1,203 @@
+// The stages that the contact kernels share, written once in the lane operations of
+// lane_ops_avx2.inc or lane_ops_avx512.inc (V, M, lanes, add, pick, gather, ...), which the
+// includer has included just before, inside the same namespace: the filter of a block of list
+// pairs, the staged pairs and their geometry. PENDULAR_LANES_INLINE carries that instruction
+// set's target attribute.
+//
+// Every operation is the scalar path's, in its order (contact/pair_geometry.hpp), so the results
+// are the same bits.
+
+/// Pairs filtered per block before the vector stages: long enough that the stages' vector loads
+/// find the filter's scalar stores already written back.
+constexpr std::size_t block = 64;
+
+/// Three lanes-wide components; every operation as Vec3's, component by component.
+struct V3 {
+  V x, y, z;
+};
+PENDULAR_LANES_INLINE V3 add(const V3& a, const V3& b) {
+  return {add(a.x, b.x), add(a.y, b.y), add(a.z, b.z)};
+}
+PENDULAR_LANES_INLINE V3 sub(const V3& a, const V3& b) {
+  return {sub(a.x, b.x), sub(a.y, b.y), sub(a.z, b.z)};
+}
+PENDULAR_LANES_INLINE V3 scale(const V3& a, V s) {
+  return {mul(a.x, s), mul(a.y, s), mul(a.z, s)};
+}
+PENDULAR_LANES_INLINE V dot(const V3& a, const V3& b) {
+  return add(add(mul(a.x, b.x), mul(a.y, b.y)), mul(a.z, b.z));
+}
+PENDULAR_LANES_INLINE V3 cross(const V3& a, const V3& b) {
+  return {sub(mul(a.y, b.z), mul(a.z, b.y)), sub(mul(a.z, b.x), mul(a.x, b.z)),
+          sub(mul(a.x, b.y), mul(a.y, b.x))};
+}
+PENDULAR_LANES_INLINE V3 pick(M mask, const V3& when_false, const V3& when_true) {
+  return {pick(mask, when_false.x, when_true.x), pick(mask, when_false.y, when_true.y),
+          pick(mask, when_false.z, when_true.z)};
+}
+PENDULAR_LANES_INLINE V3 both(M mask, const V3& a) {
+  return {both(mask, a.x), both(mask, a.y), both(mask, a.z)};
+}
+/// The Vec3s at p[0 .. lanes - 1].
+PENDULAR_LANES_INLINE V3 gather(const Vec3* const* p) {
+  V3 v;
+  gather(p, v.x, v.y, v.z);
+  return v;
+}
+/// The Vec3s of particles index[0 .. lanes - 1] in `base`.
+PENDULAR_LANES_INLINE V3 gather(const Vec3* base, const std::uint32_t* index) {
+  const Vec3* p[lanes];
+  for (std::size_t l = 0; l < lanes; ++l) p[l] = base + index[l];
+  return gather(p);
+}
+
+/// The pairs that passed the block's filter and then their geometry, structure of arrays;
+/// padded to whole vectors.
+constexpr std::size_t staged_size = block + lanes;
+
+/// One staged vector quantity, component arrays side by side.
+struct StagedVec3 {
+  alignas(64) double x[staged_size];
+  alignas(64) double y[staged_size];
+  alignas(64) double z[staged_size];
+
+  void set(std::size_t k, const Vec3& v) noexcept {
+    x[k] = v.x;
+    y[k] = v.y;
+    z[k] = v.z;
+  }
+  [[nodiscard]] Vec3 at(std::size_t k) const noexcept { return {x[k], y[k], z[k]}; }
+};
+
+PENDULAR_LANES_INLINE V3 load(const StagedVec3& v, std::size_t first) {
+  return {load(v.x + first), load(v.y + first), load(v.z + first)};
+}
+PENDULAR_LANES_INLINE void store(StagedVec3& v, std::size_t first, const V3& value) {
+  store(v.x + first, value.x);
+  store(v.y + first, value.y);
+  store(v.z + first, value.z);
+}
+
+struct StagedPairs {
+  static constexpr std::size_t size = staged_size;
+  StagedVec3 separation;  ///< x_j + shift - x_i
+  std::uint32_t i[size];  ///< particle slots
+  std::uint32_t j[size];
+  std::size_t slot[size];  ///< list index
+  // PairGeometry's fields that the laws read.
+  StagedVec3 normal;
+  alignas(64) double overlap[size];  ///< -gap
+  alignas(64) double contact_root[size];
+  alignas(64) double contact_root_mass[size];
+  alignas(64) double approach_speed[size];
+  StagedVec3 sliding;
+  alignas(64) double lever_i[size];
+  alignas(64) double lever_j[size];
+  alignas(64) double effective_radius[size];
+};
+
+/// Material constants of the lanes' pairs, as the scalar laws combine them.
+struct LaneMaterial {
+  V normal_stiffness_scale;      ///< 4/3 E*
+  V tangential_stiffness_scale;  ///< 8 G*
+  V friction, rolling_friction, hertz_damping_scale, mindlin_damping_scale;
+};
+
+PENDULAR_LANES_INLINE LaneMaterial lane_material(const PairMaterial* m) {
+  // The scalar laws evaluate 4.0 / 3.0 * E* * root and 8.0 * G* * root left to right.
+  return {broadcast(4.0 / 3.0 * m->effective_modulus),
+          broadcast(8.0 * m->effective_shear_modulus),
+          broadcast(m->friction),
+          broadcast(m->rolling_friction),
+          broadcast(m->hertz_damping_scale),
+          broadcast(m->mindlin_damping_scale)};
+}
+
+PENDULAR_LANES_INLINE LaneMaterial lane_material(const PairMaterial* const* m) {
+  return {mul(broadcast(4.0 / 3.0), gather(m, &PairMaterial::effective_modulus)),
+          mul(broadcast(8.0), gather(m, &PairMaterial::effective_shear_modulus)),
+          gather(m, &PairMaterial::friction),
+          gather(m, &PairMaterial::rolling_friction),
+          gather(m, &PairMaterial::hertz_damping_scale),
+          gather(m, &PairMaterial::mindlin_damping_scale)};
+}
+
+/// Stage 2 (after the filter): fill_pair_geometry and add_spin_sliding of the staged pairs from
+/// `first`, lane by lane. The geometries of a block are computed before any force law: their
+/// square-root chains are independent, so the processor overlaps them instead of waiting for each.
+PENDULAR_LANES_INLINE void geometry_lanes(const DryContactArrays& a, StagedPairs& s,
+                                          std::size_t first) {
+  const V3 d = load(s.separation, first);
+  const V zero = zeros();
+  const V one = broadcast(1.0);
+  const V r_i = gather(a.radius, s.i + first);
+  const V r_j = gather(a.radius, s.j + first);
+  const V m_i = gather(a.mass, s.i + first);
+  const V m_j = gather(a.mass, s.j + first);
+  const V radius_sum = add(r_i, r_j);
+  const V mass_sum = add(m_i, m_j);
+  const V inverse_sums = div(one, mul(radius_sum, mass_sum));
+  const V inverse_radius_sum = mul(inverse_sums, mass_sum);
+  const V effective_radius = mul(mul(r_i, r_j), inverse_radius_sum);
+  const V effective_mass = mul(mul(m_i, m_j), mul(inverse_sums, radius_sum));
+  const V distance = root(dot(d, d));
+  const V gap = sub(sub(distance, r_i), r_j);
+  const M contact = less(gap, zero);
+  const V overlap = negate(gap);
+  // Lanes apart take the root of a negative number here; the mask makes them 0, as the scalar
+  // path.
+  const V contact_root = both(contact, root(mul(effective_radius, overlap)));
+  const V contact_root_mass = both(contact, root(mul(contact_root, effective_mass)));
+  const V3 normal = scale(d, div(one, distance));
+  const V3 relative_velocity =
+      sub(gather(a.velocity, s.i + first), gather(a.velocity, s.j + first));
+  const V approach_speed = dot(relative_velocity, normal);
+  const V lever_i = mul(mul(distance, r_i), inverse_radius_sum);
+  const V lever_j = mul(mul(distance, r_j), inverse_radius_sum);
+  const V3 spin_i = gather(a.angular_velocity, s.i + first);
+  const V3 spin_j = gather(a.angular_velocity, s.j + first);
+  const V3 sliding = add(sub(relative_velocity, scale(normal, approach_speed)),
+                         cross(add(scale(spin_i, lever_i), scale(spin_j, lever_j)), normal));
+  store(s.normal, first, normal);
+  store(s.overlap + first, overlap);
+  store(s.contact_root + first, contact_root);
+  store(s.contact_root_mass + first, contact_root_mass);
+  store(s.approach_speed + first, approach_speed);
+  store(s.sliding, first, sliding);
+  store(s.lever_i + first, lever_i);
+  store(s.lever_j + first, lever_j);
+  store(s.effective_radius + first, effective_radius);
+}
+
+/// Stage 1, the scalar loop's filter unchanged, for list pairs [block_start, block_end): a pair
+/// without history is skipped when its centres are farther apart than the radii plus the reach.
+/// Returns the pairs staged; the stage is padded to whole vectors with copies of the last pair,
+/// whose lanes are computed and never stored.
+PENDULAR_LANES_INLINE std::size_t filter_block(const DryContactArrays& a, StagedPairs& s,
+                                               std::size_t block_start, std::size_t block_end) {
+  std::size_t staged = 0;
+  for (std::size_t k = block_start; k < block_end; ++k) {
+    const std::uint32_t i = a.pair_i[k];
+    const std::uint32_t j = a.pair_j[k];
+    const Vec3 d = a.position[j] + a.shifts[a.pair_shift[k]] - a.position[i];
+    const double squared = pendular::dot(d, d);
+    const double radius_sum = a.radius[i] + a.radius[j];
+    // Written always and kept or overwritten: a quarter of a bed's candidates fail the test in
+    // no pattern, and a branch on it would be mispredicted for many of them.
+    s.separation.set(staged, d);
+    s.i[staged] = i;
+    s.j[staged] = j;
+    s.slot[staged] = k;
+    const bool keep =
+        a.state[k].active || squared < (radius_sum + a.reach) * (radius_sum + a.reach);
+    staged += keep ? 1 : 0;
+  }
+  if (staged == 0) return 0;
+  for (std::size_t q = staged; q % lanes != 0; ++q) {
+    s.separation.set(q, s.separation.at(staged - 1));
+    s.i[q] = s.i[staged - 1];
+    s.j[q] = s.j[staged - 1];
+    s.slot[q] = s.slot[staged - 1];
+  }
+  return staged;
+}

@@ -1,0 +1,290 @@
+// The vectorised easo/washino kernel against the scalar pair loop it replaces: forces, torques,
+// films and every pair state equal bit for bit over several evaluations of a wet random packing
+// in which bridges form, rupture, stay in contact and apart, carry too little liquid to act and
+// run particles short of liquid, for each capillary law, with the capillary force off, on one and
+// two threads and for both instruction sets where the processor has them; and a whole
+// `pendular run` of the wet bed example gives the same files with the kernel and without.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "pendular/force/list_pair_loop.hpp"
+#include "pendular/force/nase_contact_simd.hpp"
+#include "pendular/neighbor/domain.hpp"
+#include "test_support.hpp"
+
+namespace pendular {
+namespace {
+
+constexpr double time_step = 1e-6;
+constexpr double reach = 1.2e-4;  ///< beyond every bridge's rupture distance here
+
+struct WetPacking {
+  ParticleStore particles;
+  VerletList list;
+  MaterialPairTable materials;
+};
+
+/// 1500 spheres of radius 0.4-0.6 mm at random in a periodic 11.5 mm cube (solid fraction ~0.55)
+/// with random velocities and spins. Most carry 1 % liquid, a tenth none and a tenth a trace
+/// (their bridges hold less than min_active_bridge_volume). Half the contacts start with a
+/// bridge and a tangential spring, and two fifths of the pairs apart within the reach with a
+/// bridge of random volume, many of them beyond their rupture distance.
+WetPacking make_wet_packing(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto symmetric = [&](double scale) { return scale * (2.0 * unit(rng) - 1.0); };
+  WetPacking pk;
+  pk.materials = MaterialPairTable({{2500.0, 1e7, 0.3}}, {{0.5}});
+  pk.materials.set_friction(0, 0, 0.5, 0.02);
+  constexpr double side = 11.5e-3;
+  for (int k = 0; k < 1500; ++k) {
+    ParticleInit init;
+    init.position = {side * unit(rng), side * unit(rng), side * unit(rng)};
+    init.velocity = {symmetric(0.1), symmetric(0.1), symmetric(0.1)};
+    if (unit(rng) > 0.2)
+      init.angular_velocity = {symmetric(50.0), symmetric(50.0), symmetric(50.0)};
+    init.radius = 4e-4 + 2e-4 * unit(rng);
+    init.density = 2500.0;
+    const double kind = unit(rng);
+    const double solid = sphere_volume(init.radius);
+    init.liquid_volume = kind < 0.1 ? 0.0 : kind < 0.2 ? 1e-19 : 0.01 * solid;
+    pk.particles.add(init);
+  }
+  const Domain domain{{0.0, 0.0, 0.0}, {side, side, side}, {true, true, true}};
+  pk.list.build(pk.particles, domain, reach, 0.0);
+  for (std::size_t k = 0; k < pk.list.pair_count(); ++k) {
+    const ParticleStore& p = pk.particles;
+    const std::uint32_t i = pk.list.first(k);
+    const std::uint32_t j = pk.list.second(k);
+    const Vec3 d = p.position[j] + pk.list.shift(k) - p.position[i];
+    const double gap = norm(d) - p.radius[i] - p.radius[j];
+    PairState& s = pk.list.state(k);
+    if (gap < 0.0 && unit(rng) < 0.5) {
+      s.active = true;
+      s.in_contact = true;
+      s.ever_touched = true;
+      s.bridge_formed = true;
+      s.bridge_volume = std::min(p.liquid_volume[i], p.liquid_volume[j]) * 0.1;
+      const double size = unit(rng) < 0.3 ? 1e-4 : 1e-7;  // the large ones slide
+      s.tangential_spring = {symmetric(size), symmetric(size), symmetric(size)};
+    } else if (gap >= 0.0 && gap < reach && unit(rng) < 0.4) {
+      s.active = true;
+      s.ever_touched = true;
+      s.bridge_formed = true;
+      s.bridge_volume = std::pow(10.0, -14.5 + 2.5 * unit(rng));
+    }
+  }
+  return pk;
+}
+
+/// `evaluations` force evaluations, moving the particles between them; returns the particles
+/// that ran short of liquid.
+template <class Model>
+std::uint64_t evaluate(const Model& model, WetPacking& pk, DryContactSimd simd, int threads,
+                       int evaluations) {
+  set_dry_contact_simd_limit(simd);
+  ListLoopScratch scratch;
+  ParticleStore& p = pk.particles;
+  for (int e = 0; e < evaluations; ++e) {
+    std::fill(p.force.begin(), p.force.end(), Vec3{});
+    std::fill(p.torque.begin(), p.torque.end(), Vec3{});
+    accumulate_list_pair_forces(model, HertzContact{}, p, p.velocity, p.angular_velocity, pk.list,
+                                pk.materials, time_step, reach, true, threads, scratch,
+                                [](std::size_t, std::size_t, std::size_t) {});
+    // 20 steps' motion between evaluations, so that bridges form and rupture.
+    for (std::size_t q = 0; q < p.size(); ++q) p.position[q] += p.velocity[q] * (20 * time_step);
+  }
+  set_dry_contact_simd_limit(DryContactSimd::avx512);
+  return scratch.shortages;
+}
+
+template <class T>
+bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+DryContactSimd processor_simd() {
+  set_dry_contact_simd_limit(DryContactSimd::avx512);
+  return dry_contact_simd();
+}
+
+template <class Model>
+void expect_kernel_matches_scalar_loop(const Model& model, DryContactSimd simd, int threads) {
+  if (processor_simd() < simd) GTEST_SKIP() << "this processor lacks the instruction set";
+  const WetPacking start = make_wet_packing(7);
+  WetPacking scalar = start;
+  WetPacking vector = start;
+  const std::uint64_t shortages = evaluate(model, scalar, DryContactSimd::none, threads, 4);
+  evaluate(model, vector, simd, threads, 4);
+  const ParticleStore& a = scalar.particles;
+  const ParticleStore& b = vector.particles;
+  EXPECT_TRUE(same_bytes(a.force, b.force));
+  EXPECT_TRUE(same_bytes(a.torque, b.torque));
+  EXPECT_TRUE(same_bytes(a.liquid_volume, b.liquid_volume));
+  EXPECT_TRUE(same_bytes(scalar.list.snapshot().state, vector.list.snapshot().state));
+  // The packing exercises what it should: bridges that stay in contact and apart, new ones,
+  // ruptured ones, particles short of liquid.
+  std::size_t in_contact = 0;
+  std::size_t apart = 0;
+  std::size_t formed = 0;
+  std::size_t ruptured = 0;
+  for (std::size_t k = 0; k < scalar.list.pair_count(); ++k) {
+    const PairState& s = scalar.list.state(k);
+    const PairState& s0 = start.list.state(k);
+    if (s.bridge_formed && s0.bridge_formed) (s.in_contact ? in_contact : apart) += 1;
+    formed += s.bridge_formed && !s0.bridge_formed ? 1 : 0;
+    ruptured += !s.bridge_formed && s0.bridge_formed ? 1 : 0;
+  }
+  EXPECT_GT(scalar.list.pair_count(), 4096u);  // two threads take part
+  EXPECT_GT(in_contact, 1000u);
+  EXPECT_GT(apart, 150u);
+  EXPECT_GT(formed, 1000u);
+  EXPECT_GT(ruptured, 150u);
+  // An easo cap is below a seventh of the film here: only washino's shares run films short.
+  if constexpr (std::is_same_v<Model, WashinoModel>) {
+    EXPECT_GT(shortages, 10u);
+  }
+}
+
+NaseParameters parameters(CapillaryLaw law, bool capillary = true) {
+  NaseParameters p;
+  p.liquid.viscosity = 0.1;
+  p.liquid.surface_tension = 0.02;
+  p.liquid.contact_angle = 0.3;
+  p.capillary = capillary;
+  p.capillary_law = law;
+  p.bridge_volume_fraction = 0.4;  // washino: three new bridges take more than a film holds
+  return p;
+}
+
+TEST(NaseContactSimd, EasoAvx512EqualsTheScalarLoopBitForBit) {
+  expect_kernel_matches_scalar_loop(EasoModel{parameters(CapillaryLaw::model_default)},
+                                    DryContactSimd::avx512, 1);
+}
+
+TEST(NaseContactSimd, WashinoAvx512EqualsTheScalarLoopBitForBit) {
+  expect_kernel_matches_scalar_loop(WashinoModel{parameters(CapillaryLaw::model_default)},
+                                    DryContactSimd::avx512, 1);
+}
+
+TEST(NaseContactSimd, EasoAvx2EqualsTheScalarLoopBitForBit) {
+  expect_kernel_matches_scalar_loop(EasoModel{parameters(CapillaryLaw::model_default)},
+                                    DryContactSimd::avx2, 1);
+}
+
+TEST(NaseContactSimd, WashinoAvx2EqualsTheScalarLoopBitForBit) {
+  expect_kernel_matches_scalar_loop(WashinoModel{parameters(CapillaryLaw::model_default)},
+                                    DryContactSimd::avx2, 1);
+}
+
+TEST(NaseContactSimd, BothModelsEqualTheScalarLoopOnTwoThreads) {
+  expect_kernel_matches_scalar_loop(EasoModel{parameters(CapillaryLaw::model_default)},
+                                    DryContactSimd::avx512, 2);
+  expect_kernel_matches_scalar_loop(WashinoModel{parameters(CapillaryLaw::model_default)},
+                                    DryContactSimd::avx512, 2);
+}
+
+TEST(NaseContactSimd, EveryCapillaryLawEqualsTheScalarLoop) {
+  for (const CapillaryLaw law : {CapillaryLaw::soulie, CapillaryLaw::rabinovich,
+                                 CapillaryLaw::willett, CapillaryLaw::lian_seville}) {
+    SCOPED_TRACE(capillary_law_names[static_cast<std::size_t>(law)]);
+    expect_kernel_matches_scalar_loop(EasoModel{parameters(law)}, DryContactSimd::avx512, 1);
+    expect_kernel_matches_scalar_loop(WashinoModel{parameters(law)}, DryContactSimd::avx512, 1);
+  }
+}
+
+TEST(NaseContactSimd, WithoutCapillaryForceEqualsTheScalarLoop) {
+  expect_kernel_matches_scalar_loop(EasoModel{parameters(CapillaryLaw::model_default, false)},
+                                    DryContactSimd::avx512, 1);
+  expect_kernel_matches_scalar_loop(WashinoModel{parameters(CapillaryLaw::model_default, false)},
+                                    DryContactSimd::avx512, 1);
+}
+
+/// The shipped settling bed's set-up with 1 % liquid on every sphere under `model`.
+std::string wet_settling_bed(const std::string& model) {
+  return R"(name = "wet-settling-bed"
+[domain]
+lo = [0.0, 0.0, -0.001]
+hi = [0.012, 0.012, 0.03]
+periodic = [true, true, false]
+[particles]
+density = 2500.0
+youngs_modulus = 1e7
+poisson_ratio = 0.3
+restitution = 0.5
+friction = 0.5
+rolling_friction = 0.01
+[contact]
+model = "hertz"
+[model]
+name = ")" +
+         model +
+         R"("
+[liquid]
+viscosity = 0.1
+surface_tension = 0.02
+contact_angle = 0.2
+[simulation]
+time_step = 4e-6
+steps = 6000
+gravity = [0.0, 0.0, -9.81]
+[output]
+vtk_interval = 0.024
+series_interval = 0.001
+checkpoint_interval = 0.024
+[[wall]]
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+[[insert]]
+method = "lattice"
+region = "box"
+lo = [0.0, 0.0, 0.0005]
+hi = [0.012, 0.012, 0.028]
+radius = 0.0005
+gap_fraction = 0.15
+count = 1200
+liquid_content = 0.01
+)";
+}
+
+TEST(NaseContactSimd, WetSettlingBedRunWritesTheSameFilesAsTheScalarLoop) {
+  if (processor_simd() == DryContactSimd::none) GTEST_SKIP() << "no AVX2 on this processor";
+  for (const std::string model : {"easo", "washino"}) {
+    SCOPED_TRACE(model);
+    testing::TempFile scenario("bed.toml", wet_settling_bed(model));
+    const auto run = [&](const std::string& environment, const std::string& name) {
+      const auto out = scenario.dir() / name;
+      const auto r = testing::run_command(environment + std::string{PENDULAR_BINARY} + " run " +
+                                          scenario.path().string() + " --quiet --set " +
+                                          "'output.directory=\"" + out.string() + "\"'");
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+      return out;
+    };
+    const auto vector = run("", "vector");
+    const auto scalar = run("PENDULAR_SIMD=0 ", "scalar");
+    for (const char* file : {"checkpoint.bin", "series.csv", "particles_0000006000.vtp"}) {
+      const std::string a = testing::slurp(vector / file);
+      EXPECT_FALSE(a.empty()) << file;
+      EXPECT_TRUE(a == testing::slurp(scalar / file)) << file;
+    }
+    // The bed has landed, and bridges join it: the last row's contacts (column 7) and bridges
+    // (column 8) are in the hundreds.
+    const std::string series = testing::slurp(vector / "series.csv");
+    std::stringstream row(series.substr(series.rfind('\n', series.size() - 2) + 1));
+    std::vector<std::string> cells;
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    ASSERT_GT(cells.size(), 7u) << series;
+    EXPECT_GT(std::stoi(cells[6]), 200);
+    EXPECT_GT(std::stoi(cells[7]), 500);
+  }
+}
+
+}  // namespace
+}  // namespace pendular
