@@ -2,6 +2,7 @@
 // sources, and their selection through `model.capillary_law`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -33,6 +34,26 @@ double gap_of(double half_separation, double volume) {
 double willett_star(double gap, double volume, double theta) {
   return -willett_capillary_force(gap, radius / 2.0, volume, gamma_liquid, theta) /
          (2.0 * pi * radius * gamma_liquid);
+}
+
+TEST(CapillaryLaws, SeriesSineAndCosineAreWithinTwoUlpOfLibm) {
+  // Rabinovich's filling angle takes them up to pi/4 (wider angles take libm's own, so the force
+  // jumps by at most two ulp of the sine and cosine where the series hands over).
+  const auto ulps = [](double value, double reference) {
+    return std::abs(value - reference) / (std::nextafter(reference, 2.0) - reference);
+  };
+  double worst_sin = 0.0;
+  double worst_cos = 0.0;
+  for (int k = 1; k <= 100000; ++k) {
+    const double x = series_angle_limit * k / 100000.0;
+    const SinCos s = series_sin_cos(x);
+    worst_sin = std::max(worst_sin, ulps(s.sin, std::sin(x)));
+    worst_cos = std::max(worst_cos, ulps(s.cos, std::cos(x)));
+  }
+  EXPECT_LE(worst_sin, 2.0);
+  EXPECT_LE(worst_cos, 2.0);
+  EXPECT_EQ(series_sin_cos(0.0).sin, 0.0);
+  EXPECT_EQ(series_sin_cos(0.0).cos, 1.0);
 }
 
 TEST(CapillaryLaws, LianSevilleContactValueIsDerjaguin) {

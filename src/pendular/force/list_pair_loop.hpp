@@ -176,6 +176,10 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
                                  Finish&& finish) {
   const std::size_t n = p.size();
   const std::size_t pairs = list.pair_count();
+  // An easo pair without history starts to interact only at contact: a gap of 0 is its reach
+  // (the list's reach still covers its bridges, which persist beyond contact). The filter then
+  // skips the pairs apart before their geometry, as the dry model's.
+  if constexpr (std::is_same_v<Model, EasoModel>) reach = 0.0;
   // Below a few thousand pairs or particles a thread team costs more than it saves.
   const int team = pairs >= parallel_pair_threshold || n >= parallel_particle_threshold
                        ? std::max(1, thread_count)

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <string_view>
 
 #include "pendular/core/constants.hpp"
@@ -30,11 +31,55 @@ inline double soulie_capillary_force(double gap, double r_i, double r_j, double 
   return -pi * surface_tension * std::sqrt(r_i * r_j) * (std::exp(a * h / r2 + b) + c);
 }
 
+/// Filling angles up to which rabinovich_capillary_force_apart takes their sine and cosine from
+/// series_sin_cos (pi/4); larger ones (bridges of V > ~0.3 R^3) from libm.
+inline constexpr double series_angle_limit = 0.78539816339744830962;
+
+/// Taylor coefficients of sin(x)/x and cos(x) in powers of x^2, to x^16 and x^18: for
+/// |x| <= pi/4 the first term left out is below 1e-19.
+inline constexpr std::array<double, 9> sine_series = {1.0,
+                                                      -1.0 / 6.0,
+                                                      1.0 / 120.0,
+                                                      -1.0 / 5040.0,
+                                                      1.0 / 362880.0,
+                                                      -1.0 / 39916800.0,
+                                                      1.0 / 6227020800.0,
+                                                      -1.0 / 1307674368000.0,
+                                                      1.0 / 355687428096000.0};
+inline constexpr std::array<double, 10> cosine_series = {1.0,
+                                                         -1.0 / 2.0,
+                                                         1.0 / 24.0,
+                                                         -1.0 / 720.0,
+                                                         1.0 / 40320.0,
+                                                         -1.0 / 3628800.0,
+                                                         1.0 / 479001600.0,
+                                                         -1.0 / 87178291200.0,
+                                                         1.0 / 20922789888000.0,
+                                                         -1.0 / 6402373705728000.0};
+
+struct SinCos {
+  double sin = 0.0;
+  double cos = 1.0;
+};
+
+/// sin x and cos x for 0 <= x <= series_angle_limit by Horner's rule in x^2, within two ulp of
+/// libm (tested). A fixed sequence of products and sums, which the vectorised wet kernel repeats
+/// lane by lane for the same bits (libm's sincos would be one call per lane).
+inline SinCos series_sin_cos(double x) noexcept {
+  const double x2 = x * x;
+  double s = sine_series.back();
+  for (std::size_t k = sine_series.size() - 1; k-- > 0;) s = s * x2 + sine_series[k];
+  double c = cosine_series.back();
+  for (std::size_t k = cosine_series.size() - 1; k-- > 0;) c = c * x2 + cosine_series[k];
+  return {x * s, c};
+}
+
 /// Rabinovich et al. (LIGGGHTS washino). Solids apart: -2 pi r_eff gamma [cos theta / (1 +
 /// h/(2 d_sp)) + sin alpha sin(alpha + theta)]; in overlap -2 pi r_eff gamma cos theta
 /// [1 - h sqrt(pi r_eff / (2 V_b))] with h < 0.
 /// The solids-apart branch (gap > 0) with cos theta and sin theta given: the pair loop's models
-/// compute them once. sin(alpha + theta) is expanded, so that one sincos serves both factors.
+/// compute them once. sin(alpha + theta) is expanded, so that one sine and cosine serve both
+/// factors.
 inline double rabinovich_capillary_force_apart(double gap, double effective_radius,
                                                double bridge_volume, double surface_tension,
                                                double cos_theta, double sin_theta) noexcept {
@@ -44,10 +89,9 @@ inline double rabinovich_capillary_force_apart(double gap, double effective_radi
   // 1 + h/(2 d_sp) with the half-width d_sp = h root / 2.
   const double width_term = 1.0 + 1.0 / root;
   const double alpha = std::sqrt(gap / effective_radius * root);
-  const double sin_alpha = std::sin(alpha);
-  const double cos_alpha = std::cos(alpha);
-  return scale *
-         (cos_theta / width_term + sin_alpha * (sin_alpha * cos_theta + cos_alpha * sin_theta));
+  const SinCos a = alpha <= series_angle_limit ? series_sin_cos(alpha)
+                                               : SinCos{std::sin(alpha), std::cos(alpha)};
+  return scale * (cos_theta / width_term + a.sin * (a.sin * cos_theta + a.cos * sin_theta));
 }
 
 inline double rabinovich_capillary_force(double gap, double effective_radius, double bridge_volume,

@@ -120,6 +120,7 @@ class NaseBridgeModel {
     return inverse_min_separation_ratio_;
   }
   [[nodiscard]] double cos_contact_angle() const noexcept { return cos_contact_angle_; }
+  [[nodiscard]] double sin_contact_angle() const noexcept { return sin_contact_angle_; }
 
   /// Bridge onset (washino) and rupture.
   [[nodiscard]] EventGaps event_gaps(const PairGeometry& g, const PairState* state,

@@ -27,6 +27,7 @@ struct NaseLaneConstants {
   V capillary_scale;               ///< -2 pi (Rabinovich in overlap)
   V surface_tension;
   V cos_contact_angle;
+  V sin_contact_angle;
   V min_active_volume;
   bool capillary = true;
   bool rabinovich = false;  ///< Rabinovich's overlap branch, else the cached gap-0 force
@@ -47,6 +48,7 @@ PENDULAR_LANES_INLINE NaseLaneConstants nase_lane_constants(const Model& model) 
   c.capillary_scale = broadcast(-2.0 * pi);
   c.surface_tension = broadcast(p.liquid.surface_tension);
   c.cos_contact_angle = broadcast(model.cos_contact_angle());
+  c.sin_contact_angle = broadcast(model.sin_contact_angle());
   c.min_active_volume = broadcast(min_active_bridge_volume);
   c.capillary = p.capillary;
   c.rabinovich = model.capillary_law() == CapillaryLaw::rabinovich;
@@ -60,6 +62,46 @@ PENDULAR_LANES_INLINE int within_rupture_bits(const NaseLaneConstants& c, V gap,
   const int closed = lane_bits(at_most(gap, zeros()));
   const int inside = lane_bits(less(mul(mul(gap, gap), gap), mul(c.rupture_cube_scale, volume)));
   return ~beyond_cut & (closed | inside);
+}
+
+/// rabinovich_capillary_force_apart of the lanes, in its operations, with `scale` = -2 pi r_eff
+/// gamma. The lanes of `used` whose filling angle exceeds series_angle_limit take libm's sine and
+/// cosine, as the scalar function.
+PENDULAR_LANES_INLINE V rabinovich_apart(const NaseLaneConstants& c, V gap, V effective_radius,
+                                         V volume, V scale, int used) {
+  const V one = broadcast(1.0);
+  const V squeeze =
+      div(mul(broadcast(2.0), volume), mul(mul(mul(broadcast(pi), effective_radius), gap), gap));
+  const V width_root = add(broadcast(-1.0), root(add(one, squeeze)));
+  const V width_term = add(one, div(one, width_root));
+  const V alpha = root(mul(div(gap, effective_radius), width_root));
+  const V alpha_squared = mul(alpha, alpha);
+  V sine = broadcast(sine_series.back());
+  for (std::size_t k = sine_series.size() - 1; k-- > 0;)
+    sine = add(mul(sine, alpha_squared), broadcast(sine_series[k]));
+  V cosine = broadcast(cosine_series.back());
+  for (std::size_t k = cosine_series.size() - 1; k-- > 0;)
+    cosine = add(mul(cosine, alpha_squared), broadcast(cosine_series[k]));
+  sine = mul(alpha, sine);
+  const int large = used & ~lane_bits(at_most(alpha, broadcast(series_angle_limit)));
+  if (large != 0) {
+    alignas(64) double alpha_of[lanes];
+    alignas(64) double sine_of[lanes];
+    alignas(64) double cosine_of[lanes];
+    store(alpha_of, alpha);
+    store(sine_of, sine);
+    store(cosine_of, cosine);
+    for (std::size_t l = 0; l < lanes; ++l) {
+      if (((large >> l) & 1) == 0) continue;
+      sine_of[l] = std::sin(alpha_of[l]);
+      cosine_of[l] = std::cos(alpha_of[l]);
+    }
+    sine = load(sine_of);
+    cosine = load(cosine_of);
+  }
+  return mul(scale,
+             add(div(c.cos_contact_angle, width_term),
+                 mul(sine, add(mul(sine, c.cos_contact_angle), mul(cosine, c.sin_contact_angle)))));
 }
 
 /// Stage 3: the model, pair states and forces of the staged pairs from `first`; `count`
@@ -143,11 +185,14 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
     // floor, in overlap too, 6 pi mu r_eff u / S_min.
     const V floor_gap = mul(c.min_separation_ratio, effective_radius);
     const int beyond_floor = ~touching & lane_bits(greater(gap, floor_gap));
-    const V prefactor = mul(mul(c.six_pi_viscosity, effective_radius), effective_radius);
-    const V viscous_far = mul(mul(prefactor, approach_speed), div(one, gap));
-    const V viscous_near = mul(mul(mul(c.six_pi_viscosity, effective_radius), approach_speed),
-                               c.inverse_min_separation_ratio);
-    const V viscous = both(acts, pick(mask_of(beyond_floor), viscous_near, viscous_far));
+    V viscous = mul(mul(mul(c.six_pi_viscosity, effective_radius), approach_speed),
+                    c.inverse_min_separation_ratio);
+    if ((steady & beyond_floor) != 0) {  // the division only where a lane needs it
+      const V prefactor = mul(mul(c.six_pi_viscosity, effective_radius), effective_radius);
+      const V viscous_far = mul(mul(prefactor, approach_speed), div(one, gap));
+      viscous = pick(mask_of(beyond_floor), viscous, viscous_far);
+    }
+    viscous = both(acts, viscous);
 
     alignas(64) double gap_of[lanes];
     alignas(64) double radius_of[lanes];
@@ -155,16 +200,21 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
     store(radius_of, effective_radius);
     V capillary = zero;
     if (c.capillary) {
-      alignas(64) double capillary_of[lanes];
+      // In overlap, from the cached term; apart, the law itself: Rabinovich's in the lanes, the
+      // other laws lane by lane.
+      int law_lanes = steady & apart & liquid_acts;
+      V value = load(term_of);
       if (c.rabinovich) {
-        const V overlap_scale = mul(mul(c.capillary_scale, effective_radius), c.surface_tension);
-        store(capillary_of,
-              mul(mul(overlap_scale, c.cos_contact_angle), sub(one, mul(gap, load(term_of)))));
-      } else {
-        store(capillary_of, load(term_of));
+        const V scale = mul(mul(c.capillary_scale, effective_radius), c.surface_tension);
+        value = mul(mul(scale, c.cos_contact_angle), sub(one, mul(gap, value)));
+        if (law_lanes != 0) {
+          value = pick(mask_of(law_lanes), value,
+                       rabinovich_apart(c, gap, effective_radius, volume, scale, law_lanes));
+          law_lanes = 0;
+        }
       }
-      // Apart, the law itself, lane by lane.
-      const int law_lanes = steady & apart & liquid_acts;
+      alignas(64) double capillary_of[lanes];
+      store(capillary_of, value);
       if (law_lanes != 0) {
         alignas(64) double r_i_of[lanes];
         alignas(64) double r_j_of[lanes];
