@@ -49,7 +49,8 @@ inline constexpr std::size_t pair_block = 16;
 /// Most particles per call of the loop's `finish`.
 inline constexpr std::size_t finish_block = 64;
 
-/// Per-thread accumulators of the threads other than the first.
+/// Per-thread accumulators of the threads other than the first. Zero between evaluations: the
+/// summation after the pairs empties them as it reads them.
 struct ThreadAccumulators {
   std::vector<Vec3> force;
   std::vector<Vec3> torque;
@@ -74,7 +75,7 @@ struct PendingFormation {
 
 struct ListLoopScratch {
   std::vector<ThreadAccumulators> threads;            ///< index t - 1 for thread t >= 1
-  std::vector<double> liquid;                         ///< thread 0's film changes
+  std::vector<double> liquid;                         ///< thread 0's film changes (zero between)
   std::vector<std::vector<PendingImpulse>> impulses;  ///< per thread
   std::vector<std::size_t> formed;                    ///< bridges formed, per thread
   std::vector<PendingFormation> formations;  ///< of particles short of liquid, in pair order
@@ -187,7 +188,9 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
   scratch.threads.resize(static_cast<std::size_t>(team - 1));
   scratch.impulses.resize(static_cast<std::size_t>(team));
   scratch.formed.assign(static_cast<std::size_t>(team), 0);
-  if (wet) scratch.liquid.assign(n, 0.0);
+  // The buffers are zero between evaluations (the summation below empties them as it reads
+  // them), so only a new size clears them: no pass over n particles before the pairs.
+  if (wet && scratch.liquid.size() != n) scratch.liquid.assign(n, 0.0);
   // Hertz pairs of the dry, easo and washino models take the vectorised kernels where the
   // processor has them; they give the same bits as the loop below (dry_contact_simd.hpp,
   // nase_contact_simd.hpp).
@@ -207,9 +210,11 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
     double* liquid_change = wet ? scratch.liquid.data() : nullptr;
     if (t > 0) {
       ThreadAccumulators& acc = scratch.threads[t - 1];
-      acc.force.assign(n, Vec3{});
-      acc.torque.assign(n, Vec3{});
-      if (wet) acc.liquid.assign(n, 0.0);
+      if (acc.force.size() != n) {
+        acc.force.assign(n, Vec3{});
+        acc.torque.assign(n, Vec3{});
+      }
+      if (wet && acc.liquid.size() != n) acc.liquid.assign(n, 0.0);
       force = acc.force.data();
       torque = acc.torque.data();
       liquid_change = wet ? acc.liquid.data() : nullptr;
@@ -306,20 +311,27 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
       }
     }
 
-    // Sum the other threads' buffers into the store, particle by particle in thread order, and
-    // finish the particles a block at a time; thread t takes one contiguous range.
+    // Sum the other threads' buffers into the store, particle by particle in thread order,
+    // leaving them zero for the next evaluation, and finish the particles a block at a time;
+    // thread t takes one contiguous range.
     const std::size_t finish_begin = n * t / team_size;
     const std::size_t finish_end = n * (t + 1) / team_size;
     for (std::size_t first = finish_begin; first < finish_end; first += finish_block) {
       const std::size_t last = std::min(finish_end, first + finish_block);
       for (std::size_t q = first; q < last; ++q) {
-        for (const ThreadAccumulators& acc : scratch.threads) {
+        for (ThreadAccumulators& acc : scratch.threads) {
           p.force[q] += acc.force[q];
           p.torque[q] += acc.torque[q];
+          acc.force[q] = {};
+          acc.torque[q] = {};
         }
         if (wet) {
           double change = scratch.liquid[q];
-          for (const ThreadAccumulators& acc : scratch.threads) change += acc.liquid[q];
+          scratch.liquid[q] = 0.0;
+          for (ThreadAccumulators& acc : scratch.threads) {
+            change += acc.liquid[q];
+            acc.liquid[q] = 0.0;
+          }
           p.liquid_volume[q] += change;
         }
       }
