@@ -273,7 +273,8 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
     const M rubs = both_true(contact, greater(mat.friction, zero));
     // evaluate_pair adds the Mindlin force to the response's (viscous) tangential force.
     const V3 tangential = pick(rubs, viscous_tangential, add(viscous_tangential, mindlin));
-    const V3 spring_kept = pick(rubs, spring_old, spring_new);
+    // The spring a contact keeps; the scalar model clears it apart (gap >= 0).
+    const V3 spring_kept = both(contact, pick(rubs, spring_old, spring_new));
 
     V3 rolling{zero, zero, zero};
     const M resists = both_true(contact, greater(mat.rolling_friction, zero));
@@ -322,15 +323,13 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
     }
     // The bridge stays: no liquid moves (the scalar loop adds film - film = +0 to the buffers,
     // which changes none of them: a buffer never holds -0), and none formed now.
+    // Without a branch on contact: in a bed with bridges apart, contact and no contact follow
+    // each other in no pattern. The spring is +0 apart (masked in the lanes).
     const bool in_contact = (touching & bit) != 0;
     state.in_contact = in_contact;
+    state.ever_touched = state.ever_touched | in_contact;
     state.bridge_formed_now = false;
-    if (in_contact) {
-      state.ever_touched = true;
-      state.tangential_spring = {out[9][l], out[10][l], out[11][l]};
-    } else {
-      state.tangential_spring = {};
-    }
+    state.tangential_spring = {out[9][l], out[10][l], out[11][l]};
     const Vec3 f{out[0][l], out[1][l], out[2][l]};
     a.force[i] += f;
     a.force[j] -= f;
