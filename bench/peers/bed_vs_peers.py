@@ -65,7 +65,9 @@ particle with liquid_content 0.01) <= 1.5x the dry cost; 2 threads >= 1.8x 1 thr
 <= 500 bytes per particle (also shown: (peak - RSS before set-up) / N).
 The machine is shared: the load average before each run is printed; --repeat N runs N rounds,
 each timing every configuration once (the codes interleaved, so a slow phase of the machine hits
-all of them), and keeps each configuration's best.
+all of them), and keeps each configuration's best. The targets' ratios are, from three rounds on,
+the median of the ratios within each round (the best of each configuration can come from
+different phases of the machine; both are printed).
 
 Usage:
   python3 bench/peers/bed_vs_peers.py [--sizes 10000,100000] [--steps S] [--repeat 2]
@@ -779,17 +781,32 @@ def report(n, steps, meta, peers, pendular, check, versions, load0, args):
         if ok is False:
             fails.append(text)
 
+    def ratio(num, den):
+        """num's loop time over den's: the best of each, and the median and range of the ratios
+        within each round. A round times every configuration once, so a slow phase of the machine
+        hits both sides of a round's ratio alike, while the best of each may come from different
+        phases; with three or more rounds the verdict uses the median of the rounds' ratios."""
+        if not num or not den:
+            return None, "n/a"
+        best = num["loop_s"] / den["loop_s"]
+        rounds = sorted(a / b for a, b in zip(num["times"], den["times"]))
+        if len(rounds) < 3:
+            return best, f"{best:.2f}x (best of each)"
+        mid = len(rounds) // 2
+        median = rounds[mid] if len(rounds) % 2 else 0.5 * (rounds[mid - 1] + rounds[mid])
+        return median, (f"{median:.2f}x, median of {len(rounds)} rounds' ratios "
+                        f"({rounds[0]:.2f}-{rounds[-1]:.2f}; best of each {best:.2f}x)")
+
     lines += ["", "## Targets", ""]
     dry1, dry2 = ok_pend.get(("dry", 1)), ok_pend.get(("dry", 2))
-    x = dry1["pss_core"] / best_peer["pss_core"] if dry1 and best_peer else None
+    x, text = ratio(best_peer, dry1)  # equal N and steps: the speed ratio is the time ratio
     target(f"dry pendular >= 2x the faster peer ({best_peer['code'] if best_peer else 'n/a'}) per core",
-           f"{fmt(x, '.2f')}x", None if x is None else x >= 2)
+           text, None if x is None else x >= 2)
     for model in ("easo", "washino"):
-        wet = ok_pend.get((model, 1))
-        x = wet["loop_s"] / dry1["loop_s"] if wet and dry1 else None
-        target(f"wet ({model}) <= 1.5x the dry cost", f"{fmt(x, '.2f')}x", None if x is None else x <= 1.5)
-    x = (dry2["pss_core"] * dry2["threads"]) / dry1["pss_core"] if dry1 and dry2 else None
-    target("2 threads >= 1.8x 1 thread (dry)", f"{fmt(x, '.2f')}x", None if x is None else x >= 1.8)
+        x, text = ratio(ok_pend.get((model, 1)), dry1)
+        target(f"wet ({model}) <= 1.5x the dry cost", text, None if x is None else x <= 1.5)
+    x, text = ratio(dry1, dry2)
+    target("2 threads >= 1.8x 1 thread (dry)", text, None if x is None else x >= 1.8)
     mems = [(r["peak_rss"] / r["n"], r) for r in ok_pend.values() if r.get("peak_rss")]
     worst = max(mems, key=lambda t: t[0]) if mems else None
     extra = [(r["peak_rss"] - r["rss_before"]) / r["n"] for r in ok_pend.values()

@@ -9,9 +9,10 @@
 // contact and friction). A lane off that path (a bridge forming or rupturing, a contact without a
 // bridge, a capillary term not yet cached, a gap of exactly 0) runs evaluate_list_pair, the
 // scalar loop's own code, at its place in pair order. The transcendental functions of the path
-// (the capillary law apart, the logarithm of the tangential damping) are libm's, called lane by
-// lane, as a vector version would round differently. Every other operation is the scalar path's,
-// in its order (liquid/nase_models.hpp, liquid/viscous.hpp, contact/hertz.hpp,
+// (the capillary laws apart other than Rabinovich's, whose sine and cosine are a series; the
+// logarithm of the tangential damping) are libm's, called lane by lane, as a vector version
+// would round differently. Every other operation is the scalar path's, in its order
+// (liquid/nase_models.hpp, liquid/capillary.hpp, liquid/viscous.hpp, contact/hertz.hpp,
 // contact/friction.hpp, force/pair_kernel.hpp), so the results are the same bits.
 
 /// The model's constants as the lanes use them; each is the value the scalar expression
@@ -24,7 +25,7 @@ struct NaseLaneConstants {
   V six_pi_viscosity;              ///< 6 pi mu
   V inverse_min_separation_ratio;  ///< 1 / S_min
   V floor_shape;                   ///< the tangential damping's shape at the floor
-  V capillary_scale;               ///< -2 pi (Rabinovich in overlap)
+  V capillary_scale;               ///< -2 pi (Rabinovich)
   V surface_tension;
   V cos_contact_angle;
   V sin_contact_angle;
