@@ -235,6 +235,45 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
   return jump;
 }
 
+void FlowSimulation::update_wall_screens() {
+  wall_screens_.clear();
+  // The reach per unit radius of wall_reach (liquid/wall_liquid.hpp): 0 dry, the cut-off for
+  // easo/washino; the Davis models' reach depends on the films, so they are not screened.
+  const double reach_per_radius = std::visit(
+      [](const auto& m) -> double {
+        using M = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<M, DryModel>) {
+          return 0.0;
+        } else if constexpr (std::is_same_v<M, EasoModel> || std::is_same_v<M, WashinoModel>) {
+          return (m.params().max_separation_ratio - 1.0) * 4.0;
+        } else {
+          return -1.0;
+        }
+      },
+      model_);
+  if (reach_per_radius < 0.0) return;
+  for (const Wall& w : walls_) {
+    const auto* plane = std::get_if<PlaneWall>(&w.shape);
+    if (plane == nullptr || plane->hole_radius > 0.0) {
+      wall_screens_.clear();
+      return;
+    }
+    wall_screens_.push_back({plane->point + plane->velocity * time_, plane->normal,
+                             w.wettable ? reach_per_radius : 0.0});
+  }
+}
+
+bool FlowSimulation::may_touch_a_wall(std::size_t k) const noexcept {
+  if (wall_screens_.size() != walls_.size()) return true;
+  const Vec3& x = particles_.position[k];
+  const double r = particles_.radius[k];
+  for (const WallScreen& w : wall_screens_) {
+    // wall_gap_lower_bound >= wall_reach is add_wall_forces' skip test.
+    if (!(dot(x - w.point, w.normal) - r >= w.reach_per_radius * r)) return true;
+  }
+  return false;
+}
+
 void FlowSimulation::end_wall_links() {
   // Links not kept this evaluation end. One that still holds a bridge (the particle jumped past
   // the reach, or sits on a cylinder's axis) gives its liquid back here, in id order.
@@ -282,6 +321,7 @@ void FlowSimulation::compute_forces(bool closing_kick) {
   wall_taken_change_.resize(static_cast<std::size_t>(settings_.threads));
   for (auto& c : wall_taken_change_) c.assign(walls_.size(), 0.0);
   wall_jumps_.resize(static_cast<std::size_t>(settings_.threads));
+  update_wall_screens();
   std::visit(
       [&](const auto& model, const auto& law) {
         const auto finish = [&](std::size_t first, std::size_t last, std::size_t thread) {
@@ -289,6 +329,7 @@ void FlowSimulation::compute_forces(bool closing_kick) {
           jumps.clear();
           if (!walls_.empty()) {
             for (std::size_t q = first; q < last; ++q) {
+              if (!may_touch_a_wall(q)) continue;
               const WallJump jump =
                   add_wall_forces(q, model, law, created_[thread], wall_taken_change_[thread]);
               if (jump.happened) jumps.emplace_back(q, jump);

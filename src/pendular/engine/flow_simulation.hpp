@@ -125,6 +125,11 @@ class FlowSimulation {
                            std::vector<CreatedWallContact>& created, std::vector<double>& taken);
   void end_wall_links();
   [[nodiscard]] double compute_reach() const;
+  /// Sets wall_screens_ for this step's time (empty where some wall cannot be screened).
+  void update_wall_screens();
+  /// True unless the screens show that particle k is beyond the reach of every wall: then
+  /// add_wall_forces would find nothing.
+  [[nodiscard]] bool may_touch_a_wall(std::size_t k) const noexcept;
 
   ParticleStore particles_;
   MaterialPairTable materials_;
@@ -141,6 +146,16 @@ class FlowSimulation {
   /// Per thread, the particles of the block being finished that rebound off a wall.
   std::vector<std::vector<std::pair<std::size_t, WallJump>>> wall_jumps_;
   std::vector<double> wall_film_taken_;  ///< [wall], m^3
+  /// A plane wall (without a hole) as the finishing pass screens particles against it: the
+  /// plane's point at this step's time and the model's wall reach per unit radius, so that the
+  /// screen repeats add_wall_forces' own skip test (wall_gap_lower_bound against wall_reach) bit
+  /// for bit, without its per-particle set-up, for the bed's many particles far from any wall.
+  struct WallScreen {
+    Vec3 point;
+    Vec3 normal;
+    double reach_per_radius = 0.0;
+  };
+  std::vector<WallScreen> wall_screens_;
   std::vector<Vec3> velocity_estimate_;
   std::vector<Vec3> angular_velocity_estimate_;
   double reach_ = 0.0;
