@@ -8,7 +8,6 @@
 // (AVX-512), over a gas whose skin test triggers rebuilds.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <random>
 #include <sstream>
 #include <string>
@@ -17,10 +16,14 @@
 #include "pendular/force/dry_contact_simd.hpp"
 #include "pendular/force/list_pair_loop.hpp"
 #include "pendular/neighbor/domain.hpp"
+#include "simd_test_support.hpp"
 #include "test_support.hpp"
 
 namespace pendular {
 namespace {
+
+using testing::processor_simd;
+using testing::same_bytes;
 
 constexpr double time_step = 1e-6;
 
@@ -99,17 +102,6 @@ void evaluate(Packing& pk, DryContactSimd simd, int threads, int evaluations) {
       for (std::size_t q = 0; q < p.size(); ++q) p.position[q] += p.velocity[q] * time_step;
   }
   set_dry_contact_simd_limit(DryContactSimd::avx512);
-}
-
-template <class T>
-bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
-/// The instruction set the processor gives the kernel (none under PENDULAR_SIMD=0).
-DryContactSimd processor_simd() {
-  set_dry_contact_simd_limit(DryContactSimd::avx512);
-  return dry_contact_simd();
 }
 
 void expect_kernel_matches_scalar_loop(DryContactSimd simd, bool two_materials, int threads) {

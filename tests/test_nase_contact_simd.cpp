@@ -6,7 +6,6 @@
 // `pendular run` of the wet bed example gives the same files with the kernel and without.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <random>
 #include <sstream>
 #include <string>
@@ -16,10 +15,14 @@
 #include "pendular/force/list_pair_loop.hpp"
 #include "pendular/force/nase_contact_simd.hpp"
 #include "pendular/neighbor/domain.hpp"
+#include "simd_test_support.hpp"
 #include "test_support.hpp"
 
 namespace pendular {
 namespace {
+
+using testing::processor_simd;
+using testing::same_bytes;
 
 constexpr double time_step = 1e-6;
 constexpr double reach = 1.2e-4;  ///< beyond every bridge's rupture distance here
@@ -102,16 +105,6 @@ std::uint64_t evaluate(const Model& model, WetPacking& pk, DryContactSimd simd, 
   }
   set_dry_contact_simd_limit(DryContactSimd::avx512);
   return scratch.shortages;
-}
-
-template <class T>
-bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
-DryContactSimd processor_simd() {
-  set_dry_contact_simd_limit(DryContactSimd::avx512);
-  return dry_contact_simd();
 }
 
 template <class Model>

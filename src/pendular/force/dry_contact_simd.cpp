@@ -16,7 +16,7 @@ namespace {
 std::atomic<DryContactSimd> simd_limit{DryContactSimd::avx512};
 
 /// PENDULAR_SIMD=0 switches the kernel off, PENDULAR_SIMD=avx2 keeps it to AVX2.
-DryContactSimd environment_limit() noexcept {
+[[maybe_unused]] DryContactSimd environment_limit() noexcept {
   const char* value = std::getenv("PENDULAR_SIMD");
   if (value == nullptr) return DryContactSimd::avx512;
   if (std::strcmp(value, "0") == 0) return DryContactSimd::none;
@@ -40,40 +40,10 @@ DryContactSimd processor_level() noexcept {
   return DryContactSimd::none;
 }
 
-// The two instruction sets' kernels: the same stages over each set's lane operations. Each
-// function with vector code carries its set's target attribute; neither allows "fma".
-namespace avx2_lanes {
-#define PENDULAR_LANES_INLINE __attribute__((target("avx2"), always_inline)) inline
-#define PENDULAR_LANES_TARGET __attribute__((target("avx2")))
-#include "pendular/force/simd/lane_ops_avx2.inc"
-// The stages after the operations they use:
-#include "pendular/force/simd/pair_stages.inc"
-// The kernel after the stages it shares:
-#include "pendular/force/simd/dry_contact_stages.inc"
-#undef PENDULAR_LANES_INLINE
-#undef PENDULAR_LANES_TARGET
-}  // namespace avx2_lanes
-
-// GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd(), which -Wmaybe-uninitialized
-// takes for an uninitialised read (a false positive in the compiler's own header).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-namespace avx512_lanes {
-#define PENDULAR_LANES_INLINE __attribute__((target("avx512f"), always_inline)) inline
-#define PENDULAR_LANES_TARGET __attribute__((target("avx512f")))
-#include "pendular/force/simd/lane_ops_avx512.inc"
-// The stages after the operations they use:
-#include "pendular/force/simd/pair_stages.inc"
-// The kernel after the stages it shares:
-#include "pendular/force/simd/dry_contact_stages.inc"
-#undef PENDULAR_LANES_INLINE
-#undef PENDULAR_LANES_TARGET
-}  // namespace avx512_lanes
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+// The two instruction sets' kernels: the same stages over each set's lane operations.
+#define PENDULAR_KERNEL_STAGES "pendular/force/simd/dry_contact_stages.inc"
+#include "pendular/force/simd/each_instruction_set.inc"
+#undef PENDULAR_KERNEL_STAGES
 
 }  // namespace
 

@@ -19,39 +19,10 @@ namespace pendular {
 
 namespace {
 
-// The two instruction sets' kernels, as in dry_contact_simd.cpp: the same stages over each
-// set's lane operations, each function with vector code carrying its set's target attribute.
-namespace avx2_lanes {
-#define PENDULAR_LANES_INLINE __attribute__((target("avx2"), always_inline)) inline
-#define PENDULAR_LANES_TARGET __attribute__((target("avx2")))
-#include "pendular/force/simd/lane_ops_avx2.inc"
-// The stages after the operations they use:
-#include "pendular/force/simd/pair_stages.inc"
-// The kernel after the stages it shares:
-#include "pendular/force/simd/nase_contact_stages.inc"
-#undef PENDULAR_LANES_INLINE
-#undef PENDULAR_LANES_TARGET
-}  // namespace avx2_lanes
-
-// GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd() (see dry_contact_simd.cpp).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-namespace avx512_lanes {
-#define PENDULAR_LANES_INLINE __attribute__((target("avx512f"), always_inline)) inline
-#define PENDULAR_LANES_TARGET __attribute__((target("avx512f")))
-#include "pendular/force/simd/lane_ops_avx512.inc"
-// The stages after the operations they use:
-#include "pendular/force/simd/pair_stages.inc"
-// The kernel after the stages it shares:
-#include "pendular/force/simd/nase_contact_stages.inc"
-#undef PENDULAR_LANES_INLINE
-#undef PENDULAR_LANES_TARGET
-}  // namespace avx512_lanes
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+// The two instruction sets' kernels: the same stages over each set's lane operations.
+#define PENDULAR_KERNEL_STAGES "pendular/force/simd/nase_contact_stages.inc"
+#include "pendular/force/simd/each_instruction_set.inc"
+#undef PENDULAR_KERNEL_STAGES
 
 template <class Model>
 void accumulate(const Model& model, const WetContactArrays& a, std::size_t begin,

@@ -1,5 +1,5 @@
 // Lane operations of the contact kernels for AVX2: four doubles per vector, compare masks held
-// in vectors. Included by dry_contact_simd.cpp and nase_contact_simd.cpp inside a namespace,
+// in vectors. Included by each_instruction_set.inc inside a namespace of its own,
 // after PENDULAR_LANES_INLINE (target "avx2", always_inline) is defined; the kernels' stages
 // (pair_stages.inc and the kernels' own) are written in these terms.
 // No "fma" in the target: the compiler must not fuse a product into a sum, or the lanes would

@@ -1,9 +1,8 @@
 // Lane operations of the contact kernels for AVX-512F: eight doubles per vector, compare
-// results in mask registers. Included by dry_contact_simd.cpp and nase_contact_simd.cpp inside a
-// namespace, after PENDULAR_LANES_INLINE (target "avx512f", always_inline) is defined; the
-// kernels' stages (pair_stages.inc and the kernels' own) are
-// written in these terms. The operations round as the AVX2 ones and the scalar path (IEEE
-// square root and division, no fused multiply-add).
+// results in mask registers. Included by each_instruction_set.inc inside a namespace of its own,
+// after PENDULAR_LANES_INLINE (target "avx512f", always_inline) is defined; the kernels' stages
+// (pair_stages.inc and the kernels' own) are written in these terms. The operations round as
+// the AVX2 ones and the scalar path (IEEE square root and division, no fused multiply-add).
 
 constexpr std::size_t lanes = 8;
 using V = __m512d;
