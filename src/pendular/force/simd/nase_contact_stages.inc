@@ -161,26 +161,10 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
 
   alignas(64) double out[12][lanes];
   if (steady != 0) {
-    const V3 normal = load(s.normal, first);
-    const V contact_root = load(s.contact_root + first);
-    const V contact_root_mass = load(s.contact_root_mass + first);
     const V approach_speed = load(s.approach_speed + first);
     const V3 sliding = load(s.sliding, first);
-    const V lever_i = load(s.lever_i + first);
-    const V lever_j = load(s.lever_j + first);
     const V effective_radius = load(s.effective_radius + first);
     const M acts = mask_of(liquid_acts);
-
-    LaneMaterial per_lane;
-    if (uniform == nullptr) {
-      const PairMaterial* m[lanes];
-      for (std::size_t l = 0; l < lanes; ++l) {
-        m[l] = &a.materials[a.material[s.i[first + l]] * a.material_count +
-                            a.material[s.j[first + l]]];
-      }
-      per_lane = lane_material(m);
-    }
-    const LaneMaterial& mat = uniform != nullptr ? *uniform : per_lane;
 
     // add_bridge_forces. Viscous: the Nase force above the floor S_min r_eff, apart; at the
     // floor, in overlap too, 6 pi mu r_eff u / S_min.
@@ -245,60 +229,13 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
     const V tangential_damping = mul(mul(c.six_pi_viscosity, effective_radius), load(shape_of));
     const V3 viscous_tangential = both(acts, scale(sliding, negate(tangential_damping)));
 
-    // HertzContact::normal_force while the solids overlap.
-    const V spring_force = mul(mul(mat.normal_stiffness_scale, contact_root), overlap);
-    const V damping_force = mul(mul(mat.hertz_damping_scale, contact_root_mass), approach_speed);
-    const V normal_force = both(contact, add(spring_force, damping_force));
-    const V normal_magnitude = magnitude(normal_force);
-
-    // mindlin_tangential_force where friction > 0 and the solids overlap, as the dry kernel.
-    const Vec3* spring_at[lanes];
-    for (std::size_t l = 0; l < lanes; ++l)
-      spring_at[l] = &a.state[s.slot[first + l]].tangential_spring;
-    const V3 spring_old = gather(spring_at);
-    const V3 spring_turned = sub(spring_old, scale(normal, dot(spring_old, normal)));
-    const V3 spring = add(spring_turned, scale(sliding, broadcast(a.time_step)));
-    const V stiffness = mul(mat.tangential_stiffness_scale, contact_root);
-    const V3 elastic = scale(spring, negate(stiffness));
-    const V limit = mul(mat.friction, normal_magnitude);
-    const V squared = dot(elastic, elastic);
-    const M slips = greater(squared, mul(limit, limit));
-    const V mindlin_damping = mul(mat.mindlin_damping_scale, contact_root_mass);
-    V3 mindlin = sub(elastic, scale(sliding, mindlin_damping));
-    V3 spring_new = spring;
-    if (lane_bits(slips) != 0) {
-      const V coulomb_scale = div(limit, root(squared));
-      mindlin = pick(slips, mindlin, scale(elastic, coulomb_scale));
-      spring_new = pick(slips, spring, scale(spring, coulomb_scale));
-    }
-    const M rubs = both_true(contact, greater(mat.friction, zero));
-    // evaluate_pair adds the Mindlin force to the response's (viscous) tangential force.
-    const V3 tangential = pick(rubs, viscous_tangential, add(viscous_tangential, mindlin));
-    // The spring a contact keeps; the scalar model clears it apart (gap >= 0).
-    const V3 spring_kept = both(contact, pick(rubs, spring_old, spring_new));
-
-    V3 rolling{zero, zero, zero};
-    const M resists = both_true(contact, greater(mat.rolling_friction, zero));
-    if (lane_bits(resists) != 0) {
-      const V3 relative_spin =
-          sub(gather(a.angular_velocity, s.i + first), gather(a.angular_velocity, s.j + first));
-      const V spin = root(dot(relative_spin, relative_spin));
-      const V rolling_scale =
-          div(mul(mul(negate(mat.rolling_friction), normal_magnitude), effective_radius), spin);
-      const M rolls = both_true(resists, differs(spin, zero));
-      rolling = both(rolls, scale(relative_spin, rolling_scale));
-    }
-
+    // The solid contact adds the Mindlin force to the response's (viscous) tangential force;
+    // the scalar model clears the spring apart (gap >= 0).
+    const SolidContactLanes solid =
+        solid_contact_lanes(a, s, first, lane_material(a, s, first, uniform), viscous_tangential);
     // pair_forces: the normal total is contact + viscous + capillary.
-    const V normal_total = add(add(normal_force, viscous), capillary);
-    const V3 on_i = sub(tangential, scale(normal, normal_total));
-    const V3 arm_cross_force = cross(normal, tangential);
-    const V3 torque_i = add(scale(arm_cross_force, lever_i), rolling);
-    const V3 torque_j = sub(scale(arm_cross_force, lever_j), rolling);
-    const V* parts[12] = {&on_i.x,     &on_i.y,        &on_i.z,        &torque_i.x,
-                          &torque_i.y, &torque_i.z,    &torque_j.x,    &torque_j.y,
-                          &torque_j.z, &spring_kept.x, &spring_kept.y, &spring_kept.z};
-    for (std::size_t part = 0; part < 12; ++part) store(out[part], *parts[part]);
+    store_pair_forces(s, first, add(add(solid.normal_force, viscous), capillary), solid.tangential,
+                      solid.rolling, both(contact, solid.spring_kept), out);
   }
 
   // Pair states and the scatter, in pair order as the scalar loop.

@@ -1,11 +1,12 @@
 // The stages that the contact kernels share, written once in the lane operations of
 // lane_ops_avx2.inc or lane_ops_avx512.inc (V, M, lanes, add, pick, gather, ...), which the
 // includer has included just before, inside the same namespace: the filter of a block of list
-// pairs, the staged pairs and their geometry. PENDULAR_LANES_INLINE carries that instruction
-// set's target attribute.
+// pairs, the staged pairs and their geometry, the solid contact (Hertz, Mindlin, rolling) and
+// the pair forces. PENDULAR_LANES_INLINE carries that instruction set's target attribute.
 //
-// Every operation is the scalar path's, in its order (contact/pair_geometry.hpp), so the results
-// are the same bits.
+// Every operation is the scalar path's, in its order (contact/pair_geometry.hpp,
+// contact/hertz.hpp, contact/friction.hpp, force/pair_kernel.hpp), so the results are the same
+// bits.
 
 /// Pairs filtered per block before the vector stages: long enough that the stages' vector loads
 /// find the filter's scalar stores already written back.
@@ -167,6 +168,103 @@ PENDULAR_LANES_INLINE void geometry_lanes(const DryContactArrays& a, StagedPairs
   store(s.lever_i + first, lever_i);
   store(s.lever_j + first, lever_j);
   store(s.effective_radius + first, effective_radius);
+}
+
+/// The lanes' material constants: the shared ones, or each lane's pair of materials.
+PENDULAR_LANES_INLINE LaneMaterial lane_material(const DryContactArrays& a, const StagedPairs& s,
+                                                 std::size_t first, const LaneMaterial* uniform) {
+  if (uniform != nullptr) return *uniform;
+  const PairMaterial* m[lanes];
+  for (std::size_t l = 0; l < lanes; ++l) {
+    m[l] = &a.materials[a.material[s.i[first + l]] * a.material_count + a.material[s.j[first + l]]];
+  }
+  return lane_material(m);
+}
+
+/// What the solid contact of the lanes gives (contact/hertz.hpp, contact/friction.hpp).
+struct SolidContactLanes {
+  V normal_force;  ///< HertzContact::normal_force, +0 apart
+  V3 tangential;   ///< the response's tangential force, plus Mindlin's where it acts
+  V3 spring_kept;  ///< the Mindlin spring after the step (the old one where no friction acts)
+  V3 rolling;      ///< rolling_resistance_torque, +0 where it does not act
+};
+
+/// evaluate_pair's solid part for the staged pairs from `first`: the Hertz force, the Mindlin
+/// force added to `response_tangential` where friction > 0 and the solids overlap, and the
+/// rolling torque where mu_r > 0, the solids overlap and the spins differ.
+PENDULAR_LANES_INLINE SolidContactLanes solid_contact_lanes(const DryContactArrays& a,
+                                                            const StagedPairs& s, std::size_t first,
+                                                            const LaneMaterial& mat,
+                                                            const V3& response_tangential) {
+  const V zero = zeros();
+  const V3 normal = load(s.normal, first);
+  const V overlap = load(s.overlap + first);
+  const M contact = greater(overlap, zero);  // gap < 0
+  const V contact_root = load(s.contact_root + first);
+  const V contact_root_mass = load(s.contact_root_mass + first);
+  const V approach_speed = load(s.approach_speed + first);
+  const V3 sliding = load(s.sliding, first);
+  SolidContactLanes out;
+
+  const V spring_force = mul(mul(mat.normal_stiffness_scale, contact_root), overlap);
+  const V damping_force = mul(mul(mat.hertz_damping_scale, contact_root_mass), approach_speed);
+  out.normal_force = both(contact, add(spring_force, damping_force));
+  const V normal_magnitude = magnitude(out.normal_force);
+
+  const Vec3* spring_at[lanes];
+  for (std::size_t l = 0; l < lanes; ++l)
+    spring_at[l] = &a.state[s.slot[first + l]].tangential_spring;
+  const V3 spring_old = gather(spring_at);
+  const V3 spring_turned = sub(spring_old, scale(normal, dot(spring_old, normal)));
+  const V3 spring = add(spring_turned, scale(sliding, broadcast(a.time_step)));
+  const V stiffness = mul(mat.tangential_stiffness_scale, contact_root);
+  const V3 elastic = scale(spring, negate(stiffness));
+  const V limit = mul(mat.friction, normal_magnitude);
+  const V squared = dot(elastic, elastic);
+  const M slips = greater(squared, mul(limit, limit));
+  const V tangential_damping = mul(mat.mindlin_damping_scale, contact_root_mass);
+  V3 mindlin = sub(elastic, scale(sliding, tangential_damping));
+  V3 spring_new = spring;
+  if (lane_bits(slips) != 0) {  // the Coulomb branch's root and division only if used
+    const V coulomb_scale = div(limit, root(squared));
+    mindlin = pick(slips, mindlin, scale(elastic, coulomb_scale));
+    spring_new = pick(slips, spring, scale(spring, coulomb_scale));
+  }
+  const M rubs = both_true(contact, greater(mat.friction, zero));
+  out.tangential = pick(rubs, response_tangential, add(response_tangential, mindlin));
+  out.spring_kept = pick(rubs, spring_old, spring_new);
+
+  out.rolling = V3{zero, zero, zero};
+  const M resists = both_true(contact, greater(mat.rolling_friction, zero));
+  if (lane_bits(resists) != 0) {
+    const V3 relative_spin =
+        sub(gather(a.angular_velocity, s.i + first), gather(a.angular_velocity, s.j + first));
+    const V spin = root(dot(relative_spin, relative_spin));
+    const V rolling_scale = div(
+        mul(mul(negate(mat.rolling_friction), normal_magnitude), load(s.effective_radius + first)),
+        spin);
+    const M rolls = both_true(resists, differs(spin, zero));
+    out.rolling = both(rolls, scale(relative_spin, rolling_scale));
+  }
+  return out;
+}
+
+/// pair_forces of the staged pairs from `first` with the given normal total (contact + viscous +
+/// capillary): out[0..2] the force on i, out[3..5] and out[6..8] the torques on i and j, and
+/// out[9..11] `spring`, the spring each pair keeps.
+PENDULAR_LANES_INLINE void store_pair_forces(const StagedPairs& s, std::size_t first,
+                                             V normal_total, const V3& tangential,
+                                             const V3& rolling, const V3& spring,
+                                             double (&out)[12][lanes]) {
+  const V3 normal = load(s.normal, first);
+  const V3 on_i = sub(tangential, scale(normal, normal_total));
+  const V3 arm_cross_force = cross(normal, tangential);
+  const V3 torque_i = add(scale(arm_cross_force, load(s.lever_i + first)), rolling);
+  const V3 torque_j = sub(scale(arm_cross_force, load(s.lever_j + first)), rolling);
+  const V* parts[12] = {&on_i.x,     &on_i.y,     &on_i.z,     &torque_i.x,
+                        &torque_i.y, &torque_i.z, &torque_j.x, &torque_j.y,
+                        &torque_j.z, &spring.x,   &spring.y,   &spring.z};
+  for (std::size_t c = 0; c < 12; ++c) store(out[c], *parts[c]);
 }
 
 /// Stage 1, the scalar loop's filter unchanged, for list pairs [block_start, block_end): a pair
