@@ -237,15 +237,11 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
 
 void FlowSimulation::update_wall_screens() {
   wall_screens_.clear();
-  // The reach per unit radius of wall_reach (liquid/wall_liquid.hpp): 0 dry, the cut-off for
-  // easo/washino; the Davis models' reach depends on the films, so they are not screened.
+  // The Davis models' wall reach depends on the films: they are not screened.
   const double reach_per_radius = std::visit(
       [](const auto& m) -> double {
-        using M = std::decay_t<decltype(m)>;
-        if constexpr (std::is_same_v<M, DryModel>) {
-          return 0.0;
-        } else if constexpr (std::is_same_v<M, EasoModel> || std::is_same_v<M, WashinoModel>) {
-          return (m.params().max_separation_ratio - 1.0) * 4.0;
+        if constexpr (requires { wall_reach_per_radius(m); }) {
+          return wall_reach_per_radius(m);
         } else {
           return -1.0;
         }
@@ -258,8 +254,8 @@ void FlowSimulation::update_wall_screens() {
       wall_screens_.clear();
       return;
     }
-    wall_screens_.push_back({plane->point + plane->velocity * time_, plane->normal,
-                             w.wettable ? reach_per_radius : 0.0});
+    wall_screens_.push_back(
+        {plane_point_at(*plane, time_), plane->normal, w.wettable ? reach_per_radius : 0.0});
   }
 }
 
@@ -268,8 +264,8 @@ bool FlowSimulation::may_touch_a_wall(std::size_t k) const noexcept {
   const Vec3& x = particles_.position[k];
   const double r = particles_.radius[k];
   for (const WallScreen& w : wall_screens_) {
-    // wall_gap_lower_bound >= wall_reach is add_wall_forces' skip test.
-    if (!(dot(x - w.point, w.normal) - r >= w.reach_per_radius * r)) return true;
+    // add_wall_forces' skip test: wall_gap_lower_bound >= wall_reach.
+    if (!(plane_height(w.point, w.normal, x) - r >= w.reach_per_radius * r)) return true;
   }
   return false;
 }

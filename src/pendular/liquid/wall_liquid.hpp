@@ -62,6 +62,12 @@ inline double wall_reach(const DryModel&, double /*radius*/, const WallLiquid&) 
   return 0.0;
 }
 
+/// wall_reach / radius where it depends on the radius alone (dry, easo, washino): the finishing
+/// pass screens whole beds with it (engine/flow_simulation.cpp).
+inline double wall_reach_per_radius(const DryModel&) noexcept {
+  return 0.0;
+}
+
 inline PairResponse wall_liquid_response(const DryModel&, const PairGeometry& g,
                                          const PairMaterial&, WallLiquidState&, WallLiquid&,
                                          double /*dt*/) noexcept {
@@ -73,8 +79,13 @@ inline PairResponse wall_liquid_response(const DryModel&, const PairGeometry& g,
 // --- easo, washino: a bridge to the wall ---
 
 template <BridgeOnset Onset>
+double wall_reach_per_radius(const NaseBridgeModel<Onset>& model) noexcept {
+  return (model.params().max_separation_ratio - 1.0) * 4.0;  // the cut-off bounds d_rup
+}
+
+template <BridgeOnset Onset>
 double wall_reach(const NaseBridgeModel<Onset>& model, double radius, const WallLiquid&) noexcept {
-  return (model.params().max_separation_ratio - 1.0) * 4.0 * radius;  // the cut-off bounds d_rup
+  return wall_reach_per_radius(model) * radius;
 }
 
 template <BridgeOnset Onset>

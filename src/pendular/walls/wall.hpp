@@ -68,6 +68,16 @@ struct WallContactGeometry {
 std::optional<WallContactGeometry> wall_contact(const WallShape& wall, const Vec3& x, double r,
                                                 double t) noexcept;
 
+/// The plane's point at time t (it translates with `velocity`).
+inline Vec3 plane_point_at(const PlaneWall& plane, double t) noexcept {
+  return plane.point + plane.velocity * t;
+}
+
+/// Signed distance of x from the plane through `point` with unit `normal`.
+inline double plane_height(const Vec3& point, const Vec3& normal, const Vec3& x) noexcept {
+  return dot(x - point, normal);
+}
+
 /// A lower bound of wall_contact(wall, x, r, t)->gap, cheap enough for every particle in every
 /// step: a wall is skipped when even the bound is beyond its reach. Exact for a plate without a
 /// hole; over a hole the nearest rim point is farther than the plane. Cylinders: -infinity
@@ -75,7 +85,7 @@ std::optional<WallContactGeometry> wall_contact(const WallShape& wall, const Vec
 inline double wall_gap_lower_bound(const WallShape& wall, const Vec3& x, double r,
                                    double t) noexcept {
   if (const auto* plane = std::get_if<PlaneWall>(&wall)) {
-    const double height = dot(x - (plane->point + plane->velocity * t), plane->normal);
+    const double height = plane_height(plane_point_at(*plane, t), plane->normal, x);
     return (plane->hole_radius > 0.0 ? std::abs(height) : height) - r;
   }
   return -std::numeric_limits<double>::infinity();
