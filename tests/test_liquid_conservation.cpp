@@ -203,22 +203,26 @@ TEST(FlowLiquid, EasoShearedBedConservesLiquid) {
 
 // Shortage sharing runs in pair order: a fixed thread count repeats bit for bit, and 1 and 2
 // threads (the bed has > 4096 pairs, so two threads really run) make the same shortage decisions
-// with films equal to round-off.
+// with films equal to round-off; the wall bridges' liquid (summed per finish block) repeats too.
 TEST(FlowLiquid, ShortageSharingIsDeterministicAcrossThreads) {
   const ModelSelection m = wet("washino", 0.4);
   FlowSimulation one = sheared_bed(m, 1);
   FlowSimulation two = sheared_bed(m, 2);
   FlowSimulation two_again = sheared_bed(m, 2);
   ASSERT_GT(one.neighbors().pair_count(), parallel_pair_threshold);
+  const double film = 0.01 * sphere_volume(radius);
   for (int k = 0; k < 200; ++k) {
     one.step();
     two.step();
     two_again.step();
   }
   ASSERT_GT(one.liquid_shortages(), 0U);
+  ASSERT_GT(two.statistics().wall_bridges, 0U);
+  EXPECT_EQ(two.statistics().wall_film_taken, two_again.statistics().wall_film_taken);
+  EXPECT_NEAR(one.statistics().wall_film_taken, two.statistics().wall_film_taken,
+              1e-12 * film * static_cast<double>(one.particles().size()));
   EXPECT_EQ(one.liquid_shortages(), two.liquid_shortages());
   EXPECT_EQ(two.liquid_shortages(), two_again.liquid_shortages());
-  const double film = 0.01 * sphere_volume(radius);
   const ParticleStore& a = one.particles();
   const ParticleStore& b = two.particles();
   const ParticleStore& c = two_again.particles();

@@ -230,8 +230,11 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
     r.corrupt();
   list.state.reserve(state_count);
   for (std::uint64_t k = 0; k < state_count; ++k) list.state.push_back(r.state());
+  // The pair loop relies on the build's order: firsts increasing, each below its second.
   for (std::size_t k = 0; k < state_count; ++k)
-    if (list.pair_i[k] >= n || list.pair_j[k] >= n || list.pair_shift[k] >= 27) r.corrupt();
+    if (list.pair_i[k] >= n || list.pair_j[k] >= n || list.pair_shift[k] >= 27 ||
+        list.pair_i[k] >= list.pair_j[k] || (k > 0 && list.pair_i[k] < list.pair_i[k - 1]))
+      r.corrupt();
   list.position_at_build = r.array<std::array<float, 3>>();
   list.build_origin = r.value<Vec3>();
   for (Vec3& s : list.shifts) s = r.value<Vec3>();

@@ -165,7 +165,7 @@ template <class Model, ContactLaw Law>
 FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Model& model,
                                                          const Law& law,
                                                          std::vector<CreatedWallContact>& created,
-                                                         std::vector<double>& taken) {
+                                                         std::span<double> taken) {
   ParticleStore& p = particles_;
   WallJump jump;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
@@ -314,8 +314,10 @@ void FlowSimulation::compute_forces(bool closing_kick) {
   const bool vectorised = verlet_passes_simd_available();
   created_.resize(static_cast<std::size_t>(settings_.threads));
   for (auto& c : created_) c.clear();
-  wall_taken_change_.resize(static_cast<std::size_t>(settings_.threads));
-  for (auto& c : wall_taken_change_) c.assign(walls_.size(), 0.0);
+  // Per finish block, not per thread: the sums below then do not depend on which thread
+  // finished which block, nor on the thread count.
+  const std::size_t finish_blocks = (p.size() + finish_block - 1) / finish_block;
+  wall_taken_change_.assign(walls_.empty() ? 0 : finish_blocks * walls_.size(), 0.0);
   wall_jumps_.resize(static_cast<std::size_t>(settings_.threads));
   update_wall_screens();
   std::visit(
@@ -326,8 +328,10 @@ void FlowSimulation::compute_forces(bool closing_kick) {
           if (!walls_.empty()) {
             for (std::size_t q = first; q < last; ++q) {
               if (!may_touch_a_wall(q)) continue;
-              const WallJump jump =
-                  add_wall_forces(q, model, law, created_[thread], wall_taken_change_[thread]);
+              const WallJump jump = add_wall_forces(
+                  q, model, law, created_[thread],
+                  std::span(wall_taken_change_)
+                      .subspan(first / finish_block * walls_.size(), walls_.size()));
               if (jump.happened) jumps.emplace_back(q, jump);
             }
           }
@@ -347,8 +351,9 @@ void FlowSimulation::compute_forces(bool closing_kick) {
   // New contacts enter and ended ones leave the maps outside the parallel loop.
   for (auto& per_thread : created_)
     for (const CreatedWallContact& c : per_thread) wall_states_[c.wall].emplace(c.id, c.state);
-  for (const auto& per_thread : wall_taken_change_)  // thread order: reproducible sums
-    for (std::size_t w = 0; w < walls_.size(); ++w) wall_film_taken_[w] += per_thread[w];
+  for (std::size_t b = 0; b < finish_blocks; ++b)  // block order: reproducible sums
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+      wall_film_taken_[w] += wall_taken_change_[b * walls_.size() + w];
   end_wall_links();
 }
 

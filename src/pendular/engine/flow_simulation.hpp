@@ -5,6 +5,7 @@
 // particle moved more than half the skin), forces at the predicted velocities, half kick.
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -122,7 +123,7 @@ class FlowSimulation {
   };
   template <class Model, ContactLaw Law>
   WallJump add_wall_forces(std::size_t k, const Model& model, const Law& law,
-                           std::vector<CreatedWallContact>& created, std::vector<double>& taken);
+                           std::vector<CreatedWallContact>& created, std::span<double> taken);
   void end_wall_links();
   [[nodiscard]] double compute_reach() const;
   /// Sets wall_screens_ for this step's time (empty where some wall cannot be screened).
@@ -142,7 +143,7 @@ class FlowSimulation {
   VerletList list_;
   ListLoopScratch scratch_;
   std::vector<std::vector<CreatedWallContact>> created_;  ///< per thread, this evaluation
-  std::vector<std::vector<double>> wall_taken_change_;    ///< [thread][wall], this evaluation
+  std::vector<double> wall_taken_change_;                 ///< [finish block][wall], this evaluation
   /// Per thread, the particles of the block being finished that rebound off a wall.
   std::vector<std::vector<std::pair<std::size_t, WallJump>>> wall_jumps_;
   std::vector<double> wall_film_taken_;  ///< [wall], m^3

@@ -35,8 +35,11 @@ struct DryContactArrays {
   std::size_t material_count = 0;
   double time_step = 0.0;
   double reach = 0.0;  ///< gap beyond which a pair without history is skipped
+  /// The thread's accumulators: force[q - first_slot] and torque[q - first_slot] for slot q
+  /// (a thread's buffer covers only the slots that another thread may add to as well).
   Vec3* force = nullptr;
   Vec3* torque = nullptr;
+  std::size_t first_slot = 0;
 };
 
 /// The instruction sets of the vectorised kernel, in order.

@@ -38,9 +38,12 @@ template <class Model>
 
 /// Where one thread's pairs add what they produce.
 struct ListPairSinks {
+  /// Slot q's force, torque and film change are at [q - first_slot] (a thread's buffers cover
+  /// only the slots that another thread may add to as well).
   Vec3* force = nullptr;
   Vec3* torque = nullptr;
   double* liquid_change = nullptr;  ///< film changes (m^3); null for a dry run
+  std::size_t first_slot = 0;
   std::size_t* formed = nullptr;    ///< bridges formed in this evaluation
   std::vector<PendingImpulse>* impulses = nullptr;
 };
@@ -62,13 +65,13 @@ template <class Model, ContactLaw Law>
   const PairResponse r =
       evaluate_pair(model, law, g, m, state, liquid, relative_spin, dt, rolling_torque);
   const PairForces f = pair_forces(g, r, rolling_torque);
-  out.force[i] += f.on_i;
-  out.force[j] -= f.on_i;
-  out.torque[i] += f.torque_i;
-  out.torque[j] += f.torque_j;
+  out.force[i - out.first_slot] += f.on_i;
+  out.force[j - out.first_slot] -= f.on_i;
+  out.torque[i - out.first_slot] += f.torque_i;
+  out.torque[j - out.first_slot] += f.torque_j;
   if (out.liquid_change != nullptr) {
-    out.liquid_change[i] += film_i - film[i];
-    out.liquid_change[j] += film_j - film[j];
+    out.liquid_change[i - out.first_slot] += film_i - film[i];
+    out.liquid_change[j - out.first_slot] += film_j - film[j];
     state.bridge_formed_now = state.bridge_formed && !had_bridge;
     if (state.bridge_formed_now) ++*out.formed;
   }

@@ -46,15 +46,19 @@ inline constexpr std::size_t parallel_pair_threshold = 4096;
 inline constexpr std::size_t parallel_particle_threshold = 8192;
 /// Pairs whose geometry is computed ahead of their force laws (see the loop).
 inline constexpr std::size_t pair_block = 16;
-/// Most particles per call of the loop's `finish`.
+/// Particles per call of the loop's `finish` (the last block may hold fewer); block b holds
+/// the particles [b finish_block, (b + 1) finish_block).
 inline constexpr std::size_t finish_block = 64;
 
-/// Per-thread accumulators of the threads other than the first. Zero between evaluations: the
-/// summation after the pairs empties them as it reads them.
+/// Accumulators of a thread other than the first, for the particles [first, first + count)
+/// (see the loop: the slots an earlier thread may add to as well); element q - first is slot
+/// q's. Zero between evaluations: the summation after the pairs empties them as it reads them.
 struct ThreadAccumulators {
   std::vector<Vec3> force;
   std::vector<Vec3> torque;
   std::vector<double> liquid;  ///< film changes (m^3)
+  std::size_t first = 0;
+  std::size_t count = 0;
 };
 
 /// A bridge formed in the loop: what it took from each film (the exact amounts the film-change
@@ -97,7 +101,8 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
                               ListLoopScratch& scratch, Shares&& shares) {
   const auto film_change = [&](std::size_t q) {
     double change = scratch.liquid[q];
-    for (const ThreadAccumulators& acc : scratch.threads) change += acc.liquid[q];
+    for (const ThreadAccumulators& acc : scratch.threads)
+      if (q - acc.first < acc.count) change += acc.liquid[q - acc.first];
     return change;
   };
   std::vector<bool>& short_of_liquid = scratch.short_of_liquid;  // reused: no allocation per step
@@ -150,7 +155,8 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
         }
         // The buffers then sum to exactly -film: the film ends at 0, never below.
         scratch.liquid[q] = -film[q];
-        for (ThreadAccumulators& acc : scratch.threads) acc.liquid[q] = 0.0;
+        for (ThreadAccumulators& acc : scratch.threads)
+          if (q - acc.first < acc.count) acc.liquid[q - acc.first] = 0.0;
         ++scratch.shortages;
       }
     }
@@ -165,9 +171,10 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
 
 /// Adds every candidate pair's forces to the store. `reach` is the gap beyond which a pair
 /// without history is skipped without computing its geometry. `finish(first, last, t)` runs on
-/// thread t for the particles [first, last), at most finish_block of them, once all pair forces
-/// on them are summed (walls, the closing half kick: one pass over the particles instead of
-/// three); every particle is in exactly one call.
+/// thread t for the particles [first, last) of one finish block, once all pair forces on them
+/// are summed (walls, the closing half kick: one pass over the particles instead of three);
+/// every particle is in exactly one call. Which thread finishes a block depends on the thread
+/// count: sums that must not depend on it are kept per block.
 template <class Model, ContactLaw Law, class Finish>
 void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleStore& p,
                                  const std::vector<Vec3>& velocity,
@@ -205,90 +212,118 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
 #pragma omp parallel num_threads(team)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    Vec3* force = p.force.data();
-    Vec3* torque = p.torque.data();
-    double* liquid_change = wet ? scratch.liquid.data() : nullptr;
-    if (t > 0) {
-      ThreadAccumulators& acc = scratch.threads[t - 1];
-      if (acc.force.size() != n) {
-        acc.force.assign(n, Vec3{});
-        acc.torque.assign(n, Vec3{});
-      }
-      if (wet && acc.liquid.size() != n) acc.liquid.assign(n, 0.0);
-      force = acc.force.data();
-      torque = acc.torque.data();
-      liquid_change = wet ? acc.liquid.data() : nullptr;
-    }
     std::vector<PendingImpulse>& impulses = scratch.impulses[t];
     impulses.clear();
-    const ListPairSinks sinks{force, torque, liquid_change, &scratch.formed[t], &impulses};
 
     // Thread t takes one contiguous range of pairs, increasing with t: the rebound and
     // formation lists then hold their pairs in list order.
     const auto team_size = static_cast<std::size_t>(team);
     const std::size_t begin = pairs * t / team_size;
     const std::size_t end = pairs * (t + 1) / team_size;
-    if (vectorised) {
-      const auto& arrays = list.snapshot();
-      const DryContactArrays contact{p.position.data(),
-                                     velocity.data(),
-                                     angular_velocity.data(),
-                                     p.radius.data(),
-                                     p.mass.data(),
-                                     p.material.data(),
-                                     arrays.pair_i.data(),
-                                     arrays.pair_j.data(),
-                                     arrays.pair_shift.data(),
-                                     arrays.shifts.data(),
-                                     pairs > 0 ? &list.state(0) : nullptr,
-                                     &materials.of(0, 0),
-                                     materials.material_count(),
-                                     dt,
-                                     reach,
-                                     force,
-                                     torque};
-      if constexpr (nase_model) {
-        accumulate_nase_hertz_pairs_simd(
-            model, WetContactArrays{contact, p.liquid_volume.data(), liquid_change, sinks.formed},
-            begin, end);
-      } else {
-        accumulate_dry_hertz_pairs_simd(contact, begin, end);
+    // The first thread adds to the store. Thread t > 0 adds to its own buffers only where an
+    // earlier thread may add too: the pairs whose first slot lies below every slot the earlier
+    // pairs touch, a prefix of its range (firsts increase). The rest of its pairs touch only
+    // slots that no earlier thread touches and that later threads buffer, so they add to the
+    // store (and to the first thread's film changes) directly. The buffers then span a layer of
+    // particles rather than all of them.
+    std::size_t buffered_end = begin;
+    const ListPairSinks direct{
+        p.force.data(),     p.torque.data(), wet ? scratch.liquid.data() : nullptr, 0,
+        &scratch.formed[t], &impulses};
+    ListPairSinks buffered = direct;
+    if (t > 0) {
+      ThreadAccumulators& acc = scratch.threads[t - 1];
+      acc.first = 0;
+      acc.count = 0;
+      if (begin < end) {
+        const std::size_t shared_end = list.slots_touched_before(begin);
+        const std::uint32_t* firsts = list.snapshot().pair_i.data();
+        buffered_end = static_cast<std::size_t>(
+            std::lower_bound(firsts + begin, firsts + end, shared_end) - firsts);
+        acc.first = firsts[begin];
+        std::size_t zone_end = acc.first;
+        for (std::size_t k = begin; k < buffered_end; ++k)
+          zone_end = std::max(zone_end, std::size_t{list.second(k)} + 1);
+        acc.count = zone_end - acc.first;
       }
+      // Zero between evaluations (the summation empties the zone it reads): a larger zone
+      // only appends zeros.
+      if (acc.force.size() < acc.count) {
+        acc.force.resize(acc.count);
+        acc.torque.resize(acc.count);
+      }
+      if (wet && acc.liquid.size() < acc.count) acc.liquid.resize(acc.count, 0.0);
+      buffered = {acc.force.data(), acc.torque.data(),  wet ? acc.liquid.data() : nullptr,
+                  acc.first,        &scratch.formed[t], &impulses};
     }
-    std::array<PairGeometry, pair_block> geometry;
-    std::array<std::size_t, pair_block> slot{};
-    // The scalar blocks start at `end` (none) where the kernel has done the thread's pairs.
-    for (std::size_t block_start = vectorised ? end : begin; block_start < end;
-         block_start += pair_block) {
-      const std::size_t block_end = std::min(end, block_start + pair_block);
-      // Stage 1, the geometry of every pair that may interact. Each pair's square roots and
-      // division form a long dependency chain; in a loop of its own the processor overlaps the
-      // chains of consecutive pairs instead of waiting for each before the force laws.
-      std::size_t staged = 0;
-      for (std::size_t k = block_start; k < block_end; ++k) {
-        const std::uint32_t i = list.first(k);
-        const std::uint32_t j = list.second(k);
-        const Vec3 d = p.position[j] + list.shift(k) - p.position[i];
-        const double squared = dot(d, d);
-        const double radius_sum = p.radius[i] + p.radius[j];
-        if (!list.state(k).active && squared >= (radius_sum + reach) * (radius_sum + reach))
-          continue;
-        PairGeometry& g = geometry[staged];
-        fill_pair_geometry(g, d, velocity[i], velocity[j], p.radius[i], p.radius[j], p.mass[i],
-                           p.mass[j]);
-        add_spin_sliding(g, angular_velocity[i], angular_velocity[j]);
-        slot[staged++] = k;
+
+    const auto add_pair_forces = [&](std::size_t from, std::size_t to, const ListPairSinks& out) {
+      if (from >= to) return;
+      if (vectorised) {
+        const auto& arrays = list.snapshot();
+        const DryContactArrays contact{p.position.data(),
+                                       velocity.data(),
+                                       angular_velocity.data(),
+                                       p.radius.data(),
+                                       p.mass.data(),
+                                       p.material.data(),
+                                       arrays.pair_i.data(),
+                                       arrays.pair_j.data(),
+                                       arrays.pair_shift.data(),
+                                       arrays.shifts.data(),
+                                       pairs > 0 ? &list.state(0) : nullptr,
+                                       &materials.of(0, 0),
+                                       materials.material_count(),
+                                       dt,
+                                       reach,
+                                       out.force,
+                                       out.torque,
+                                       out.first_slot};
+        if constexpr (nase_model) {
+          accumulate_nase_hertz_pairs_simd(
+              model,
+              WetContactArrays{contact, p.liquid_volume.data(), out.liquid_change, out.formed},
+              from, to);
+        } else {
+          accumulate_dry_hertz_pairs_simd(contact, from, to);
+        }
+        return;
       }
-      // Stage 2, the pair model and the forces, in pair order.
-      for (std::size_t a = 0; a < staged; ++a) {
-        const std::size_t k = slot[a];
-        const std::uint32_t i = list.first(k);
-        const std::uint32_t j = list.second(k);
-        evaluate_list_pair(model, law, geometry[a], k, i, j, list.state(k), p.liquid_volume.data(),
-                           materials.of(p.material[i], p.material[j]),
-                           angular_velocity[i] - angular_velocity[j], dt, sinks);
+      std::array<PairGeometry, pair_block> geometry;
+      std::array<std::size_t, pair_block> slot{};
+      for (std::size_t block_start = from; block_start < to; block_start += pair_block) {
+        const std::size_t block_end = std::min(to, block_start + pair_block);
+        // Stage 1, the geometry of every pair that may interact. Each pair's square roots and
+        // division form a long dependency chain; in a loop of its own the processor overlaps
+        // the chains of consecutive pairs instead of waiting for each before the force laws.
+        std::size_t staged = 0;
+        for (std::size_t k = block_start; k < block_end; ++k) {
+          const std::uint32_t i = list.first(k);
+          const std::uint32_t j = list.second(k);
+          const Vec3 d = p.position[j] + list.shift(k) - p.position[i];
+          const double squared = dot(d, d);
+          const double radius_sum = p.radius[i] + p.radius[j];
+          if (!list.state(k).active && squared >= (radius_sum + reach) * (radius_sum + reach))
+            continue;
+          PairGeometry& g = geometry[staged];
+          fill_pair_geometry(g, d, velocity[i], velocity[j], p.radius[i], p.radius[j], p.mass[i],
+                             p.mass[j]);
+          add_spin_sliding(g, angular_velocity[i], angular_velocity[j]);
+          slot[staged++] = k;
+        }
+        // Stage 2, the pair model and the forces, in pair order.
+        for (std::size_t a = 0; a < staged; ++a) {
+          const std::size_t k = slot[a];
+          const std::uint32_t i = list.first(k);
+          const std::uint32_t j = list.second(k);
+          evaluate_list_pair(model, law, geometry[a], k, i, j, list.state(k),
+                             p.liquid_volume.data(), materials.of(p.material[i], p.material[j]),
+                             angular_velocity[i] - angular_velocity[j], dt, out);
+        }
       }
-    }
+    };
+    add_pair_forces(begin, buffered_end, buffered);
+    add_pair_forces(buffered_end, end, direct);
 #pragma omp barrier
 
     // Shortages are possible only where one particle has two formations; every thread sees the
@@ -313,24 +348,31 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
 
     // Sum the other threads' buffers into the store, particle by particle in thread order,
     // leaving them zero for the next evaluation, and finish the particles a block at a time;
-    // thread t takes one contiguous range.
-    const std::size_t finish_begin = n * t / team_size;
-    const std::size_t finish_end = n * (t + 1) / team_size;
-    for (std::size_t first = finish_begin; first < finish_end; first += finish_block) {
-      const std::size_t last = std::min(finish_end, first + finish_block);
-      for (std::size_t q = first; q < last; ++q) {
-        for (ThreadAccumulators& acc : scratch.threads) {
-          p.force[q] += acc.force[q];
-          p.torque[q] += acc.torque[q];
-          acc.force[q] = {};
-          acc.torque[q] = {};
+    // thread t takes one contiguous range of blocks. (Handing blocks to whichever thread is
+    // free balanced the walls' uneven cost but made each thread read the particles the other
+    // had just written: 1.3x slower on two threads.)
+    const std::size_t blocks = (n + finish_block - 1) / finish_block;
+    for (std::size_t b = blocks * t / team_size; b < blocks * (t + 1) / team_size; ++b) {
+      const std::size_t first = b * finish_block;
+      const std::size_t last = std::min(n, first + finish_block);
+      for (ThreadAccumulators& acc : scratch.threads) {
+        const std::size_t from = std::max(first, acc.first);
+        const std::size_t to = std::min(last, acc.first + acc.count);
+        for (std::size_t q = from; q < to; ++q) {
+          p.force[q] += acc.force[q - acc.first];
+          p.torque[q] += acc.torque[q - acc.first];
+          acc.force[q - acc.first] = {};
+          acc.torque[q - acc.first] = {};
         }
-        if (wet) {
+      }
+      if (wet) {
+        for (std::size_t q = first; q < last; ++q) {
           double change = scratch.liquid[q];
           scratch.liquid[q] = 0.0;
           for (ThreadAccumulators& acc : scratch.threads) {
-            change += acc.liquid[q];
-            acc.liquid[q] = 0.0;
+            if (q - acc.first >= acc.count) continue;  // outside the zone (wraps below it)
+            change += acc.liquid[q - acc.first];
+            acc.liquid[q - acc.first] = 0.0;
           }
           p.liquid_volume[q] += change;
         }

@@ -197,8 +197,26 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
                                static_cast<float>(x.z)};
   }
   d_.position_at_build.shrink_to_fit();
+  index_second_slots();
 
   return report;
+}
+
+void VerletList::index_second_slots() {
+  largest_second_.clear();
+  std::uint32_t largest = 0;
+  for (std::size_t k = 0; k < d_.pair_j.size(); ++k) {
+    largest = std::max(largest, d_.pair_j[k]);
+    if ((k + 1) % second_slot_block == 0) largest_second_.push_back(largest);
+  }
+}
+
+std::size_t VerletList::slots_touched_before(std::size_t k) const noexcept {
+  const std::size_t blocks = k / second_slot_block;
+  std::size_t touched = blocks > 0 ? std::size_t{largest_second_[blocks - 1]} + 1 : 0;
+  for (std::size_t q = blocks * second_slot_block; q < k; ++q)
+    touched = std::max(touched, std::size_t{d_.pair_j[q]} + 1);
+  return touched;
 }
 
 }  // namespace pendular

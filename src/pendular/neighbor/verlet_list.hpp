@@ -52,6 +52,10 @@ class VerletList {
   [[nodiscard]] PairState& state(std::size_t k) noexcept { return d_.state[k]; }
   [[nodiscard]] const PairState& state(std::size_t k) const noexcept { return d_.state[k]; }
   [[nodiscard]] std::uint64_t build_count() const noexcept { return d_.build_count; }
+  /// One more than the largest slot that the pairs [0, k) touch (0 for k = 0): as first <
+  /// second, the largest of their second slots. The pair loop's threads use it to see which
+  /// particles an earlier thread's pairs may add forces to.
+  [[nodiscard]] std::size_t slots_touched_before(std::size_t k) const noexcept;
   [[nodiscard]] double skin() const noexcept { return d_.skin; }
 
   /// The list's arrays, for checkpoints (a restored list continues bit-identically).
@@ -68,10 +72,19 @@ class VerletList {
     std::uint64_t build_count = 0;
   };
   [[nodiscard]] const Snapshot& snapshot() const noexcept { return d_; }
-  void restore(Snapshot s) { d_ = std::move(s); }
+  void restore(Snapshot s) {
+    d_ = std::move(s);
+    index_second_slots();
+  }
 
  private:
+  /// Fills largest_second_: the running maximum of pair_j at the end of every block of
+  /// second_slot_block pairs.
+  void index_second_slots();
+  static constexpr std::size_t second_slot_block = 1024;
+
   Snapshot d_;
+  std::vector<std::uint32_t> largest_second_;
 };
 
 }  // namespace pendular

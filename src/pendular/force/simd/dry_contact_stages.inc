@@ -41,10 +41,10 @@ PENDULAR_LANES_INLINE void force_lanes(const DryContactArrays& a, const StagedPa
     const std::uint32_t i = s.i[first + l];
     const std::uint32_t j = s.j[first + l];
     const Vec3 f{out[0][l], out[1][l], out[2][l]};
-    a.force[i] += f;
-    a.force[j] -= f;
-    a.torque[i] += Vec3{out[3][l], out[4][l], out[5][l]};
-    a.torque[j] += Vec3{out[6][l], out[7][l], out[8][l]};
+    a.force[i - a.first_slot] += f;
+    a.force[j - a.first_slot] -= f;
+    a.torque[i - a.first_slot] += Vec3{out[3][l], out[4][l], out[5][l]};
+    a.torque[j - a.first_slot] += Vec3{out[6][l], out[7][l], out[8][l]};
   }
 }
 

@@ -256,7 +256,7 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
       const PairMaterial& m = a.materials[a.material[i] * a.material_count + a.material[j]];
       evaluate_list_pair(model, law, g, s.slot[first + l], i, j, state, w.film, m,
                          a.angular_velocity[i] - a.angular_velocity[j], a.time_step,
-                         ListPairSinks{a.force, a.torque, w.liquid_change, w.formed, nullptr});
+                         ListPairSinks{a.force, a.torque, w.liquid_change, a.first_slot, w.formed, nullptr});
       continue;
     }
     // The bridge stays: no liquid moves (the scalar loop adds film - film = +0 to the buffers,
@@ -269,10 +269,10 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
     state.bridge_formed_now = false;
     state.tangential_spring = {out[9][l], out[10][l], out[11][l]};
     const Vec3 f{out[0][l], out[1][l], out[2][l]};
-    a.force[i] += f;
-    a.force[j] -= f;
-    a.torque[i] += Vec3{out[3][l], out[4][l], out[5][l]};
-    a.torque[j] += Vec3{out[6][l], out[7][l], out[8][l]};
+    a.force[i - a.first_slot] += f;
+    a.force[j - a.first_slot] -= f;
+    a.torque[i - a.first_slot] += Vec3{out[3][l], out[4][l], out[5][l]};
+    a.torque[j - a.first_slot] += Vec3{out[6][l], out[7][l], out[8][l]};
   }
 }
 
