@@ -44,7 +44,7 @@ struct ListPairSinks {
   Vec3* torque = nullptr;
   double* liquid_change = nullptr;  ///< film changes (m^3); null for a dry run
   std::size_t first_slot = 0;
-  std::size_t* formed = nullptr;    ///< bridges formed in this evaluation
+  std::size_t* formed = nullptr;  ///< bridges formed in this evaluation
   std::vector<PendingImpulse>* impulses = nullptr;
 };
 
