@@ -254,9 +254,10 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
                          a.radius[j], a.mass[i], a.mass[j]);
       add_spin_sliding(g, a.angular_velocity[i], a.angular_velocity[j]);
       const PairMaterial& m = a.materials[a.material[i] * a.material_count + a.material[j]];
-      evaluate_list_pair(model, law, g, s.slot[first + l], i, j, state, w.film, m,
-                         a.angular_velocity[i] - a.angular_velocity[j], a.time_step,
-                         ListPairSinks{a.force, a.torque, w.liquid_change, a.first_slot, w.formed, nullptr});
+      evaluate_list_pair(
+          model, law, g, s.slot[first + l], i, j, state, w.film, m,
+          a.angular_velocity[i] - a.angular_velocity[j], a.time_step,
+          ListPairSinks{a.force, a.torque, w.liquid_change, a.first_slot, w.formed, nullptr});
       continue;
     }
     // The bridge stays: no liquid moves (the scalar loop adds film - film = +0 to the buffers,
