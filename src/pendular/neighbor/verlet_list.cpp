@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <limits>
 
 #include "pendular/liquid/bridge.hpp"
 
@@ -52,6 +52,12 @@ CellGrid make_grid(const Domain& domain, double cell_size, std::size_t particles
   return grid;
 }
 
+/// The most room a list array of `size` pairs keeps: an eighth reserved for growth at the last
+/// build, and as much again before it is given back.
+constexpr std::size_t spare_room_limit(std::size_t size) noexcept {
+  return size + size / 4 + 64;
+}
+
 int cell_coordinate(double x, double lo, double width, int count) noexcept {
   const double c = std::floor((x - lo) / width);
   // Particles outside a closed face (escaped through it) sit in the boundary cell; clamping is
@@ -67,13 +73,6 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
   d_.skin = skin;
   ++d_.build_count;
   const std::size_t n = p.size();
-
-  // History keyed by ids before the slots change.
-  std::unordered_map<PairKey, PairState, PairKeyHash> carried;
-  for (std::size_t k = 0; k < d_.state.size(); ++k) {
-    if (d_.state[k].active)
-      carried.emplace(PairKey::of(p.id[d_.pair_i[k]], p.id[d_.pair_j[k]]), d_.state[k]);
-  }
 
   for (Vec3& x : p.position) wrap_into_domain(x, domain);
 
@@ -101,6 +100,22 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t k = 0; k < n; ++k) order[fill[cell_of[k]]++] = static_cast<std::uint32_t>(k);
   }
+  std::vector<std::uint32_t>& new_slot = cell_of;  // the cells are placed: reuse the array
+  for (std::size_t k = 0; k < n; ++k) new_slot[order[k]] = static_cast<std::uint32_t>(k);
+
+  // The histories move to the front of the state array, each with its pair's new slots. A
+  // history's pair is named by its particles, and slots name particles as ids do.
+  const std::size_t old_pairs = d_.state.size();
+  std::vector<CarriedKey> carried;
+  carried.reserve(static_cast<std::size_t>(std::count_if(
+      d_.state.begin(), d_.state.end(), [](const PairState& st) { return st.active; })));
+  for (std::size_t k = 0; k < old_pairs; ++k) {
+    if (!d_.state[k].active) continue;
+    const std::uint32_t a = new_slot[d_.pair_i[k]];
+    const std::uint32_t b = new_slot[d_.pair_j[k]];
+    d_.state[carried.size()] = d_.state[k];
+    carried.push_back({std::min(a, b), std::max(a, b)});
+  }
   p.permute(order);
   report.order = std::move(order);
 
@@ -111,13 +126,13 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
         d_.shifts[shift_code(sx, sy, sz)] = Vec3{sx * length.x, sy * length.y, sz * length.z};
 
   // The last build's count, with room to grow, avoids both regrowth and doubling slack.
-  const std::size_t expected = d_.pair_i.size() + d_.pair_i.size() / 8 + 16;
+  const std::size_t expected = old_pairs + old_pairs / 8 + 16;
   for (auto* v : {&d_.pair_i, &d_.pair_j}) {
     v->clear();
-    v->reserve(expected);
+    if (v->capacity() < expected) v->reserve(expected);
   }
   d_.pair_shift.clear();
-  d_.pair_shift.reserve(expected);
+  if (d_.pair_shift.capacity() < expected) d_.pair_shift.reserve(expected);
   for (int cz = 0; cz < grid.count[2]; ++cz) {
     for (int cy = 0; cy < grid.count[1]; ++cy) {
       for (int cx = 0; cx < grid.count[0]; ++cx) {
@@ -162,33 +177,14 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
     }
   }
 
-  for (auto* v : {&d_.pair_i, &d_.pair_j}) v->shrink_to_fit();
-  d_.pair_shift.shrink_to_fit();
-  d_.state.assign(d_.pair_i.size(), PairState{});
-  d_.state.shrink_to_fit();
-  if (!carried.empty()) {
-    for (std::size_t k = 0; k < d_.pair_i.size(); ++k) {
-      const auto it = carried.find(PairKey::of(p.id[d_.pair_i[k]], p.id[d_.pair_j[k]]));
-      if (it == carried.end()) continue;
-      d_.state[k] = it->second;
-      carried.erase(it);
-    }
+  // Spare room from the first build's doubling is given back; the few percent a later build
+  // reserves are kept (shrinking copies the array).
+  const std::size_t pairs = d_.pair_i.size();
+  if (d_.pair_i.capacity() > spare_room_limit(pairs)) {
+    for (auto* v : {&d_.pair_i, &d_.pair_j}) v->shrink_to_fit();
+    d_.pair_shift.shrink_to_fit();
   }
-  if (!carried.empty()) {
-    // A history whose pair moved beyond the cut-off cannot act any more (the reach bounds every
-    // model's range); give its bridge liquid back so the liquid balance stays exact.
-    std::unordered_map<ParticleId, std::size_t> slot_of;
-    for (std::size_t k = 0; k < n; ++k) slot_of.emplace(p.id[k], k);
-    for (const auto& [key, state] : carried) {
-      ++report.dropped_states;
-      if (!state.bridge_formed) continue;
-      PairState returned = state;
-      const std::size_t low = slot_of.at(key.low);
-      const std::size_t high = slot_of.at(key.high);
-      PairLiquid liquid{p.liquid_volume[low], p.liquid_volume[high]};
-      rupture_bridge(returned, liquid, p.radius[low], p.radius[high]);
-    }
-  }
+  carry_states(p, carried, new_slot, report);
   d_.build_origin = n > 0 ? p.position[0] : Vec3{};
   d_.position_at_build.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -200,6 +196,93 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
   index_second_slots();
 
   return report;
+}
+
+void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried,
+                              std::vector<std::uint32_t>& scratch, RebuildReport& report) {
+  const std::size_t n = p.size();
+  const std::size_t pairs = d_.pair_i.size();
+  const std::size_t count = carried.size();
+  // The histories sit at the front of the state array in the old list's order. Sort them by
+  // their first slot, as the new pairs are (a counting sort, moving each history once along
+  // the cycles of the permutation), then give each the new pair with the same second slot.
+  std::vector<std::uint32_t> target(count);
+  {
+    std::vector<std::uint32_t>& start = scratch;
+    start.assign(n + 1, 0);
+    for (const CarriedKey& c : carried) ++start[c.first + 1];
+    for (std::size_t q = 0; q < n; ++q) start[q + 1] += start[q];
+    for (std::size_t h = 0; h < count; ++h) target[h] = start[carried[h].first]++;
+  }
+  constexpr std::uint32_t placed = std::numeric_limits<std::uint32_t>::max();
+  for (std::size_t h = 0; h < count; ++h) {
+    while (target[h] != placed && target[h] != h) {
+      const std::uint32_t t = target[h];
+      std::swap(d_.state[h], d_.state[t]);
+      std::swap(carried[h], carried[t]);
+      std::swap(target[h], target[t]);
+    }
+    target[h] = placed;
+  }
+  // Match each history to a new pair: the new pairs of slot i are contiguous (firsts
+  // increase), and so are the histories whose first slot is i. `target` becomes the new list
+  // index of each history, or `placed` for one whose pair left the cut-off.
+  std::size_t h = 0;
+  for (std::size_t k = 0; k < pairs && h < count;) {
+    const std::uint32_t i = d_.pair_i[k];
+    std::size_t group_end = k;
+    while (group_end < pairs && d_.pair_i[group_end] == i) ++group_end;
+    while (h < count && carried[h].first < i) ++h;  // unmatched: dropped below
+    std::size_t run_end = h;
+    while (run_end < count && carried[run_end].first == i) ++run_end;
+    for (std::size_t q = k; q < group_end; ++q) {
+      for (std::size_t r = h; r < run_end; ++r) {
+        if (target[r] != placed || carried[r].second != d_.pair_j[q]) continue;
+        target[r] = static_cast<std::uint32_t>(q);
+        break;
+      }
+    }
+    // Within the run, the histories in the new list's order, for the in-place spread below.
+    for (std::size_t r = h + 1; r < run_end; ++r) {
+      for (std::size_t s = r; s > h && target[s - 1] > target[s]; --s) {
+        std::swap(d_.state[s - 1], d_.state[s]);
+        std::swap(carried[s - 1], carried[s]);
+        std::swap(target[s - 1], target[s]);
+      }
+    }
+    h = run_end;
+    k = group_end;
+  }
+  // A history whose pair moved beyond the cut-off cannot act any more (the reach bounds every
+  // model's range); give its bridge liquid back so the liquid balance stays exact.
+  std::size_t kept = 0;
+  for (std::size_t r = 0; r < count; ++r) {
+    if (target[r] == placed) {
+      ++report.dropped_states;
+      if (!d_.state[r].bridge_formed) continue;
+      PairLiquid liquid{p.liquid_volume[carried[r].first], p.liquid_volume[carried[r].second]};
+      rupture_bridge(d_.state[r], liquid, p.radius[carried[r].first], p.radius[carried[r].second]);
+      continue;
+    }
+    d_.state[kept] = d_.state[r];
+    target[kept++] = target[r];
+  }
+  // Spread the kept histories to their new indices, from the back: the indices increase and
+  // none is below its history's place, so nothing is overwritten before it moves.
+  if (d_.state.capacity() < pairs) d_.state.reserve(pairs + pairs / 8);
+  d_.state.resize(std::max(d_.state.size(), pairs));
+  std::size_t next = pairs;  // slots [next, pairs) are final
+  for (std::size_t r = kept; r-- > 0;) {
+    const std::size_t k = target[r];
+    for (std::size_t q = k + 1; q < next; ++q) d_.state[q] = PairState{};
+    d_.state[k] = d_.state[r];
+    next = k;
+  }
+  for (std::size_t q = 0; q < next; ++q) d_.state[q] = PairState{};
+  d_.state.resize(pairs);
+  // Much spare room is given back (a list that shrank for good: a hopper emptying); a little
+  // is kept, as shrinking copies the array and a state array twice over was a rebuild's peak.
+  if (d_.state.capacity() > spare_room_limit(pairs)) d_.state.shrink_to_fit();
 }
 
 void VerletList::index_second_slots() {

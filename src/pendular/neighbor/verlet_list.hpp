@@ -78,6 +78,16 @@ class VerletList {
   }
 
  private:
+  /// A history's pair by the particles' new slots.
+  struct CarriedKey {
+    std::uint32_t first;   ///< the lower slot
+    std::uint32_t second;  ///< the higher slot
+  };
+  /// Gives each history (d_.state[h] for h < carried.size(), its pair carried[h]) to the new
+  /// list's pair of the same particles, and every other new pair an empty state; `scratch` is
+  /// spare memory of n entries.
+  void carry_states(ParticleStore& p, std::vector<CarriedKey>& carried,
+                    std::vector<std::uint32_t>& scratch, RebuildReport& report);
   /// Fills largest_second_: the running maximum of pair_j at the end of every block of
   /// second_slot_block pairs.
   void index_second_slots();
