@@ -1,6 +1,7 @@
 // Google Benchmark: one step of the many-particle engine on a dense frictional packing (every
-// particle in contact with its lattice neighbours), dry and wet, on 1 and 2 threads. The peer
-// comparison lives in bench/peers/bed_vs_peers.py; this is the quick check for kernel changes.
+// particle in contact with its lattice neighbours), dry and wet, on 1 and 2 threads; and one
+// neighbour-list rebuild of that packing with a history on every contact. The peer comparison
+// lives in bench/peers/bed_vs_peers.py; this is the quick check for kernel changes.
 #include <benchmark/benchmark.h>
 
 #include "pendular/engine/flow_simulation.hpp"
@@ -64,6 +65,20 @@ BENCHMARK_CAPTURE(BM_FlowStep, washino, std::string{"washino"})
     ->Args({22, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+void BM_NeighborRebuild(benchmark::State& state) {
+  const int side = static_cast<int>(state.range(0));
+  FlowSimulation sim = dense_packing(side, "dry", 1);
+  sim.step();  // every contact now holds a history
+  ParticleStore p = sim.particles();
+  VerletList list = sim.neighbors();
+  const double length = side * 1.998 * radius;
+  const Domain domain{{0, 0, 0}, Vec3{1, 1, 1} * length, {true, true, true}};
+  for (auto _ : state) list.build(p, domain, 0.0, 5e-5);
+  state.counters["pairs"] = static_cast<double>(list.pair_count());
+}
+
+BENCHMARK(BM_NeighborRebuild)->Arg(22)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace pendular
