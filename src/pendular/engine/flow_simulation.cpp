@@ -259,6 +259,21 @@ void FlowSimulation::update_wall_screens() {
   }
 }
 
+bool FlowSimulation::beyond_every_wall(std::size_t first, std::size_t last) const noexcept {
+  if (wall_screens_.size() != walls_.size()) return false;
+  const ParticleStore& p = particles_;
+  for (const WallScreen& w : wall_screens_) {
+    // may_touch_a_wall's test for each particle, without a branch per particle.
+    bool all_beyond = true;
+    for (std::size_t q = first; q < last; ++q) {
+      const double r = p.radius[q];
+      all_beyond &= plane_height(w.point, w.normal, p.position[q]) - r >= w.reach_per_radius * r;
+    }
+    if (!all_beyond) return false;
+  }
+  return true;
+}
+
 bool FlowSimulation::may_touch_a_wall(std::size_t k) const noexcept {
   if (wall_screens_.size() != walls_.size()) return true;
   const Vec3& x = particles_.position[k];
@@ -325,7 +340,7 @@ void FlowSimulation::compute_forces(bool closing_kick) {
         const auto finish = [&](std::size_t first, std::size_t last, std::size_t thread) {
           std::vector<std::pair<std::size_t, WallJump>>& jumps = wall_jumps_[thread];
           jumps.clear();
-          if (!walls_.empty()) {
+          if (!walls_.empty() && !beyond_every_wall(first, last)) {
             for (std::size_t q = first; q < last; ++q) {
               if (!may_touch_a_wall(q)) continue;
               const WallJump jump = add_wall_forces(

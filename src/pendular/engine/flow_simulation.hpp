@@ -131,6 +131,9 @@ class FlowSimulation {
   /// True unless the screens show that particle k is beyond the reach of every wall: then
   /// add_wall_forces would find nothing.
   [[nodiscard]] bool may_touch_a_wall(std::size_t k) const noexcept;
+  /// True if the screens show every particle of [first, last) beyond the reach of every wall
+  /// (most blocks of a bed: one pass instead of a call per particle).
+  [[nodiscard]] bool beyond_every_wall(std::size_t first, std::size_t last) const noexcept;
 
   ParticleStore particles_;
   MaterialPairTable materials_;
