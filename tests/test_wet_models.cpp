@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "pendular/experiments/collision.hpp"
+#include "pendular/liquid/nase_models.hpp"
 #include "pendular/liquid/viscous.hpp"
 
 namespace pendular {
@@ -181,6 +183,40 @@ TEST(Liquid, WashinoActsOnApproachEasoDoesNot) {
     }
     EXPECT_EQ(slowed_before_contact, model == "washino");
   }
+}
+
+// The pair loop skips pairs without history beyond the model's onset reach: no new bridge may
+// start there, for any radii and films up to the largest; and the bound is tight (washino) or
+// contact (easo).
+TEST(NaseModels, OnsetReachBoundsWhereEveryNewBridgeStarts) {
+  NaseParameters params;
+  params.liquid.contact_angle = 0.3;
+  params.bridge_volume_fraction = 0.05;
+  params.max_separation_ratio = 1.5;  // the cap beyond the rupture distances here
+  const WashinoModel washino{params};
+  const EasoModel easo{params};
+  const double largest = 1e-11;  // m^3
+  const double reach = washino.onset_reach(largest);
+  EXPECT_EQ(easo.onset_reach(largest), 0.0);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int k = 0; k < 100000; ++k) {
+    PairGeometry g;
+    g.radius_i = 4e-4 + 2e-4 * unit(rng);
+    g.radius_j = 4e-4 + 2e-4 * unit(rng);
+    double film_i = largest * (k % 10 == 0 ? 1.0 : unit(rng));
+    double film_j = largest * (k % 10 == 0 ? 1.0 : unit(rng));
+    const PairLiquid liquid{film_i, film_j};
+    g.gap = reach * (1.0 + 0.1 * unit(rng));
+    ASSERT_FALSE(washino.within_interaction_range(g, liquid)) << g.gap;
+    g.gap = reach * 0.1 * unit(rng);
+    ASSERT_FALSE(easo.within_interaction_range(g, liquid));
+  }
+  PairGeometry g;
+  g.radius_i = g.radius_j = 5e-4;
+  double film = largest;
+  g.gap = reach * (1.0 - 1e-6);
+  EXPECT_TRUE(washino.within_interaction_range(g, PairLiquid{film, film}));
 }
 
 TEST(WetCollision, ReportsStokesAndCapillaryNumbers) {

@@ -184,10 +184,17 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
                                  Finish&& finish) {
   const std::size_t n = p.size();
   const std::size_t pairs = list.pair_count();
-  // An easo pair without history starts to interact only at contact: a gap of 0 is its reach
-  // (the list's reach still covers its bridges, which persist beyond contact). The filter then
-  // skips the pairs apart before their geometry, as the dry model's.
-  if constexpr (std::is_same_v<Model, EasoModel>) reach = 0.0;
+  // A pair without history starts to interact only within the model's onset reach: contact
+  // for easo (a gap of 0, as the dry model's), for washino the rupture distance of the largest
+  // bridge that this evaluation's films could give, mostly shorter than the list's reach (the
+  // S_max cap, which holds for any films). The filter then skips the pairs beyond it before
+  // their geometry; bridges, which persist past the onset reach, have history and pass.
+  if constexpr (std::is_same_v<Model, EasoModel> || std::is_same_v<Model, WashinoModel>) {
+    double largest_film = 0.0;
+    if constexpr (std::is_same_v<Model, WashinoModel>)
+      for (const double v : p.liquid_volume) largest_film = std::max(largest_film, v);
+    reach = std::min(reach, model.onset_reach(largest_film));
+  }
   // Below a few thousand pairs or particles a thread team costs more than it saves.
   const int team = pairs >= parallel_pair_threshold || n >= parallel_particle_threshold
                        ? std::max(1, thread_count)

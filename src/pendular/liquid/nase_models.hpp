@@ -72,6 +72,20 @@ class NaseBridgeModel {
     return g.gap * g.gap * g.gap < s * s * s * bridge_volume;
   }
 
+  /// A bound on the gap below which a pair without a bridge starts one while no film holds more
+  /// than `largest_film` (m^3): 0 for easo (contact); for washino the rupture distance of the
+  /// largest bridge the films could give, with a relative margin of 1e-9 over the rounding of
+  /// this bound and of the pair loop's distance test. The pair loop skips pairs without
+  /// history beyond it before their geometry.
+  [[nodiscard]] double onset_reach(double largest_film) const noexcept {
+    if constexpr (Onset == BridgeOnset::first_solid_contact) {
+      return 0.0;
+    } else {
+      const double largest_bridge = 2.0 * params_.bridge_volume_fraction * largest_film;
+      return lian_rupture_distance(largest_bridge, params_.liquid.contact_angle) * (1.0 + 1e-9);
+    }
+  }
+
   /// Bridge volume a new bridge would take from the two films.
   [[nodiscard]] double candidate_share_i(const PairGeometry& g, double film_i) const noexcept {
     if constexpr (Onset == BridgeOnset::first_solid_contact) {
