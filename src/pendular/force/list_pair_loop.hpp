@@ -59,6 +59,9 @@ struct ThreadAccumulators {
   std::vector<double> liquid;  ///< film changes (m^3)
   std::size_t first = 0;
   std::size_t count = 0;
+
+  /// True if slot q lies in the buffers' range (below `first` the difference wraps, and fails).
+  [[nodiscard]] bool covers(std::size_t q) const noexcept { return q - first < count; }
 };
 
 /// A bridge formed in the loop: what it took from each film (the exact amounts the film-change
@@ -102,7 +105,7 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
   const auto film_change = [&](std::size_t q) {
     double change = scratch.liquid[q];
     for (const ThreadAccumulators& acc : scratch.threads)
-      if (q - acc.first < acc.count) change += acc.liquid[q - acc.first];
+      if (acc.covers(q)) change += acc.liquid[q - acc.first];
     return change;
   };
   std::vector<bool>& short_of_liquid = scratch.short_of_liquid;  // reused: no allocation per step
@@ -156,7 +159,7 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
         // The buffers then sum to exactly -film: the film ends at 0, never below.
         scratch.liquid[q] = -film[q];
         for (ThreadAccumulators& acc : scratch.threads)
-          if (q - acc.first < acc.count) acc.liquid[q - acc.first] = 0.0;
+          if (acc.covers(q)) acc.liquid[q - acc.first] = 0.0;
         ++scratch.shortages;
       }
     }
@@ -377,7 +380,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
           double change = scratch.liquid[q];
           scratch.liquid[q] = 0.0;
           for (ThreadAccumulators& acc : scratch.threads) {
-            if (q - acc.first >= acc.count) continue;  // outside the zone (wraps below it)
+            if (!acc.covers(q)) continue;
             change += acc.liquid[q - acc.first];
             acc.liquid[q - acc.first] = 0.0;
           }

@@ -214,19 +214,20 @@ void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried
     for (std::size_t q = 0; q < n; ++q) start[q + 1] += start[q];
     for (std::size_t h = 0; h < count; ++h) target[h] = start[carried[h].first]++;
   }
-  constexpr std::uint32_t placed = std::numeric_limits<std::uint32_t>::max();
+  // Marks a history already at its sorted place, then (below) one not yet matched.
+  constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
   for (std::size_t h = 0; h < count; ++h) {
-    while (target[h] != placed && target[h] != h) {
+    while (target[h] != unset && target[h] != h) {
       const std::uint32_t t = target[h];
       std::swap(d_.state[h], d_.state[t]);
       std::swap(carried[h], carried[t]);
       std::swap(target[h], target[t]);
     }
-    target[h] = placed;
+    target[h] = unset;
   }
   // Match each history to a new pair: the new pairs of slot i are contiguous (firsts
   // increase), and so are the histories whose first slot is i. `target` becomes the new list
-  // index of each history, or `placed` for one whose pair left the cut-off.
+  // index of each history, or `unset` for one whose pair left the cut-off.
   std::size_t h = 0;
   for (std::size_t k = 0; k < pairs && h < count;) {
     const std::uint32_t i = d_.pair_i[k];
@@ -237,7 +238,7 @@ void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried
     while (run_end < count && carried[run_end].first == i) ++run_end;
     for (std::size_t q = k; q < group_end; ++q) {
       for (std::size_t r = h; r < run_end; ++r) {
-        if (target[r] != placed || carried[r].second != d_.pair_j[q]) continue;
+        if (target[r] != unset || carried[r].second != d_.pair_j[q]) continue;
         target[r] = static_cast<std::uint32_t>(q);
         break;
       }
@@ -257,7 +258,7 @@ void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried
   // model's range); give its bridge liquid back so the liquid balance stays exact.
   std::size_t kept = 0;
   for (std::size_t r = 0; r < count; ++r) {
-    if (target[r] == placed) {
+    if (target[r] == unset) {
       ++report.dropped_states;
       if (!d_.state[r].bridge_formed) continue;
       PairLiquid liquid{p.liquid_volume[carried[r].first], p.liquid_volume[carried[r].second]};

@@ -4,8 +4,8 @@
 // largest gap at which the pair model can act (wet bridges, films); the list is rebuilt when some
 // particle has moved more than half the skin since the last build, so no interacting pair can be
 // missing in between. On every rebuild the particles are sorted by cell (memory locality) and the
-// pair history, stored beside each candidate for a hash-free inner loop, is carried over by the
-// particles' ids.
+// pair history, stored beside each candidate for a hash-free inner loop, is carried over to the
+// new pair of the same particles.
 #include <array>
 #include <cstdint>
 #include <utility>
