@@ -16,7 +16,6 @@ std::size_t ParticleStore::add(const ParticleInit& init) {
   torque.push_back({});
   radius.push_back(init.radius);
   mass.push_back(m);
-  inverse_mass.push_back(1.0 / m);
   liquid_volume.push_back(init.liquid_volume);
   material.push_back(init.material);
   return id.size() - 1;
@@ -41,7 +40,6 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   permute_field(torque, order);
   permute_field(radius, order);
   permute_field(mass, order);
-  permute_field(inverse_mass, order);
   permute_field(liquid_volume, order);
   permute_field(material, order);
 }

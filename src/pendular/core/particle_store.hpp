@@ -42,8 +42,11 @@ class ParticleStore {
   /// 1/I of a solid sphere, I = 2/5 m r^2 (1/(kg m^2)); derived, not stored: 8 bytes less per
   /// particle, one division per use.
   [[nodiscard]] double inverse_inertia(std::size_t k) const noexcept {
-    return 2.5 * inverse_mass[k] / (radius[k] * radius[k]);
+    return 2.5 * inverse_mass(k) / (radius[k] * radius[k]);
   }
+  /// 1/m (1/kg); derived, not stored: 8 bytes less per particle, and 1.0 / m gives the bits a
+  /// stored reciprocal had.
+  [[nodiscard]] double inverse_mass(std::size_t k) const noexcept { return 1.0 / mass[k]; }
 
   /// The id the next added particle gets (checkpoints restore it).
   [[nodiscard]] ParticleId next_id() const noexcept { return next_id_; }
@@ -57,7 +60,6 @@ class ParticleStore {
   std::vector<Vec3> torque;            ///< N m
   std::vector<double> radius;          ///< m
   std::vector<double> mass;            ///< kg
-  std::vector<double> inverse_mass;    ///< 1/kg, precomputed for the integrator
   std::vector<double> liquid_volume;   ///< m^3 in the particle's film
   std::vector<MaterialIndex> material;
 

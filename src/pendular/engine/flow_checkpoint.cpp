@@ -146,7 +146,10 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
   w.array(p.torque);
   w.array(p.radius);
   w.array(p.mass);
-  w.array(p.inverse_mass);
+  // The store derives 1/m; format 3 keeps the array, so that files stay readable both ways.
+  std::vector<double> inverse_mass(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) inverse_mass[k] = p.inverse_mass(k);
+  w.array(inverse_mass);
   w.array(p.liquid_volume);
   w.array(p.material);
   const VerletList::Snapshot& list = list_.snapshot();
@@ -209,15 +212,17 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   p.torque = r.array<Vec3>();
   p.radius = r.array<double>();
   p.mass = r.array<double>();
-  p.inverse_mass = r.array<double>();
+  const std::vector<double> inverse_mass = r.array<double>();
   p.liquid_volume = r.array<double>();
   p.material = r.array<MaterialIndex>();
   p.set_next_id(next_id);
   const std::size_t n = p.id.size();
   for (const std::size_t size : {p.position.size(), p.velocity.size(), p.angular_velocity.size(),
                                  p.force.size(), p.torque.size(), p.radius.size(), p.mass.size(),
-                                 p.inverse_mass.size(), p.liquid_volume.size(), p.material.size()})
+                                 inverse_mass.size(), p.liquid_volume.size(), p.material.size()})
     if (size != n) r.corrupt();
+  for (std::size_t k = 0; k < n; ++k)
+    if (!(inverse_mass[k] == p.inverse_mass(k))) r.corrupt();  // written as 1 / mass
   for (const MaterialIndex m : p.material)
     if (m >= materials_.material_count()) r.corrupt();
   VerletList::Snapshot list;

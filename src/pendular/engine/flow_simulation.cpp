@@ -92,7 +92,7 @@ void FlowSimulation::rebuild() {
 
 void FlowSimulation::start_force_evaluation(std::size_t k) noexcept {
   const double h = 0.5 * settings_.time_step;
-  start_force_evaluation(k, h * particles_.inverse_mass[k], h * particles_.inverse_inertia(k));
+  start_force_evaluation(k, h * particles_.inverse_mass(k), h * particles_.inverse_inertia(k));
 }
 
 void FlowSimulation::start_force_evaluation(std::size_t k, double half_kick,
@@ -114,7 +114,6 @@ VerletPassArrays FlowSimulation::verlet_pass_arrays() noexcept {
           p.angular_velocity.data(),
           p.force.data(),
           p.torque.data(),
-          p.inverse_mass.data(),
           p.radius.data(),
           p.mass.data(),
           velocity_estimate_.data(),
@@ -147,7 +146,7 @@ void FlowSimulation::step() {
     num_threads(settings_.threads) if (n - vectorised >= parallel_particle_threshold)
   for (std::size_t k = vectorised; k < n; ++k) {
     // The kick factors serve the half kick and the prediction (one division, not two).
-    const double half_kick = h * p.inverse_mass[k];
+    const double half_kick = h * p.inverse_mass(k);
     const double half_spin_kick = h * p.inverse_inertia(k);
     p.velocity[k] += p.force[k] * half_kick;
     p.angular_velocity[k] += p.torque[k] * half_spin_kick;
@@ -226,7 +225,7 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
     }
     if (r.impulse != 0.0) {
       // As the pair rebounds: a jump at impulse_lead_time before the end of the step.
-      const Vec3 dv = g.normal * (-r.impulse * p.inverse_mass[k]);
+      const Vec3 dv = g.normal * (-r.impulse * p.inverse_mass(k));
       jump.velocity += dv;
       jump.position += dv * r.impulse_lead_time;
       jump.happened = true;
@@ -318,7 +317,7 @@ void FlowSimulation::close_step(std::size_t first, std::size_t last, const Verle
   for (std::size_t block = first; block < whole; block += verlet_pass_block)
     close_step_block(arrays, block);
   for (std::size_t q = whole; q < last; ++q) {
-    p.velocity[q] += p.force[q] * (h * p.inverse_mass[q]);
+    p.velocity[q] += p.force[q] * (h * p.inverse_mass(q));
     p.angular_velocity[q] += p.torque[q] * (h * p.inverse_inertia(q));
   }
 }

@@ -205,7 +205,7 @@ CollisionResult run_collision(const CollisionSpec& spec,
     const PairLiquid liquid{v.film1, v.film2};
     const PairState* state = v.state;
     const double acceleration =
-        dot(q.force[0] * q.inverse_mass[0] - q.force[1] * q.inverse_mass[1], axis);
+        dot(q.force[0] * q.inverse_mass(0) - q.force[1] * q.inverse_mass(1), axis);
     return std::visit(
         [&](const auto& model) {
           const EventGaps events = model.event_gaps(g, state, liquid);

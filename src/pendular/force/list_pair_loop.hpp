@@ -395,8 +395,8 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
   // velocities after `finish`: an impulse is a jump, not a force of the step.
   for (const std::vector<PendingImpulse>& list_of_thread : scratch.impulses) {
     for (const PendingImpulse& e : list_of_thread) {
-      const Vec3 dv_i = e.normal * (-e.impulse * p.inverse_mass[e.i]);
-      const Vec3 dv_j = e.normal * (e.impulse * p.inverse_mass[e.j]);
+      const Vec3 dv_i = e.normal * (-e.impulse * p.inverse_mass(e.i));
+      const Vec3 dv_j = e.normal * (e.impulse * p.inverse_mass(e.j));
       p.velocity[e.i] += dv_i;
       p.velocity[e.j] += dv_j;
       p.position[e.i] += dv_i * e.lead_time;

@@ -49,8 +49,8 @@ void accumulate_pair_forces(const Model& model, const Law& law, ParticleStore& p
     if (r.impulse != 0.0) {
       // An instantaneous rebound inside the step: change the velocities, and move the particles
       // as if they had had the new velocities since the impulse.
-      const Vec3 dv_i = g.normal * (-r.impulse * p.inverse_mass[i]);
-      const Vec3 dv_j = g.normal * (r.impulse * p.inverse_mass[j]);
+      const Vec3 dv_i = g.normal * (-r.impulse * p.inverse_mass(i));
+      const Vec3 dv_j = g.normal * (r.impulse * p.inverse_mass(j));
       p.velocity[i] += dv_i;
       p.velocity[j] += dv_j;
       p.position[i] += dv_i * r.impulse_lead_time;

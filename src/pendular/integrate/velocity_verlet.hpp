@@ -14,7 +14,7 @@ namespace pendular {
 inline void half_kick(ParticleStore& p, double dt) noexcept {
   const double h = 0.5 * dt;
   for (std::size_t k = 0; k < p.size(); ++k) {
-    p.velocity[k] += p.force[k] * (h * p.inverse_mass[k]);
+    p.velocity[k] += p.force[k] * (h * p.inverse_mass(k));
     p.angular_velocity[k] += p.torque[k] * (h * p.inverse_inertia(k));
   }
 }
@@ -32,7 +32,7 @@ inline void predict_velocity(const ParticleStore& p, double dt, std::vector<Vec3
   angular_velocity.resize(p.size());
   const double h = 0.5 * dt;
   for (std::size_t k = 0; k < p.size(); ++k) {
-    velocity[k] = p.velocity[k] + p.force[k] * (h * p.inverse_mass[k]);
+    velocity[k] = p.velocity[k] + p.force[k] * (h * p.inverse_mass(k));
     angular_velocity[k] = p.angular_velocity[k] + p.torque[k] * (h * p.inverse_inertia(k));
   }
 }

@@ -92,7 +92,8 @@ struct KickFactors {
 
 PENDULAR_PASS_INLINE KickFactors kick_factors(const VerletPassArrays& a, std::size_t first) {
   const double h = 0.5 * a.time_step;
-  const V inverse_mass = _mm512_loadu_pd(a.inverse_mass + first);
+  // 1/m as ParticleStore::inverse_mass (a correctly rounded division, the same bits).
+  const V inverse_mass = _mm512_div_pd(_mm512_set1_pd(1.0), _mm512_loadu_pd(a.mass + first));
   const V radius = _mm512_loadu_pd(a.radius + first);
   // I^-1 = 2.5 m^-1 / (r r) as ParticleStore::inverse_inertia.
   const V inverse_inertia = _mm512_div_pd(_mm512_mul_pd(_mm512_set1_pd(2.5), inverse_mass),

@@ -20,7 +20,6 @@ struct VerletPassArrays {
   Vec3* angular_velocity = nullptr;
   Vec3* force = nullptr;
   Vec3* torque = nullptr;
-  const double* inverse_mass = nullptr;
   const double* radius = nullptr;
   const double* mass = nullptr;
   Vec3* velocity_estimate = nullptr;  ///< v + (dt/2) F/m after the half kick
