@@ -73,7 +73,7 @@ Packing make_packing(bool two_materials, std::uint64_t seed) {
     const std::uint32_t j = pk.list.second(k);
     const Vec3 d = p.position[j] + pk.list.shift(k) - p.position[i];
     const double gap = norm(d) - p.radius[i] - p.radius[j];
-    PairState& s = pk.list.state(k);
+    PairState s = pk.list.state(k);
     if (gap < 0.0) {
       s.active = unit(rng) < 0.8;
       const double size = unit(rng) < 0.3 ? 1e-4 : 1e-7;  // the large ones slide
@@ -83,6 +83,7 @@ Packing make_packing(bool two_materials, std::uint64_t seed) {
       s.in_contact = true;
       s.ever_touched = true;
     }
+    pk.list.set_state(k, s);
   }
   return pk;
 }
@@ -115,7 +116,8 @@ void expect_kernel_matches_scalar_loop(DryContactSimd simd, bool two_materials, 
   const ParticleStore& b = vector.particles;
   EXPECT_TRUE(same_bytes(a.force, b.force));
   EXPECT_TRUE(same_bytes(a.torque, b.torque));
-  EXPECT_TRUE(same_bytes(scalar.list.snapshot().state, vector.list.snapshot().state));
+  EXPECT_TRUE(same_bytes(scalar.list.snapshot().state_values, vector.list.snapshot().state_values));
+  EXPECT_TRUE(same_bytes(scalar.list.snapshot().state_flags, vector.list.snapshot().state_flags));
   // The packing exercises what it should: many contacts, sliding ones, ended histories.
   std::size_t contacts = 0;
   std::size_t sliding = 0;

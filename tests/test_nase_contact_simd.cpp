@@ -67,7 +67,7 @@ WetPacking make_wet_packing(std::uint64_t seed) {
     const std::uint32_t j = pk.list.second(k);
     const Vec3 d = p.position[j] + pk.list.shift(k) - p.position[i];
     const double gap = norm(d) - p.radius[i] - p.radius[j];
-    PairState& s = pk.list.state(k);
+    PairState s = pk.list.state(k);
     if (gap < 0.0 && unit(rng) < 0.5) {
       s.active = true;
       s.in_contact = true;
@@ -82,6 +82,7 @@ WetPacking make_wet_packing(std::uint64_t seed) {
       s.bridge_formed = true;
       s.bridge_volume = std::pow(10.0, -14.5 + 2.5 * unit(rng));
     }
+    pk.list.set_state(k, s);
   }
   return pk;
 }
@@ -120,7 +121,8 @@ void expect_kernel_matches_scalar_loop(const Model& model, DryContactSimd simd, 
   EXPECT_TRUE(same_bytes(a.force, b.force));
   EXPECT_TRUE(same_bytes(a.torque, b.torque));
   EXPECT_TRUE(same_bytes(a.liquid_volume, b.liquid_volume));
-  EXPECT_TRUE(same_bytes(scalar.list.snapshot().state, vector.list.snapshot().state));
+  EXPECT_TRUE(same_bytes(scalar.list.snapshot().state_values, vector.list.snapshot().state_values));
+  EXPECT_TRUE(same_bytes(scalar.list.snapshot().state_flags, vector.list.snapshot().state_flags));
   // The packing exercises what it should: bridges that stay in contact and apart, new ones,
   // ruptured ones, particles short of liquid.
   std::size_t in_contact = 0;

@@ -106,16 +106,18 @@ void expect_threads_match_one(bool periodic_z) {
     if (!periodic_z) {
       EXPECT_LT(many.largest_buffer_fraction, 0.5);
     }
-    const auto& sa = one.packing.list.snapshot().state;
-    const auto& sb = many.packing.list.snapshot().state;
-    ASSERT_EQ(sa.size(), sb.size());
+    const VerletList& la = one.packing.list;
+    const VerletList& lb = many.packing.list;
+    ASSERT_EQ(la.pair_count(), lb.pair_count());
     std::size_t bridges = 0;
-    for (std::size_t k = 0; k < sa.size(); ++k) {
+    for (std::size_t k = 0; k < la.pair_count(); ++k) {
+      const PairState sa = la.state(k);
+      const PairState sb = lb.state(k);
       // New bridges take from films that already differ by round-off.
-      EXPECT_EQ(sa[k].bridge_formed, sb[k].bridge_formed);
-      EXPECT_NEAR(sa[k].bridge_volume, sb[k].bridge_volume, 1e-12 * film_scale);
-      EXPECT_EQ(sa[k].tangential_spring, sb[k].tangential_spring);
-      bridges += sa[k].bridge_formed ? 1 : 0;
+      EXPECT_EQ(sa.bridge_formed, sb.bridge_formed);
+      EXPECT_NEAR(sa.bridge_volume, sb.bridge_volume, 1e-12 * film_scale);
+      EXPECT_EQ(sa.tangential_spring, sb.tangential_spring);
+      bridges += sa.bridge_formed ? 1 : 0;
     }
     EXPECT_GT(bridges, 1000u);
     for (std::size_t q = 0; q < a.size(); ++q) {

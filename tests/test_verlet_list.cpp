@@ -4,6 +4,7 @@
 // films; no map from ids is involved (a rebuild's memory had been set by one).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <map>
 #include <random>
 #include <utility>
@@ -48,12 +49,13 @@ TEST(VerletList, RebuildCarriesEveryHistoryToThePairOfTheSameParticles) {
   std::map<std::pair<ParticleId, ParticleId>, PairState> histories;
   for (std::size_t k = 0; k < list.pair_count(); ++k) {
     if (unit(rng) > 0.6) continue;
-    PairState& s = list.state(k);
+    PairState s = list.state(k);
     s.active = true;
     s.in_contact = unit(rng) < 0.5;
     s.bridge_formed = unit(rng) < 0.5;
     s.bridge_volume = s.bridge_formed ? 1e-13 * (1.0 + unit(rng)) : 0.0;
     s.tangential_spring = {unit(rng), unit(rng), static_cast<double>(k)};
+    list.set_state(k, s);
     const ParticleId a = p.id[list.first(k)];
     const ParticleId b = p.id[list.second(k)];
     ASSERT_TRUE(histories.emplace(std::pair{std::min(a, b), std::max(a, b)}, s).second);
@@ -102,6 +104,69 @@ TEST(VerletList, RebuildCarriesEveryHistoryToThePairOfTheSameParticles) {
   for (const double v : p.liquid_volume) liquid_after += v;
   EXPECT_NEAR(liquid_after, liquid_before + dropped_bridge_liquid, 1e-12 * liquid_before);
   EXPECT_GT(dropped_bridge_liquid, 0.0);
+}
+
+// The list keeps a history's flags as the bits of one byte beside its values (41 bytes per
+// candidate, not a 48-byte PairState): every flag has its own bit, and packing and unpacking
+// give back the same state bit for bit.
+TEST(PairStateFlags, EachFlagHasItsOwnBitAndPackingLosesNothing) {
+  const std::array<std::pair<std::uint8_t, bool PairState::*>, 8> flags{{
+      {pair_flag::active, &PairState::active},
+      {pair_flag::in_contact, &PairState::in_contact},
+      {pair_flag::ever_touched, &PairState::ever_touched},
+      {pair_flag::bridge_formed, &PairState::bridge_formed},
+      {pair_flag::rebounded, &PairState::rebounded},
+      {pair_flag::has_previous_margin, &PairState::has_previous_margin},
+      {pair_flag::capillary_term_cached, &PairState::capillary_term_cached},
+      {pair_flag::bridge_formed_now, &PairState::bridge_formed_now},
+  }};
+  PairStateValues values;
+  values.bridge_volume = 1.25e-13;
+  values.capillary_overlap_term = -3.5e-4;
+  values.tangential_spring = {1e-7, -2e-7, 3e-7};
+  for (const auto& [bit, member] : flags) {
+    const PairState s = unpack_state(values, bit);
+    for (const auto& [other_bit, other] : flags) EXPECT_EQ(s.*other, other_bit == bit);
+    PairState set;
+    set.*member = true;
+    EXPECT_EQ(pack_flags(set), bit);
+  }
+  for (unsigned byte = 0; byte < 256; ++byte) {
+    const auto bits = static_cast<std::uint8_t>(byte);
+    const PairState s = unpack_state(values, bits);
+    EXPECT_EQ(pack_flags(s), bits);
+    EXPECT_TRUE(same_state(unpack_state(s, pack_flags(s)), s));
+    EXPECT_EQ(s.bridge_volume, values.bridge_volume);
+    EXPECT_EQ(s.capillary_overlap_term, values.capillary_overlap_term);
+    EXPECT_EQ(s.tangential_spring, values.tangential_spring);
+  }
+}
+
+TEST(PairStateFlags, TheListGivesBackTheStateItWasGiven) {
+  ParticleStore p;
+  for (int k = 0; k < 3; ++k) {
+    ParticleInit init;
+    init.position = {1e-3 * k, 0.0, 0.0};
+    init.radius = 5e-4;
+    init.density = 2500.0;
+    p.add(init);
+  }
+  VerletList list;
+  list.build(p, Domain{{-1e-2, -1e-2, -1e-2}, {1e-2, 1e-2, 1e-2}, {false, false, false}}, 0.0,
+             1e-4);
+  ASSERT_EQ(list.pair_count(), 2u);  // neighbours touch, the outer two are apart
+  PairState s;
+  s.active = true;
+  s.bridge_formed = true;
+  s.capillary_term_cached = true;
+  s.bridge_volume = 2e-13;
+  s.capillary_overlap_term = 0.5;
+  s.tangential_spring = {1.0, 2.0, 3.0};
+  list.set_state(1, s);
+  EXPECT_TRUE(same_state(list.state(1), s));
+  EXPECT_TRUE(list.holds_history(1));
+  EXPECT_TRUE(same_state(list.state(0), PairState{}));
+  EXPECT_FALSE(list.holds_history(0));
 }
 
 }  // namespace

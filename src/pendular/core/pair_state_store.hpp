@@ -30,9 +30,25 @@ struct PairKeyHash {
   }
 };
 
+/// The numbers of a pair's history: 40 bytes. The neighbour list keeps one beside every
+/// candidate, and PairState's flags in one byte beside it (pack_flags): 41 bytes where a whole
+/// PairState would take 48.
+struct PairStateValues {
+  double bridge_volume = 0.0;  ///< m^3 of liquid in the bridge; written through set_bridge_volume
+  // One model-specific slot (no model uses both): easo/washino cache the part of the capillary
+  // force in overlap that depends on the bridge volume (NaseBridgeModel::capillary_overlap_term),
+  // the Davis models keep gap - rebound gap at the last evaluation (m).
+  union {
+    double capillary_overlap_term = 0.0;
+    double previous_margin;
+  };
+  Vec3 tangential_spring;  ///< m, Mindlin tangential displacement of the solid contact
+};
+static_assert(sizeof(PairStateValues) == 40,
+              "PairStateValues grew: the engine's memory per pair grows with it");
+
 /// Per-pair history. Plain data; each contact or liquid model reads and writes its own fields.
-struct PairState {
-  // Flags first, then doubles: 48 bytes, as one sits beside every neighbour-list candidate.
+struct PairState : PairStateValues {
   bool active = false;         ///< holds history (list slots; every map entry does)
   bool in_contact = false;     ///< solids overlapped at the last evaluation
   bool ever_touched = false;   ///< solids have overlapped at some time (Easo bridge formation)
@@ -46,20 +62,46 @@ struct PairState {
   /// The bridge formed in the last evaluation (the many-particle loop's shortage check); not
   /// checkpointed, as it matters only within one evaluation.
   bool bridge_formed_now = false;
-  double bridge_volume = 0.0;  ///< m^3 of liquid in the bridge; written through set_bridge_volume
-  // One model-specific slot (no model uses both): easo/washino cache the part of the capillary
-  // force in overlap that depends on the bridge volume (NaseBridgeModel::capillary_overlap_term),
-  // the Davis models keep gap - rebound gap at the last evaluation (m).
-  union {
-    double capillary_overlap_term = 0.0;
-    double previous_margin;
-  };
-  Vec3 tangential_spring;  ///< m, Mindlin tangential displacement of the solid contact
 };
 
-// One sits beside every neighbour-list candidate: the flags fill one word.
-static_assert(sizeof(PairState) == 48,
-              "PairState grew: the engine's memory per pair grows with it");
+/// PairState's flags as the bits of one byte, as the neighbour list stores them.
+namespace pair_flag {
+inline constexpr std::uint8_t active = 1U << 0U;
+inline constexpr std::uint8_t in_contact = 1U << 1U;
+inline constexpr std::uint8_t ever_touched = 1U << 2U;
+inline constexpr std::uint8_t bridge_formed = 1U << 3U;
+inline constexpr std::uint8_t rebounded = 1U << 4U;
+inline constexpr std::uint8_t has_previous_margin = 1U << 5U;
+inline constexpr std::uint8_t capillary_term_cached = 1U << 6U;
+inline constexpr std::uint8_t bridge_formed_now = 1U << 7U;
+}  // namespace pair_flag
+
+[[nodiscard]] constexpr std::uint8_t pack_flags(const PairState& s) noexcept {
+  const auto bit = [](bool set, std::uint8_t flag) { return set ? flag : std::uint8_t{0}; };
+  return static_cast<std::uint8_t>(
+      bit(s.active, pair_flag::active) | bit(s.in_contact, pair_flag::in_contact) |
+      bit(s.ever_touched, pair_flag::ever_touched) |
+      bit(s.bridge_formed, pair_flag::bridge_formed) | bit(s.rebounded, pair_flag::rebounded) |
+      bit(s.has_previous_margin, pair_flag::has_previous_margin) |
+      bit(s.capillary_term_cached, pair_flag::capillary_term_cached) |
+      bit(s.bridge_formed_now, pair_flag::bridge_formed_now));
+}
+
+/// The PairState of stored values and flags.
+[[nodiscard]] constexpr PairState unpack_state(const PairStateValues& values,
+                                               std::uint8_t flags) noexcept {
+  PairState s;
+  static_cast<PairStateValues&>(s) = values;
+  s.active = (flags & pair_flag::active) != 0;
+  s.in_contact = (flags & pair_flag::in_contact) != 0;
+  s.ever_touched = (flags & pair_flag::ever_touched) != 0;
+  s.bridge_formed = (flags & pair_flag::bridge_formed) != 0;
+  s.rebounded = (flags & pair_flag::rebounded) != 0;
+  s.has_previous_margin = (flags & pair_flag::has_previous_margin) != 0;
+  s.capillary_term_cached = (flags & pair_flag::capillary_term_cached) != 0;
+  s.bridge_formed_now = (flags & pair_flag::bridge_formed_now) != 0;
+  return s;
+}
 
 /// Every change of a bridge's volume goes through here, so that no cached volume term outlives it.
 /// An uncached slot of easo/washino holds 0, so checkpoints do not depend on the cache.

@@ -156,8 +156,8 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
   w.array(list.pair_i);
   w.array(list.pair_j);
   w.array(list.pair_shift);
-  w.value(static_cast<std::uint64_t>(list.state.size()));
-  for (const PairState& s : list.state) w.state(s);
+  w.value(static_cast<std::uint64_t>(list.state_flags.size()));
+  for (std::size_t k = 0; k < list.state_flags.size(); ++k) w.state(list_.state(k));
   w.array(list.position_at_build);
   w.value(list.build_origin);
   for (const Vec3& s : list.shifts) w.value(s);
@@ -233,8 +233,13 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   if (state_count != list.pair_i.size() || list.pair_j.size() != state_count ||
       list.pair_shift.size() != state_count)
     r.corrupt();
-  list.state.reserve(state_count);
-  for (std::uint64_t k = 0; k < state_count; ++k) list.state.push_back(r.state());
+  list.state_values.reserve(state_count);
+  list.state_flags.reserve(state_count);
+  for (std::uint64_t k = 0; k < state_count; ++k) {
+    const PairState s = r.state();
+    list.state_values.push_back(s);
+    list.state_flags.push_back(pack_flags(s));
+  }
   // The pair loop relies on the build's order: firsts increasing, each below its second.
   for (std::size_t k = 0; k < state_count; ++k)
     if (list.pair_i[k] >= n || list.pair_j[k] >= n || list.pair_shift[k] >= 27 ||

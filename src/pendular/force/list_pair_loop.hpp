@@ -120,7 +120,9 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
   for (std::size_t k = 0; k < list.pair_count(); ++k) {
     const std::uint32_t i = list.first(k);
     const std::uint32_t j = list.second(k);
-    if (!list.state(k).bridge_formed_now || !(short_of_liquid[i] || short_of_liquid[j])) continue;
+    if ((list.state_flags()[k] & pair_flag::bridge_formed_now) == 0 ||
+        !(short_of_liquid[i] || short_of_liquid[j]))
+      continue;
     const auto [share_i, share_j] = shares(k);
     formations.push_back(
         {k, i, j, taken_from_film(film[i], share_i), taken_from_film(film[j], share_j)});
@@ -166,9 +168,10 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
     a = b;
   }
   for (std::size_t k = 0; k < formations.size(); ++k) {
-    if (changed[k])
-      set_bridge_volume(list.state(formations[k].pair),
-                        formations[k].from_i + formations[k].from_j);
+    if (!changed[k]) continue;
+    PairState s = list.state(formations[k].pair);
+    set_bridge_volume(s, formations[k].from_i + formations[k].from_j);
+    list.set_state(formations[k].pair, s);
   }
 }
 
@@ -281,7 +284,8 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
                                        arrays.pair_j.data(),
                                        arrays.pair_shift.data(),
                                        arrays.shifts.data(),
-                                       pairs > 0 ? &list.state(0) : nullptr,
+                                       list.state_values(),
+                                       list.state_flags(),
                                        &materials.of(0, 0),
                                        materials.material_count(),
                                        dt,
@@ -313,7 +317,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
           const Vec3 d = p.position[j] + list.shift(k) - p.position[i];
           const double squared = dot(d, d);
           const double radius_sum = p.radius[i] + p.radius[j];
-          if (!list.state(k).active && squared >= (radius_sum + reach) * (radius_sum + reach))
+          if (!list.holds_history(k) && squared >= (radius_sum + reach) * (radius_sum + reach))
             continue;
           PairGeometry& g = geometry[staged];
           fill_pair_geometry(g, d, velocity[i], velocity[j], p.radius[i], p.radius[j], p.mass[i],
@@ -326,9 +330,11 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
           const std::size_t k = slot[a];
           const std::uint32_t i = list.first(k);
           const std::uint32_t j = list.second(k);
-          evaluate_list_pair(model, law, geometry[a], k, i, j, list.state(k),
-                             p.liquid_volume.data(), materials.of(p.material[i], p.material[j]),
+          PairState state = list.state(k);
+          evaluate_list_pair(model, law, geometry[a], k, i, j, state, p.liquid_volume.data(),
+                             materials.of(p.material[i], p.material[j]),
                              angular_velocity[i] - angular_velocity[j], dt, out);
+          list.set_state(k, state);
         }
       }
     };

@@ -105,15 +105,16 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
 
   // The histories move to the front of the state array, each with its pair's new slots. A
   // history's pair is named by its particles, and slots name particles as ids do.
-  const std::size_t old_pairs = d_.state.size();
+  const std::size_t old_pairs = d_.state_flags.size();
   std::vector<CarriedKey> carried;
-  carried.reserve(static_cast<std::size_t>(std::count_if(
-      d_.state.begin(), d_.state.end(), [](const PairState& st) { return st.active; })));
+  carried.reserve(static_cast<std::size_t>(
+      std::count_if(d_.state_flags.begin(), d_.state_flags.end(),
+                    [](std::uint8_t flags) { return (flags & pair_flag::active) != 0; })));
   for (std::size_t k = 0; k < old_pairs; ++k) {
-    if (!d_.state[k].active) continue;
+    if (!holds_history(k)) continue;
     const std::uint32_t a = new_slot[d_.pair_i[k]];
     const std::uint32_t b = new_slot[d_.pair_j[k]];
-    d_.state[carried.size()] = d_.state[k];
+    move_history(carried.size(), k);
     carried.push_back({std::min(a, b), std::max(a, b)});
   }
   p.permute(order);
@@ -219,7 +220,7 @@ void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried
   for (std::size_t h = 0; h < count; ++h) {
     while (target[h] != unset && target[h] != h) {
       const std::uint32_t t = target[h];
-      std::swap(d_.state[h], d_.state[t]);
+      swap_histories(h, t);
       std::swap(carried[h], carried[t]);
       std::swap(target[h], target[t]);
     }
@@ -246,7 +247,7 @@ void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried
     // Within the run, the histories in the new list's order, for the in-place spread below.
     for (std::size_t r = h + 1; r < run_end; ++r) {
       for (std::size_t s = r; s > h && target[s - 1] > target[s]; --s) {
-        std::swap(d_.state[s - 1], d_.state[s]);
+        swap_histories(s - 1, s);
         std::swap(carried[s - 1], carried[s]);
         std::swap(target[s - 1], target[s]);
       }
@@ -260,30 +261,41 @@ void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried
   for (std::size_t r = 0; r < count; ++r) {
     if (target[r] == unset) {
       ++report.dropped_states;
-      if (!d_.state[r].bridge_formed) continue;
+      if ((d_.state_flags[r] & pair_flag::bridge_formed) == 0) continue;
       PairLiquid liquid{p.liquid_volume[carried[r].first], p.liquid_volume[carried[r].second]};
-      rupture_bridge(d_.state[r], liquid, p.radius[carried[r].first], p.radius[carried[r].second]);
+      PairState dropped = state(r);
+      rupture_bridge(dropped, liquid, p.radius[carried[r].first], p.radius[carried[r].second]);
       continue;
     }
-    d_.state[kept] = d_.state[r];
+    move_history(kept, r);
     target[kept++] = target[r];
   }
   // Spread the kept histories to their new indices, from the back: the indices increase and
   // none is below its history's place, so nothing is overwritten before it moves.
-  if (d_.state.capacity() < pairs) d_.state.reserve(pairs + pairs / 8);
-  d_.state.resize(std::max(d_.state.size(), pairs));
+  const auto resize_histories = [&](std::size_t size) {
+    d_.state_values.resize(size);
+    d_.state_flags.resize(size);
+  };
+  if (d_.state_values.capacity() < pairs) {
+    d_.state_values.reserve(pairs + pairs / 8);
+    d_.state_flags.reserve(pairs + pairs / 8);
+  }
+  resize_histories(std::max(d_.state_values.size(), pairs));
   std::size_t next = pairs;  // slots [next, pairs) are final
   for (std::size_t r = kept; r-- > 0;) {
     const std::size_t k = target[r];
-    for (std::size_t q = k + 1; q < next; ++q) d_.state[q] = PairState{};
-    d_.state[k] = d_.state[r];
+    for (std::size_t q = k + 1; q < next; ++q) clear_history(q);
+    move_history(k, r);
     next = k;
   }
-  for (std::size_t q = 0; q < next; ++q) d_.state[q] = PairState{};
-  d_.state.resize(pairs);
+  for (std::size_t q = 0; q < next; ++q) clear_history(q);
+  resize_histories(pairs);
   // Much spare room is given back (a list that shrank for good: a hopper emptying); a little
   // is kept, as shrinking copies the array and a state array twice over was a rebuild's peak.
-  if (d_.state.capacity() > spare_room_limit(pairs)) d_.state.shrink_to_fit();
+  if (d_.state_values.capacity() > spare_room_limit(pairs)) {
+    d_.state_values.shrink_to_fit();
+    d_.state_flags.shrink_to_fit();
+  }
 }
 
 void VerletList::index_second_slots() {

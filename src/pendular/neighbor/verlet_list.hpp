@@ -49,8 +49,22 @@ class VerletList {
   [[nodiscard]] const Vec3& shift(std::size_t k) const noexcept {
     return d_.shifts[d_.pair_shift[k]];
   }
-  [[nodiscard]] PairState& state(std::size_t k) noexcept { return d_.state[k]; }
-  [[nodiscard]] const PairState& state(std::size_t k) const noexcept { return d_.state[k]; }
+  /// Pair k's history, a copy (the list stores its values and flags apart: set_state writes a
+  /// changed one back).
+  [[nodiscard]] PairState state(std::size_t k) const noexcept {
+    return unpack_state(d_.state_values[k], d_.state_flags[k]);
+  }
+  void set_state(std::size_t k, const PairState& s) noexcept {
+    d_.state_values[k] = static_cast<const PairStateValues&>(s);
+    d_.state_flags[k] = pack_flags(s);
+  }
+  /// True if pair k holds history (PairState::active), without unpacking it.
+  [[nodiscard]] bool holds_history(std::size_t k) const noexcept {
+    return (d_.state_flags[k] & pair_flag::active) != 0;
+  }
+  /// The histories' values and flags (pair_flag bits), indexed as the pairs, for the kernels.
+  [[nodiscard]] PairStateValues* state_values() noexcept { return d_.state_values.data(); }
+  [[nodiscard]] std::uint8_t* state_flags() noexcept { return d_.state_flags.data(); }
   [[nodiscard]] std::uint64_t build_count() const noexcept { return d_.build_count; }
   /// One more than the largest slot that the pairs [0, k) touch (0 for k = 0): as first <
   /// second, the largest of their second slots. The pair loop's threads use it to see which
@@ -62,7 +76,9 @@ class VerletList {
   struct Snapshot {
     std::vector<std::uint32_t> pair_i, pair_j;
     std::vector<std::uint8_t> pair_shift;  ///< index into shifts
-    std::vector<PairState> state;
+    /// Pair k's history is unpack_state(state_values[k], state_flags[k]).
+    std::vector<PairStateValues> state_values;
+    std::vector<std::uint8_t> state_flags;
     /// Positions at the build relative to the first particle's, in float: the skin test needs
     /// micrometres, not the 16 digits of a double (12 bytes per particle instead of 24).
     std::vector<std::array<float, 3>> position_at_build;
@@ -83,11 +99,23 @@ class VerletList {
     std::uint32_t first;   ///< the lower slot
     std::uint32_t second;  ///< the higher slot
   };
-  /// Gives each history (d_.state[h] for h < carried.size(), its pair carried[h]) to the new
+  /// Gives each history (history h < carried.size(), its pair carried[h]) to the new
   /// list's pair of the same particles, and every other new pair an empty state; `scratch` is
   /// spare memory of n entries.
   void carry_states(ParticleStore& p, std::vector<CarriedKey>& carried,
                     std::vector<std::uint32_t>& scratch, RebuildReport& report);
+  void move_history(std::size_t to, std::size_t from) noexcept {
+    d_.state_values[to] = d_.state_values[from];
+    d_.state_flags[to] = d_.state_flags[from];
+  }
+  void swap_histories(std::size_t a, std::size_t b) noexcept {
+    std::swap(d_.state_values[a], d_.state_values[b]);
+    std::swap(d_.state_flags[a], d_.state_flags[b]);
+  }
+  void clear_history(std::size_t k) noexcept {
+    d_.state_values[k] = PairStateValues{};
+    d_.state_flags[k] = 0;
+  }
   /// Fills largest_second_: the running maximum of pair_j at the end of every block of
   /// second_slot_block pairs.
   void index_second_slots();

@@ -54,7 +54,7 @@ class ChainOutcomeAnalysis final : public ScenarioAnalysis {
     bool decided = true;
     for (std::size_t k = 0; k + 1 < chain_.count; ++k) {
       const double closing = dot(p.velocity[slot[k]] - p.velocity[slot[k + 1]], chain_.axis);
-      const bool interacting = active_pair_state(sim, slot[k], slot[k + 1]) != nullptr;
+      const bool interacting = pair_holds_history(sim, slot[k], slot[k + 1]);
       together[k] = interacting;
       if (interacting ? std::abs(closing) > rest_fraction_ * v0 : closing > 0.0) decided = false;
     }

@@ -114,7 +114,7 @@ class RestitutionAnalysis final : public ScenarioAnalysis {
     const Vec3 c1 = contact_velocity(v1, n, vec_at(after, w1x), vec_at(after, w2x));
     if (norm(c0) > 1e-9 * norm(v0)) out[1].value = dot(c1, c0) / dot(c0, c0);
     const std::vector<std::size_t> slot = slots_by_id(sim.particles(), 2);
-    const bool interacting = active_pair_state(sim, slot[0], slot[1]) != nullptr;
+    const bool interacting = pair_holds_history(sim, slot[0], slot[1]);
     const double closing = after[normal_speed];
     if (interacting) {
       if (std::abs(closing) < rest_fraction_ * pair_.impact_speed) {

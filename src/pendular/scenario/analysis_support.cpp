@@ -14,15 +14,15 @@ std::vector<std::size_t> slots_by_id(const ParticleStore& p, std::size_t count) 
   return slot;
 }
 
-const PairState* active_pair_state(const FlowSimulation& sim, std::size_t a, std::size_t b) {
+bool pair_holds_history(const FlowSimulation& sim, std::size_t a, std::size_t b) {
   const VerletList& list = sim.neighbors();
   for (std::size_t k = 0; k < list.pair_count(); ++k) {
     const std::size_t i = list.first(k);
     const std::size_t j = list.second(k);
     if ((i == a && j == b) || (i == b && j == a))
-      return list.state(k).active ? &list.state(k) : nullptr;
+      return list.holds_history(k);
   }
-  return nullptr;
+  return false;
 }
 
 const InsertionGroup& only_group(TomlTableReader& r, const ScenarioSpec& s,

@@ -14,8 +14,8 @@ namespace pendular {
 /// Slot of the particles with ids 0 .. count-1 (the insertion order).
 std::vector<std::size_t> slots_by_id(const ParticleStore& p, std::size_t count);
 
-/// The interacting (active) pair state of slots a and b, or null if they do not interact.
-const PairState* active_pair_state(const FlowSimulation& sim, std::size_t a, std::size_t b);
+/// True if slots a and b interact: their list pair holds history (PairState::active).
+bool pair_holds_history(const FlowSimulation& sim, std::size_t a, std::size_t b);
 
 /// The scenario's insertion group, which must be the only one and of `method`; else fails on
 /// the analysis key `kind` saying what the analysis needs.

@@ -25,26 +25,37 @@ PENDULAR_LANES_INLINE void force_lanes(const DryContactArrays& a, const StagedPa
                     solid.rolling, solid.spring_kept, out);
   const int touching = lane_bits(contact);
 
-  // Pair states and the scatter, in pair order as the scalar loop.
+  // Pair states and the scatter, in pair order as the scalar loop. The arrays in locals and
+  // the flag byte written last (a byte store may alias any memory: the compiler would reload
+  // them after it), and only where it changes (most pairs' flags stay: no store to wait for).
+  Vec3* const force = a.force;
+  Vec3* const torque = a.torque;
+  const std::size_t first_slot = a.first_slot;
+  PairStateValues* const values = a.state_values;
+  std::uint8_t* const flags = a.state_flags;
   for (std::size_t l = 0; l < count; ++l) {
-    PairState& state = a.state[s.slot[first + l]];
+    const std::size_t k = s.slot[first + l];
     const bool in_contact = ((touching >> l) & 1) != 0;
-    if (!state.active && !in_contact) continue;
+    const std::uint8_t old_flags = flags[k];
+    if ((old_flags & pair_flag::active) == 0 && !in_contact) continue;
     if (in_contact) {
-      state.active = true;
-      state.in_contact = true;
-      state.ever_touched = true;
-      state.tangential_spring = {out[9][l], out[10][l], out[11][l]};
+      values[k].tangential_spring = {out[9][l], out[10][l], out[11][l]};
     } else {
-      state = PairState{};  // DryModel: a pair apart has finished
+      values[k] = PairStateValues{};
     }
     const std::uint32_t i = s.i[first + l];
     const std::uint32_t j = s.j[first + l];
     const Vec3 f{out[0][l], out[1][l], out[2][l]};
-    a.force[i - a.first_slot] += f;
-    a.force[j - a.first_slot] -= f;
-    a.torque[i - a.first_slot] += Vec3{out[3][l], out[4][l], out[5][l]};
-    a.torque[j - a.first_slot] += Vec3{out[6][l], out[7][l], out[8][l]};
+    force[i - first_slot] += f;
+    force[j - first_slot] -= f;
+    torque[i - first_slot] += Vec3{out[3][l], out[4][l], out[5][l]};
+    torque[j - first_slot] += Vec3{out[6][l], out[7][l], out[8][l]};
+    // In contact the pair holds history; apart it has finished (DryModel), and holds none.
+    const std::uint8_t updated =
+        in_contact ? static_cast<std::uint8_t>(old_flags | pair_flag::active |
+                                               pair_flag::in_contact | pair_flag::ever_touched)
+                   : std::uint8_t{0};
+    if (updated != old_flags) flags[k] = updated;
   }
 }
 

@@ -105,6 +105,30 @@ PENDULAR_LANES_INLINE V rabinovich_apart(const NaseLaneConstants& c, V gap, V ef
                  mul(sine, add(mul(sine, c.cos_contact_angle), mul(cosine, c.sin_contact_angle)))));
 }
 
+/// Off the common path (a bridge forms or ruptures, a pair without one): the scalar loop's
+/// geometry and evaluation of staged pair q. Neither model gives a hard-sphere rebound, so there
+/// is no rebound list. Out of line, as the common path runs faster without it inlined.
+template <class Model>
+[[gnu::noinline]] void evaluate_lane_as_scalar(const Model& model, const WetContactArrays& w,
+                                               const StagedPairs& s, std::size_t q) noexcept {
+  const DryContactArrays& a = w.contact;
+  const std::size_t k = s.slot[q];
+  const std::uint32_t i = s.i[q];
+  const std::uint32_t j = s.j[q];
+  PairGeometry g;
+  fill_pair_geometry(g, s.separation.at(q), a.velocity[i], a.velocity[j], a.radius[i], a.radius[j],
+                     a.mass[i], a.mass[j]);
+  add_spin_sliding(g, a.angular_velocity[i], a.angular_velocity[j]);
+  const PairMaterial& m = a.materials[a.material[i] * a.material_count + a.material[j]];
+  PairState state = unpack_state(a.state_values[k], a.state_flags[k]);
+  evaluate_list_pair(
+      model, HertzContact{}, g, k, i, j, state, w.film, m,
+      a.angular_velocity[i] - a.angular_velocity[j], a.time_step,
+      ListPairSinks{a.force, a.torque, w.liquid_change, a.first_slot, w.formed, nullptr});
+  a.state_values[k] = static_cast<const PairStateValues&>(state);
+  a.state_flags[k] = pack_flags(state);
+}
+
 /// Stage 3: the model, pair states and forces of the staged pairs from `first`; `count`
 /// (1 .. lanes) of the lanes are real pairs.
 template <class Model>
@@ -129,12 +153,14 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
   int bridged = 0;
   int cached = 0;
   for (std::size_t l = 0; l < lanes; ++l) {
-    const PairState& state = a.state[s.slot[first + l]];
-    volume_of[l] = state.bridge_volume;
-    term_of[l] = state.capillary_overlap_term;
-    active |= state.active ? 1 << l : 0;
-    bridged |= state.bridge_formed ? 1 << l : 0;
-    cached |= state.capillary_term_cached ? 1 << l : 0;
+    const std::size_t k = s.slot[first + l];
+    const PairStateValues& values = a.state_values[k];
+    const std::uint8_t flags = a.state_flags[k];
+    volume_of[l] = values.bridge_volume;
+    term_of[l] = values.capillary_overlap_term;
+    active |= (flags & pair_flag::active) != 0 ? 1 << l : 0;
+    bridged |= (flags & pair_flag::bridge_formed) != 0 ? 1 << l : 0;
+    cached |= (flags & pair_flag::capillary_term_cached) != 0 ? 1 << l : 0;
   }
   const V volume = load(volume_of);
   const int real = (1 << count) - 1;
@@ -238,42 +264,42 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
                       solid.rolling, both(contact, solid.spring_kept), out);
   }
 
-  // Pair states and the scatter, in pair order as the scalar loop.
-  const HertzContact law;
+  // Pair states and the scatter, in pair order as the scalar loop. The arrays in locals and
+  // the flag byte written last (a byte store may alias any memory: the compiler would reload
+  // them after it), and only where it changes (most pairs' flags stay: no store to wait for).
+  Vec3* const force = a.force;
+  Vec3* const torque = a.torque;
+  const std::size_t first_slot = a.first_slot;
+  PairStateValues* const values = a.state_values;
+  std::uint8_t* const flags = a.state_flags;
   for (std::size_t l = 0; l < count; ++l) {
     const int bit = 1 << l;
     if ((skipped & bit) != 0) continue;
-    PairState& state = a.state[s.slot[first + l]];
+    const std::size_t k = s.slot[first + l];
     const std::uint32_t i = s.i[first + l];
     const std::uint32_t j = s.j[first + l];
     if ((steady & bit) == 0) {
-      // Off the common path: the scalar loop's geometry and evaluation. Neither model gives a
-      // hard-sphere rebound, so there is no rebound list.
-      PairGeometry g;
-      fill_pair_geometry(g, s.separation.at(first + l), a.velocity[i], a.velocity[j], a.radius[i],
-                         a.radius[j], a.mass[i], a.mass[j]);
-      add_spin_sliding(g, a.angular_velocity[i], a.angular_velocity[j]);
-      const PairMaterial& m = a.materials[a.material[i] * a.material_count + a.material[j]];
-      evaluate_list_pair(
-          model, law, g, s.slot[first + l], i, j, state, w.film, m,
-          a.angular_velocity[i] - a.angular_velocity[j], a.time_step,
-          ListPairSinks{a.force, a.torque, w.liquid_change, a.first_slot, w.formed, nullptr});
+      evaluate_lane_as_scalar(model, w, s, first + l);
       continue;
     }
     // The bridge stays: no liquid moves (the scalar loop adds film - film = +0 to the buffers,
     // which changes none of them: a buffer never holds -0), and none formed now.
     // Without a branch on contact: in a bed with bridges apart, contact and no contact follow
     // each other in no pattern. The spring is +0 apart (masked in the lanes).
-    const bool in_contact = (touching & bit) != 0;
-    state.in_contact = in_contact;
-    state.ever_touched = state.ever_touched | in_contact;
-    state.bridge_formed_now = false;
-    state.tangential_spring = {out[9][l], out[10][l], out[11][l]};
+    values[k].tangential_spring = {out[9][l], out[10][l], out[11][l]};
     const Vec3 f{out[0][l], out[1][l], out[2][l]};
-    a.force[i - a.first_slot] += f;
-    a.force[j - a.first_slot] -= f;
-    a.torque[i - a.first_slot] += Vec3{out[3][l], out[4][l], out[5][l]};
-    a.torque[j - a.first_slot] += Vec3{out[6][l], out[7][l], out[8][l]};
+    force[i - first_slot] += f;
+    force[j - first_slot] -= f;
+    torque[i - first_slot] += Vec3{out[3][l], out[4][l], out[5][l]};
+    torque[j - first_slot] += Vec3{out[6][l], out[7][l], out[8][l]};
+    const bool in_contact = (touching & bit) != 0;
+    constexpr auto touched =
+        static_cast<std::uint8_t>(pair_flag::in_contact | pair_flag::ever_touched);
+    constexpr auto cleared =
+        static_cast<std::uint8_t>(~(pair_flag::in_contact | pair_flag::bridge_formed_now));
+    const auto updated =
+        static_cast<std::uint8_t>((flags[k] & cleared) | (in_contact ? touched : 0));
+    if (updated != flags[k]) flags[k] = updated;
   }
 }
 

@@ -213,7 +213,7 @@ PENDULAR_LANES_INLINE SolidContactLanes solid_contact_lanes(const DryContactArra
 
   const Vec3* spring_at[lanes];
   for (std::size_t l = 0; l < lanes; ++l)
-    spring_at[l] = &a.state[s.slot[first + l]].tangential_spring;
+    spring_at[l] = &a.state_values[s.slot[first + l]].tangential_spring;
   const V3 spring_old = gather(spring_at);
   const V3 spring_turned = sub(spring_old, scale(normal, dot(spring_old, normal)));
   const V3 spring = add(spring_turned, scale(sliding, broadcast(a.time_step)));
@@ -274,7 +274,12 @@ PENDULAR_LANES_INLINE void store_pair_forces(const StagedPairs& s, std::size_t f
 PENDULAR_LANES_INLINE std::size_t filter_block(const DryContactArrays& a, StagedPairs& s,
                                                std::size_t block_start, std::size_t block_end) {
   std::size_t staged = 0;
+  const std::uint8_t* const flags = a.state_flags;
+  const double reach = a.reach;
   for (std::size_t k = block_start; k < block_end; ++k) {
+    // The filter reads only the flags; the geometry stage then needs the values of the pairs
+    // it keeps, soon and in a dependency chain.
+    __builtin_prefetch(a.state_values + k);
     const std::uint32_t i = a.pair_i[k];
     const std::uint32_t j = a.pair_j[k];
     const Vec3 d = a.position[j] + a.shifts[a.pair_shift[k]] - a.position[i];
@@ -286,8 +291,8 @@ PENDULAR_LANES_INLINE std::size_t filter_block(const DryContactArrays& a, Staged
     s.i[staged] = i;
     s.j[staged] = j;
     s.slot[staged] = k;
-    const bool keep =
-        a.state[k].active || squared < (radius_sum + a.reach) * (radius_sum + a.reach);
+    const bool keep = (flags[k] & pair_flag::active) != 0 ||
+                      squared < (radius_sum + reach) * (radius_sum + reach);
     staged += keep ? 1 : 0;
   }
   if (staged == 0) return 0;
