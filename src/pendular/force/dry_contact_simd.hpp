@@ -29,9 +29,9 @@ struct DryContactArrays {
   const std::uint32_t* pair_i = nullptr;
   const std::uint32_t* pair_j = nullptr;
   const std::uint8_t* pair_shift = nullptr;
-  const Vec3* shifts = nullptr;  ///< periodic image shifts, indexed by pair_shift
+  const Vec3* shifts = nullptr;             ///< periodic image shifts, indexed by pair_shift
   PairStateValues* state_values = nullptr;  ///< the list's histories (VerletList::state_values)
-  std::uint8_t* state_flags = nullptr;       ///< and their pair_flag bits
+  std::uint8_t* state_flags = nullptr;      ///< and their pair_flag bits
   const PairMaterial* materials = nullptr;  ///< material_count^2 entries, row a, column b
   std::size_t material_count = 0;
   double time_step = 0.0;

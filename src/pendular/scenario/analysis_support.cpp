@@ -19,8 +19,7 @@ bool pair_holds_history(const FlowSimulation& sim, std::size_t a, std::size_t b)
   for (std::size_t k = 0; k < list.pair_count(); ++k) {
     const std::size_t i = list.first(k);
     const std::size_t j = list.second(k);
-    if ((i == a && j == b) || (i == b && j == a))
-      return list.holds_history(k);
+    if ((i == a && j == b) || (i == b && j == a)) return list.holds_history(k);
   }
   return false;
 }
