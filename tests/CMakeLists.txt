@@ -27,6 +27,8 @@ add_executable(pendular_tests
   test_dry_contact_simd.cpp
   test_thread_buffers.cpp
   test_verlet_list.cpp
+  test_permutation.cpp
+  test_csv_reader.cpp
   test_nase_contact_simd.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)

@@ -74,6 +74,12 @@ TEST(CliRun, WritesFramesSeriesCheckpointAndSummary) {
   const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
   EXPECT_EQ(summary["particles"], 324);  // 6 x 6 x 9 lattice
   EXPECT_EQ(summary["steps"], 400);
+  // The whole-process peak includes the set-up's (restarting the run's peak counter also resets
+  // the kernel's), and the set-up adds to what the program held before it.
+  const auto setup_peak = summary["setup_peak_rss_bytes"].get<std::size_t>();
+  const auto run_peak = summary["run_peak_rss_bytes"].get<std::size_t>();
+  EXPECT_EQ(summary["peak_rss_bytes"].get<std::size_t>(), std::max(setup_peak, run_peak));
+  EXPECT_GT(setup_peak, summary["rss_before_setup_bytes"].get<std::size_t>());
   // The bed is wet: bridges exist and the liquid is all accounted for (films + bridges).
   std::ifstream series(out / "series.csv");
   std::string header;

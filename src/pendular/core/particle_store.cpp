@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "pendular/core/constants.hpp"
+#include "pendular/core/permutation.hpp"
 
 namespace pendular {
 
@@ -21,27 +22,33 @@ std::size_t ParticleStore::add(const ParticleInit& init) {
   return id.size() - 1;
 }
 
-namespace {
-template <class T>
-void permute_field(std::vector<T>& field, const std::vector<std::uint32_t>& order) {
-  // One field at a time keeps the extra memory of a sort at one array, not a second store.
-  std::vector<T> sorted(field.size());
-  for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = field[order[k]];
-  field.swap(sorted);
-}
-}  // namespace
-
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
-  permute_field(id, order);
-  permute_field(position, order);
-  permute_field(velocity, order);
-  permute_field(angular_velocity, order);
-  permute_field(force, order);
-  permute_field(torque, order);
-  permute_field(radius, order);
-  permute_field(mass, order);
-  permute_field(liquid_volume, order);
-  permute_field(material, order);
+  // In place, field by field: no copy of a field, let alone of the store.
+  std::vector<bool> visited;
+  const auto permute_field = [&](auto& field) { permute_in_place(field, order, visited); };
+  permute_field(id);
+  permute_field(position);
+  permute_field(velocity);
+  permute_field(angular_velocity);
+  permute_field(force);
+  permute_field(torque);
+  permute_field(radius);
+  permute_field(mass);
+  permute_field(liquid_volume);
+  permute_field(material);
+}
+
+void ParticleStore::reserve(std::size_t count) {
+  id.reserve(count);
+  position.reserve(count);
+  velocity.reserve(count);
+  angular_velocity.reserve(count);
+  force.reserve(count);
+  torque.reserve(count);
+  radius.reserve(count);
+  mass.reserve(count);
+  liquid_volume.reserve(count);
+  material.reserve(count);
 }
 
 void ParticleStore::clear_forces() noexcept {

@@ -30,6 +30,8 @@ class ParticleStore {
   std::size_t add(const ParticleInit& init);
 
   [[nodiscard]] std::size_t size() const noexcept { return id.size(); }
+  /// Room for `count` particles in every field (no regrowth while adding them).
+  void reserve(std::size_t count);
   [[nodiscard]] bool empty() const noexcept { return id.empty(); }
 
   /// Zeroes the force and torque accumulators before a force evaluation.

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "pendular/core/error.hpp"
+#include "pendular/core/permutation.hpp"
 #include "pendular/integrate/verlet_passes_simd.hpp"
 #include "pendular/liquid/davis_models.hpp"
 
@@ -82,11 +83,9 @@ void FlowSimulation::rebuild() {
   const RebuildReport report = list_.build(particles_, settings_.domain, reach_, settings_.skin);
   dropped_states_ += report.dropped_states;
   // The velocity estimates live outside the store and follow its new order.
+  std::vector<bool> visited;
   for (std::vector<Vec3>* field : {&velocity_estimate_, &angular_velocity_estimate_}) {
-    if (field->size() != report.order.size()) continue;
-    std::vector<Vec3> sorted(field->size());
-    for (std::size_t k = 0; k < report.order.size(); ++k) sorted[k] = (*field)[report.order[k]];
-    field->swap(sorted);
+    if (field->size() == report.order.size()) permute_in_place(*field, report.order, visited);
   }
 }
 

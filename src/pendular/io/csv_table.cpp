@@ -117,36 +117,32 @@ ColumnName split_column_name(std::string_view cell) {
   return {std::string{s}, {}};
 }
 
-CsvTable CsvTable::read(const std::filesystem::path& file, char delimiter) {
-  const std::string name = file.string();
+CsvReader::CsvReader(const std::filesystem::path& file, char delimiter) {
+  name_ = file.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
     throw InputError(
-        fmt::format("{}: error: cannot read the file: {}", name,
+        fmt::format("{}: error: cannot read the file: {}", name_,
                     std::filesystem::exists(file, ec) ? "not a regular file" : "no such file"));
   }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: error: cannot open the file", name));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), name, delimiter);
+  auto in = std::make_unique<std::ifstream>(file, std::ios::binary);
+  if (!*in) throw InputError(fmt::format("{}: error: cannot open the file", name_));
+  in_ = std::move(in);
+  read_header(delimiter);
 }
 
-CsvTable CsvTable::parse(std::string_view text, std::string name, char delimiter) {
-  CsvTable t;
-  t.name_ = std::move(name);
-  bool have_header = false;
-  std::size_t line_no = 0;
-  std::size_t pos = 0;
-  // A UTF-8 byte-order mark, as spreadsheet exports write it, is not part of the header.
-  if (text.starts_with("\xEF\xBB\xBF")) pos = 3;
-  std::vector<CsvCell> cells;
-  while (pos < text.size()) {
-    const auto eol = text.find('\n', pos);
-    std::string_view line =
-        text.substr(pos, eol == std::string_view::npos ? std::string_view::npos : eol - pos);
-    pos = eol == std::string_view::npos ? text.size() : eol + 1;
-    ++line_no;
+CsvReader::CsvReader(std::string_view text, std::string name, char delimiter) {
+  name_ = std::move(name);
+  in_ = std::make_unique<std::istringstream>(std::string{text});
+  read_header(delimiter);
+}
+
+bool CsvReader::next_content_line(std::string_view& line) {
+  while (std::getline(*in_, line_)) {
+    ++line_number_;
+    line = line_;
+    // A UTF-8 byte-order mark, as spreadsheet exports write it, is not part of the header.
+    if (line_number_ == 1 && line.starts_with("\xEF\xBB\xBF")) line.remove_prefix(3);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     std::string_view trimmed = line;
     while (!trimmed.empty() && is_blank(trimmed.front())) trimmed.remove_prefix(1);
@@ -154,52 +150,75 @@ CsvTable CsvTable::parse(std::string_view text, std::string name, char delimiter
     if (trimmed.front() == '#') {
       std::string_view body = trimmed.substr(1);
       if (body.starts_with(' ')) body.remove_prefix(1);
-      t.comments_.emplace_back(body);
+      comments_.emplace_back(body);
       continue;
     }
-    if (!have_header) {
-      t.delimiter_ = delimiter != 0 ? delimiter : pick_delimiter(line);
-      if (!split(line, t.delimiter_, cells)) {
+    return true;
+  }
+  return false;
+}
+
+void CsvReader::read_header(char delimiter) {
+  std::string_view line;
+  if (!next_content_line(line)) {
+    throw InputError(
+        fmt::format("{}: error: the file is empty (expected a header line and data rows)", name_));
+  }
+  delimiter_ = delimiter != 0 ? delimiter : pick_delimiter(line);
+  if (!split(line, delimiter_, cells_)) {
+    throw InputError(
+        fmt::format("{}:{}: error: the header has an unclosed quote", name_, line_number_));
+  }
+  header_ = {line_number_, cells_};
+  for (std::size_t c = 0; c < cells_.size(); ++c) {
+    if (cells_[c].text.empty()) {
+      throw InputError(fmt::format("{}:{}:{}: error: header cell {} is empty", name_, line_number_,
+                                   cells_[c].column, c + 1));
+    }
+    for (std::size_t d = 0; d < c; ++d) {
+      if (cells_[d].text == cells_[c].text) {
         throw InputError(
-            fmt::format("{}:{}: error: the header has an unclosed quote", t.name_, line_no));
+            fmt::format("{}:{}:{}: error: column '{}' appears twice (also at column {})", name_,
+                        line_number_, cells_[c].column, cells_[c].text, cells_[d].column));
       }
-      t.header_ = {line_no, cells};
-      for (std::size_t c = 0; c < cells.size(); ++c) {
-        if (cells[c].text.empty()) {
-          throw InputError(fmt::format("{}:{}:{}: error: header cell {} is empty", t.name_, line_no,
-                                       cells[c].column, c + 1));
-        }
-        for (std::size_t d = 0; d < c; ++d) {
-          if (cells[d].text == cells[c].text) {
-            throw InputError(
-                fmt::format("{}:{}:{}: error: column '{}' appears twice (also at "
-                            "column {})",
-                            t.name_, line_no, cells[c].column, cells[c].text, cells[d].column));
-          }
-        }
-      }
-      have_header = true;
-      continue;
     }
-    if (!split(line, t.delimiter_, cells))
-      throw InputError(fmt::format("{}:{}: error: unclosed quote", t.name_, line_no));
-    CsvRow row{line_no, cells};
-    if (row.cells.size() != t.header_.cells.size()) {
-      throw InputError(fmt::format(
-          "{}:{}: error: {} cells, but the header (line {}) has {} columns ({} separated)", t.name_,
-          line_no, row.cells.size(), t.header_.line, t.header_.cells.size(),
-          delimiter_name(t.delimiter_)));
-    }
-    t.rows_.push_back(std::move(row));
   }
-  if (!have_header) {
+}
+
+bool CsvReader::next(CsvRow& row) {
+  std::string_view line;
+  if (!next_content_line(line)) return false;
+  if (!split(line, delimiter_, row.cells))
+    throw InputError(fmt::format("{}:{}: error: unclosed quote", name_, line_number_));
+  row.line = line_number_;
+  if (row.cells.size() != header_.cells.size()) {
     throw InputError(fmt::format(
-        "{}: error: the file is empty (expected a header line and data rows)", t.name_));
+        "{}:{}: error: {} cells, but the header (line {}) has {} columns ({} separated)", name_,
+        line_number_, row.cells.size(), header_.line, header_.cells.size(),
+        delimiter_name(delimiter_)));
   }
+  return true;
+}
+
+CsvTable CsvTable::from(CsvReader& reader) {
+  CsvTable t;
+  CsvRow row;
+  while (reader.next(row)) t.rows_.push_back(row);
+  static_cast<CsvColumns&>(t) = reader;
   return t;
 }
 
-std::optional<std::size_t> CsvTable::find_column(std::string_view wanted) const {
+CsvTable CsvTable::read(const std::filesystem::path& file, char delimiter) {
+  CsvReader reader(file, delimiter);
+  return from(reader);
+}
+
+CsvTable CsvTable::parse(std::string_view text, std::string name, char delimiter) {
+  CsvReader reader(text, std::move(name), delimiter);
+  return from(reader);
+}
+
+std::optional<std::size_t> CsvColumns::find_column(std::string_view wanted) const {
   const auto& cells = header_.cells;
   for (std::size_t c = 0; c < cells.size(); ++c)
     if (cells[c].text == wanted) return c;
@@ -209,20 +228,20 @@ std::optional<std::size_t> CsvTable::find_column(std::string_view wanted) const 
   return std::nullopt;
 }
 
-std::string CsvTable::header_names() const {
+std::string CsvColumns::header_names() const {
   std::vector<std::string> names;
   for (const CsvCell& c : header_.cells) names.push_back(c.text);
   return fmt::format("{}", fmt::join(names, ", "));
 }
 
-std::size_t CsvTable::column(std::string_view wanted, std::string_view hint) const {
+std::size_t CsvColumns::column(std::string_view wanted, std::string_view hint) const {
   if (const auto c = find_column(wanted)) return *c;
   fail(header_,
        fmt::format("no column '{}' (the header, {} separated, has: {}){}{}", wanted,
                    delimiter_name(delimiter_), header_names(), hint.empty() ? "" : "; ", hint));
 }
 
-double CsvTable::number(const CsvRow& row, std::size_t c) const {
+double CsvColumns::number(const CsvRow& row, std::size_t c) const {
   const CsvCell& cell = row.cells.at(c);
   const std::string& s = cell.text;
   const std::string& col = header_.cells.at(c).text;
@@ -243,12 +262,12 @@ double CsvTable::number(const CsvRow& row, std::size_t c) const {
   return v;
 }
 
-void CsvTable::fail(const CsvRow& row, std::size_t c, std::string_view what) const {
+void CsvColumns::fail(const CsvRow& row, std::size_t c, std::string_view what) const {
   throw InputError(
       fmt::format("{}:{}:{}: error: {}", name_, row.line, row.cells.at(c).column, what));
 }
 
-void CsvTable::fail(const CsvRow& row, std::string_view what) const {
+void CsvColumns::fail(const CsvRow& row, std::string_view what) const {
   throw InputError(fmt::format("{}:{}: error: {}", name_, row.line, what));
 }
 

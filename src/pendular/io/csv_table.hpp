@@ -6,6 +6,8 @@
 // are skipped; the first other line is the header.
 #include <cstddef>
 #include <filesystem>
+#include <istream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -42,20 +44,14 @@ struct ColumnName {
 };
 ColumnName split_column_name(std::string_view header_cell);
 
-class CsvTable {
+/// A table's name, header and comments, and the messages that point into its file: shared by
+/// the whole-table CsvTable and the row-by-row CsvReader.
+class CsvColumns {
  public:
-  /// Reads `file`; `delimiter` 0 picks the most frequent of ',', ';' and tab in the header.
-  /// Throws InputError naming the file (and line) if it cannot be read, has no header, or a row
-  /// has a different number of cells than the header.
-  static CsvTable read(const std::filesystem::path& file, char delimiter = 0);
-  /// The same from text in memory; `name` is what messages call the file.
-  static CsvTable parse(std::string_view text, std::string name, char delimiter = 0);
-
   [[nodiscard]] const std::string& name() const noexcept { return name_; }
   [[nodiscard]] char delimiter() const noexcept { return delimiter_; }
   [[nodiscard]] const CsvRow& header() const noexcept { return header_; }
-  [[nodiscard]] const std::vector<CsvRow>& rows() const noexcept { return rows_; }
-  /// The comment lines, without the leading "#" and one blank.
+  /// The comment lines, without the leading "#" and one blank (CsvReader: those read so far).
   [[nodiscard]] const std::vector<std::string>& comments() const noexcept { return comments_; }
 
   /// The index of the column called `name`: an exact header match first, else a
@@ -77,11 +73,55 @@ class CsvTable {
   [[noreturn]] void fail(const CsvRow& row, std::string_view what) const;
 
  private:
+  friend class CsvReader;  // which fills them
+  friend class CsvTable;   // which copies them from its reader
   std::string name_;
   char delimiter_ = ',';
   CsvRow header_;
-  std::vector<CsvRow> rows_;
   std::vector<std::string> comments_;
+};
+
+/// Reads a table row by row, holding one row at a time: for files too large to keep as text
+/// cells (a sphere file of a million particles would take ~400 B of cells per row, where its
+/// numbers take 72 B).
+class CsvReader : public CsvColumns {
+ public:
+  /// Opens `file` and reads through its header; `delimiter` 0 picks the most frequent of ',',
+  /// ';' and tab in the header. Throws InputError naming the file (and line) if it cannot be
+  /// read or has no header.
+  explicit CsvReader(const std::filesystem::path& file, char delimiter = 0);
+  /// The same from text in memory; `name` is what messages call the file.
+  CsvReader(std::string_view text, std::string name, char delimiter = 0);
+
+  /// Reads the next data row into `row` (reusing its cells); false after the last. Throws
+  /// InputError if the row has a different number of cells than the header.
+  bool next(CsvRow& row);
+
+ private:
+  void read_header(char delimiter);
+  /// The next line that is neither blank nor a comment (comments are kept); false at the end.
+  bool next_content_line(std::string_view& line);
+
+  std::unique_ptr<std::istream> in_;
+  std::string line_;  ///< the current line's storage
+  std::size_t line_number_ = 0;
+  std::vector<CsvCell> cells_;
+};
+
+class CsvTable : public CsvColumns {
+ public:
+  /// Reads `file` whole; see CsvReader for the delimiter and the errors (also: a row with a
+  /// different number of cells than the header).
+  static CsvTable read(const std::filesystem::path& file, char delimiter = 0);
+  /// The same from text in memory; `name` is what messages call the file.
+  static CsvTable parse(std::string_view text, std::string name, char delimiter = 0);
+
+  [[nodiscard]] const std::vector<CsvRow>& rows() const noexcept { return rows_; }
+
+ private:
+  static CsvTable from(CsvReader& reader);
+
+  std::vector<CsvRow> rows_;
 };
 
 }  // namespace pendular

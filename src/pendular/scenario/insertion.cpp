@@ -620,7 +620,8 @@ std::vector<InsertedSphere> insert_random(const InsertionRegion& region,
 // Sphere files
 
 std::vector<SphereFileRow> read_sphere_file(const std::filesystem::path& file) {
-  const CsvTable table = CsvTable::read(file);
+  // Row by row: a million spheres as text cells would take several times their numbers.
+  CsvReader table(file);
   constexpr std::string_view hint =
       "a sphere file needs columns x, y, z, radius (SI units) and optionally vx, vy, vz";
   // SI only: a silently ignored "[mm]" would make every sphere a thousand times too large.
@@ -658,8 +659,8 @@ std::vector<SphereFileRow> read_sphere_file(const std::filesystem::path& file) {
   if (cl) check_unit(*cl, "-");
 
   std::vector<SphereFileRow> rows;
-  rows.reserve(table.rows().size());
-  for (const CsvRow& row : table.rows()) {
+  CsvRow row;
+  while (table.next(row)) {
     SphereFileRow s;
     s.position = {table.number(row, cx), table.number(row, cy), table.number(row, cz)};
     s.radius = table.number(row, cr);

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 #include <malloc.h>
-#include <sys/resource.h>
 
 #include <unistd.h>
 #include <chrono>
@@ -32,15 +31,8 @@ std::size_t resident_bytes() {
   return resident * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
 }
 
-/// Returns freed set-up memory (sphere-file parsing, insertion grids) to the system and restarts
-/// the kernel's peak-RSS counter, so that the run's own peak can be read afterwards.
-void start_run_peak() {
-  ::malloc_trim(0);
-  std::ofstream("/proc/self/clear_refs") << "5";
-}
-
-/// VmHWM of /proc/self/status: the peak RSS since start_run_peak().
-std::size_t run_peak_resident_bytes() {
+/// VmHWM of /proc/self/status: the peak RSS since the start or the last start_run_peak().
+std::size_t high_water_resident_bytes() {
   std::ifstream status("/proc/self/status");
   std::string line;
   while (std::getline(status, line)) {
@@ -49,10 +41,15 @@ std::size_t run_peak_resident_bytes() {
   return 0;
 }
 
-std::size_t peak_resident_bytes() {
-  rusage usage{};
-  ::getrusage(RUSAGE_SELF, &usage);
-  return static_cast<std::size_t>(usage.ru_maxrss) * 1024;  // Linux reports KiB
+/// Returns freed set-up memory (sphere-file parsing, insertion grids) to the system and restarts
+/// the kernel's peak-RSS counter, so that the run's own peak can be read afterwards; returns the
+/// set-up's peak. The restart also resets getrusage's ru_maxrss (and so what `time -v` shows
+/// for this process), which is why the whole-process peak is max(set-up peak, run peak).
+std::size_t start_run_peak() {
+  const std::size_t setup_peak = high_water_resident_bytes();
+  ::malloc_trim(0);
+  std::ofstream("/proc/self/clear_refs") << "5";
+  return setup_peak;
 }
 
 constexpr std::string_view series_header =
@@ -169,7 +166,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
       analysis_rows = read_analysis_rows(analysis_file, analysis->columns(), sim.time());
   }
   write_file_atomically(dir / "scenario.toml", spec.effective_toml);
-  start_run_peak();
+  summary.setup_peak_rss_bytes = start_run_peak();
   summary.rss_after_setup_bytes = resident_bytes();
 
   const double dt = spec.time_step;
@@ -242,8 +239,8 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
                                  : 0.0;
   summary.neighbor_rebuilds = sim.neighbors().build_count();
   summary.dropped_states = sim.dropped_states();
-  summary.peak_rss_bytes = peak_resident_bytes();
-  summary.run_peak_rss_bytes = run_peak_resident_bytes();
+  summary.run_peak_rss_bytes = high_water_resident_bytes();
+  summary.peak_rss_bytes = std::max(summary.setup_peak_rss_bytes, summary.run_peak_rss_bytes);
 
   const FlowStatistics s = sim.statistics();
   nlohmann::json j;
@@ -266,6 +263,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   j["peak_rss_bytes"] = summary.peak_rss_bytes;
   j["rss_before_setup_bytes"] = summary.rss_before_setup_bytes;
   j["rss_after_setup_bytes"] = summary.rss_after_setup_bytes;
+  j["setup_peak_rss_bytes"] = summary.setup_peak_rss_bytes;
   j["run_peak_rss_bytes"] = summary.run_peak_rss_bytes;
   j["run_peak_bytes_per_particle"] =
       summary.particles > 0

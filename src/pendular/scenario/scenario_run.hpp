@@ -34,6 +34,7 @@ struct RunSummary {
   std::size_t peak_rss_bytes = 0;          ///< of the whole process, set-up included
   std::size_t rss_before_setup_bytes = 0;  ///< the program alone (libraries, no particles)
   std::size_t rss_after_setup_bytes = 0;   ///< after insertion, freed set-up memory returned
+  std::size_t setup_peak_rss_bytes = 0;    ///< peak during set-up (parsing, insertion, first list)
   std::size_t run_peak_rss_bytes = 0;      ///< peak during the run (stepping and outputs)
   bool interrupted = false;
   std::filesystem::path directory;

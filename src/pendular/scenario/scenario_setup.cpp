@@ -67,13 +67,18 @@ std::vector<InsertedSphere> spheres_of(const InsertionGroup& g,
           velocities.push_back(placed.velocity);
         }
         break;
-      case InsertionGroup::Method::file:
-        for (const SphereFileRow& row : read_sphere_file(g.file)) {
+      case InsertionGroup::Method::file: {
+        const std::vector<SphereFileRow> rows = read_sphere_file(g.file);
+        spheres.reserve(rows.size());
+        velocities.reserve(rows.size());
+        liquid.reserve(rows.size());
+        for (const SphereFileRow& row : rows) {
           spheres.push_back({row.position, row.radius});
           velocities.push_back(row.velocity);
           liquid.push_back(row.liquid_content);
         }
         break;
+      }
     }
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: in this [[insert]] group: {}", g.where, e.what()));
@@ -158,13 +163,18 @@ int scenario_threads(const ScenarioSpec& spec) {
   return spec.threads > 0 ? spec.threads : std::max(1, omp_get_max_threads());
 }
 
-FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force) {
+namespace {
+
+/// The particles of every [[insert]] group. The insertion's own arrays end here, before the
+/// engine is built: they are a set-up's largest transient (its peak memory).
+ParticleStore insert_particles(const ScenarioSpec& spec) {
   ParticleStore particles;
   std::vector<InsertedSphere> placed;
   std::vector<Vec3> velocities;
   std::vector<std::optional<double>> own_liquid;
   for (const InsertionGroup& g : spec.groups) {
     const std::vector<InsertedSphere> spheres = spheres_of(g, placed, velocities, own_liquid);
+    particles.reserve(particles.size() + spheres.size());
     for (std::size_t k = 0; k < spheres.size(); ++k) {
       ParticleInit init;
       init.position = spheres[k].position;
@@ -177,6 +187,13 @@ FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force) {
     }
     placed.insert(placed.end(), spheres.begin(), spheres.end());
   }
+  return particles;
+}
+
+}  // namespace
+
+FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force) {
+  ParticleStore particles = insert_particles(spec);
   if (particles.empty()) {
     throw InputError(
         fmt::format("{}: error: the [[insert]] groups placed no particle", spec.source.string()));
