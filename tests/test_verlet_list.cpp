@@ -7,6 +7,7 @@
 #include <array>
 #include <map>
 #include <random>
+#include <set>
 #include <utility>
 
 #include "pendular/neighbor/verlet_list.hpp"
@@ -29,8 +30,8 @@ Vec3 minimum_image_xy(Vec3 d) {
   return d;
 }
 
-TEST(VerletList, RebuildCarriesEveryHistoryToThePairOfTheSameParticles) {
-  std::mt19937_64 rng(3);
+/// 1500 random spheres (overlapping: only the list is tested) in a box periodic in x and y.
+ParticleStore random_spheres(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   ParticleStore p;
   for (int k = 0; k < 1500; ++k) {
@@ -41,7 +42,47 @@ TEST(VerletList, RebuildCarriesEveryHistoryToThePairOfTheSameParticles) {
     init.liquid_volume = 1e-12;
     p.add(init);
   }
-  const Domain domain{{0.0, 0.0, 0.0}, {side, side, side}, {true, true, false}};
+  return p;
+}
+
+const Domain domain{{0.0, 0.0, 0.0}, {side, side, side}, {true, true, false}};
+
+// The list keeps each slot's pairs as a range (4 B per particle, not a first slot per pair):
+// every pair within the cut-off appears once, under its lower slot, and the search that
+// answers first(k) agrees with the ranges.
+TEST(VerletList, ListsEveryCandidateOnceUnderItsLowerSlot) {
+  std::mt19937_64 rng(5);
+  ParticleStore p = random_spheres(rng);
+  VerletList list;
+  list.build(p, domain, reach, skin);
+  std::set<std::pair<std::size_t, std::size_t>> listed;
+  EXPECT_EQ(list.pairs_from(0), 0u);
+  EXPECT_EQ(list.pairs_from(p.size()), list.pair_count());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_LE(list.pairs_from(i), list.pairs_from(i + 1));
+    for (std::size_t k = list.pairs_from(i); k < list.pairs_from(i + 1); ++k) {
+      EXPECT_EQ(list.first(k), i);
+      EXPECT_GT(list.second(k), i);
+      EXPECT_TRUE(listed.emplace(i, list.second(k)).second) << "listed twice: " << k;
+    }
+  }
+  std::size_t expected = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const double cut = p.radius[i] + p.radius[j] + reach + skin;
+      if (norm(minimum_image_xy(p.position[j] - p.position[i])) >= cut) continue;
+      ++expected;
+      EXPECT_TRUE(listed.count({i, j}) == 1) << i << " " << j;
+    }
+  }
+  EXPECT_EQ(listed.size(), expected);
+  EXPECT_GT(expected, 5000u);
+}
+
+TEST(VerletList, RebuildCarriesEveryHistoryToThePairOfTheSameParticles) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  ParticleStore p = random_spheres(rng);
   VerletList list;
   list.build(p, domain, reach, skin);
 

@@ -37,6 +37,19 @@ class CheckpointWriter {
     value(static_cast<std::uint64_t>(v.size()));
     if (!v.empty()) sink_(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
+  /// An array of `count` values, value_at(0), value_at(1), ... (called in that order), written
+  /// in chunks: a derived array is never held whole (a checkpoint must not set a run's peak).
+  template <class T, class ValueAt>
+  void derived_array(std::size_t count, ValueAt&& value_at) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    value(static_cast<std::uint64_t>(count));
+    std::array<T, 1024> chunk{};
+    for (std::size_t k = 0; k < count; k += chunk.size()) {
+      const std::size_t m = std::min(chunk.size(), count - k);
+      for (std::size_t q = 0; q < m; ++q) chunk[q] = value_at(k + q);
+      sink_(reinterpret_cast<const char*>(chunk.data()), m * sizeof(T));
+    }
+  }
   void text(std::string_view s) {
     value(static_cast<std::uint64_t>(s.size()));
     sink_(s.data(), s.size());
@@ -147,13 +160,16 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
   w.array(p.radius);
   w.array(p.mass);
   // The store derives 1/m; format 3 keeps the array, so that files stay readable both ways.
-  std::vector<double> inverse_mass(p.size());
-  for (std::size_t k = 0; k < p.size(); ++k) inverse_mass[k] = p.inverse_mass(k);
-  w.array(inverse_mass);
+  w.derived_array<double>(p.size(), [&](std::size_t k) { return p.inverse_mass(k); });
   w.array(p.liquid_volume);
   w.array(p.material);
   const VerletList::Snapshot& list = list_.snapshot();
-  w.array(list.pair_i);
+  // Format 3 holds each pair's lower slot (the list keeps where each slot's pairs start).
+  std::uint32_t lower = 0;
+  w.derived_array<std::uint32_t>(list.pair_j.size(), [&](std::size_t k) {
+    while (list.first_pair[lower + 1] <= k) ++lower;
+    return lower;
+  });
   w.array(list.pair_j);
   w.array(list.pair_shift);
   w.value(static_cast<std::uint64_t>(list.state_flags.size()));
@@ -226,11 +242,11 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   for (const MaterialIndex m : p.material)
     if (m >= materials_.material_count()) r.corrupt();
   VerletList::Snapshot list;
-  list.pair_i = r.array<std::uint32_t>();
+  const std::vector<std::uint32_t> pair_i = r.array<std::uint32_t>();
   list.pair_j = r.array<std::uint32_t>();
   list.pair_shift = r.array<std::uint8_t>();
   const auto state_count = r.value<std::uint64_t>();
-  if (state_count != list.pair_i.size() || list.pair_j.size() != state_count ||
+  if (state_count != pair_i.size() || list.pair_j.size() != state_count ||
       list.pair_shift.size() != state_count)
     r.corrupt();
   list.state_values.reserve(state_count);
@@ -242,9 +258,12 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   }
   // The pair loop relies on the build's order: firsts increasing, each below its second.
   for (std::size_t k = 0; k < state_count; ++k)
-    if (list.pair_i[k] >= n || list.pair_j[k] >= n || list.pair_shift[k] >= 27 ||
-        list.pair_i[k] >= list.pair_j[k] || (k > 0 && list.pair_i[k] < list.pair_i[k - 1]))
+    if (pair_i[k] >= n || list.pair_j[k] >= n || list.pair_shift[k] >= 27 ||
+        pair_i[k] >= list.pair_j[k] || (k > 0 && pair_i[k] < pair_i[k - 1]))
       r.corrupt();
+  list.first_pair.assign(n + 1, 0);
+  for (const std::uint32_t i : pair_i) ++list.first_pair[i + 1];
+  for (std::size_t i = 0; i < n; ++i) list.first_pair[i + 1] += list.first_pair[i];
   list.position_at_build = r.array<std::array<float, 3>>();
   list.build_origin = r.value<Vec3>();
   for (Vec3& s : list.shifts) s = r.value<Vec3>();

@@ -423,11 +423,13 @@ double FlowSimulation::elastic_contact_force(std::size_t k) const {
 
 std::vector<std::uint32_t> FlowSimulation::coordination() const {
   std::vector<std::uint32_t> z(particles_.size(), 0);
-  for (std::size_t k = 0; k < list_.pair_count(); ++k) {
-    const PairState& st = list_.state(k);
-    if (!st.active || !(st.in_contact || st.bridge_formed)) continue;
-    ++z[list_.first(k)];
-    ++z[list_.second(k)];
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    for (std::size_t k = list_.pairs_from(i); k < list_.pairs_from(i + 1); ++k) {
+      const PairState st = list_.state(k);
+      if (!st.active || !(st.in_contact || st.bridge_formed)) continue;
+      ++z[i];
+      ++z[list_.second(k)];
+    }
   }
   return z;
 }

@@ -26,7 +26,9 @@ struct DryContactArrays {
   const double* radius = nullptr;
   const double* mass = nullptr;
   const MaterialIndex* material = nullptr;
-  const std::uint32_t* pair_i = nullptr;
+  /// The list's pairs: slot i's are [first_pair[i], first_pair[i + 1]), i < particle_count.
+  const std::uint32_t* first_pair = nullptr;
+  std::size_t particle_count = 0;
   const std::uint32_t* pair_j = nullptr;
   const std::uint8_t* pair_shift = nullptr;
   const Vec3* shifts = nullptr;             ///< periodic image shifts, indexed by pair_shift

@@ -94,11 +94,11 @@ struct ListLoopScratch {
 
 /// Caps every particle's bridge formations of this evaluation at what it holds (see the file
 /// comment). `film` holds the films at the start of the evaluation; the film changes are in
-/// `scratch.liquid` and the per-thread buffers; `shares(k)` gives the two films' shares in the
-/// bridge formed at list slot k (they depend on the films at the start and the radii only).
-/// Nothing is stored for a step without a particle short of liquid, the usual case: the
-/// formations are found again, by their `bridge_formed_now` mark, only where one is short.
-/// Serial; deterministic for a fixed thread count.
+/// `scratch.liquid` and the per-thread buffers; `shares(k, i)` gives the two films' shares in the
+/// bridge formed at list slot k, whose lower slot is i (they depend on the films at the start and
+/// the radii only). Nothing is stored for a step without a particle short of liquid, the usual
+/// case: the formations are found again, by their `bridge_formed_now` mark, only where one is
+/// short. Serial; deterministic for a fixed thread count.
 template <class Shares>
 void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
                               ListLoopScratch& scratch, Shares&& shares) {
@@ -117,15 +117,16 @@ void resolve_liquid_shortages(const std::vector<double>& film, VerletList& list,
   if (!any_short) return;
   auto& formations = scratch.formations;
   formations.clear();
-  for (std::size_t k = 0; k < list.pair_count(); ++k) {
-    const std::uint32_t i = list.first(k);
-    const std::uint32_t j = list.second(k);
-    if ((list.state_flags()[k] & pair_flag::bridge_formed_now) == 0 ||
-        !(short_of_liquid[i] || short_of_liquid[j]))
-      continue;
-    const auto [share_i, share_j] = shares(k);
-    formations.push_back(
-        {k, i, j, taken_from_film(film[i], share_i), taken_from_film(film[j], share_j)});
+  for (std::uint32_t i = 0; i < film.size(); ++i) {
+    for (std::size_t k = list.pairs_from(i); k < list.pairs_from(i + 1); ++k) {
+      const std::uint32_t j = list.second(k);
+      if ((list.state_flags()[k] & pair_flag::bridge_formed_now) == 0 ||
+          !(short_of_liquid[i] || short_of_liquid[j]))
+        continue;
+      const auto [share_i, share_j] = shares(k, i);
+      formations.push_back(
+          {k, i, j, taken_from_film(film[i], share_i), taken_from_film(film[j], share_j)});
+    }
   }
   auto& requests = scratch.requests;
   requests.clear();
@@ -249,11 +250,10 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
       acc.first = 0;
       acc.count = 0;
       if (begin < end) {
+        // The pairs are grouped by their lower slot: those below shared_end come first.
         const std::size_t shared_end = list.slots_touched_before(begin);
-        const std::uint32_t* firsts = list.snapshot().pair_i.data();
-        buffered_end = static_cast<std::size_t>(
-            std::lower_bound(firsts + begin, firsts + end, shared_end) - firsts);
-        acc.first = firsts[begin];
+        buffered_end = std::clamp(list.pairs_from(shared_end), begin, end);
+        acc.first = list.first(begin);
         std::size_t zone_end = acc.first;
         for (std::size_t k = begin; k < buffered_end; ++k)
           zone_end = std::max(zone_end, std::size_t{list.second(k)} + 1);
@@ -280,7 +280,8 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
                                        p.radius.data(),
                                        p.mass.data(),
                                        p.material.data(),
-                                       arrays.pair_i.data(),
+                                       arrays.first_pair.data(),
+                                       n,
                                        arrays.pair_j.data(),
                                        arrays.pair_shift.data(),
                                        arrays.shifts.data(),
@@ -305,6 +306,8 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
       }
       std::array<PairGeometry, pair_block> geometry;
       std::array<std::size_t, pair_block> slot{};
+      std::array<std::uint32_t, pair_block> lower_slot_of{};
+      std::uint32_t lower = list.first(from);  // the pairs are grouped by it
       for (std::size_t block_start = from; block_start < to; block_start += pair_block) {
         const std::size_t block_end = std::min(to, block_start + pair_block);
         // Stage 1, the geometry of every pair that may interact. Each pair's square roots and
@@ -312,7 +315,9 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
         // the chains of consecutive pairs instead of waiting for each before the force laws.
         std::size_t staged = 0;
         for (std::size_t k = block_start; k < block_end; ++k) {
-          const std::uint32_t i = list.first(k);
+          lower += list.pairs_from(lower + 1) <= k ? 1U : 0U;  // as the vectorised filter
+          while (list.pairs_from(lower + 1) <= k) ++lower;
+          const std::uint32_t i = lower;
           const std::uint32_t j = list.second(k);
           const Vec3 d = p.position[j] + list.shift(k) - p.position[i];
           const double squared = dot(d, d);
@@ -323,12 +328,13 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
           fill_pair_geometry(g, d, velocity[i], velocity[j], p.radius[i], p.radius[j], p.mass[i],
                              p.mass[j]);
           add_spin_sliding(g, angular_velocity[i], angular_velocity[j]);
+          lower_slot_of[staged] = i;
           slot[staged++] = k;
         }
         // Stage 2, the pair model and the forces, in pair order.
         for (std::size_t a = 0; a < staged; ++a) {
           const std::size_t k = slot[a];
-          const std::uint32_t i = list.first(k);
+          const std::uint32_t i = lower_slot_of[a];
           const std::uint32_t j = list.second(k);
           PairState state = list.state(k);
           evaluate_list_pair(model, law, geometry[a], k, i, j, state, p.liquid_volume.data(),
@@ -349,16 +355,16 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
       for (const std::size_t count : scratch.formed) formed_in_all += count;
       if (wet && formed_in_all >= 2) {
 #pragma omp single
-        resolve_liquid_shortages(p.liquid_volume, list, scratch, [&](std::size_t k) {
-          // The shares of the loop's evaluation: the films at its start and the radii.
-          const std::uint32_t i = list.first(k);
-          const std::uint32_t j = list.second(k);
-          PairGeometry radii;
-          radii.radius_i = p.radius[i];
-          radii.radius_j = p.radius[j];
-          return std::pair{model.candidate_share_i(radii, p.liquid_volume[i]),
-                           model.candidate_share_j(radii, p.liquid_volume[j])};
-        });
+        resolve_liquid_shortages(
+            p.liquid_volume, list, scratch, [&](std::size_t k, std::uint32_t i) {
+              // The shares of the loop's evaluation: the films at its start and the radii.
+              const std::uint32_t j = list.second(k);
+              PairGeometry radii;
+              radii.radius_i = p.radius[i];
+              radii.radius_j = p.radius[j];
+              return std::pair{model.candidate_share_i(radii, p.liquid_volume[i]),
+                               model.candidate_share_j(radii, p.liquid_volume[j])};
+            });
       }
     }
 

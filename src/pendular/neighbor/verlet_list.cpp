@@ -110,12 +110,14 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
   carried.reserve(static_cast<std::size_t>(
       std::count_if(d_.state_flags.begin(), d_.state_flags.end(),
                     [](std::uint8_t flags) { return (flags & pair_flag::active) != 0; })));
-  for (std::size_t k = 0; k < old_pairs; ++k) {
-    if (!holds_history(k)) continue;
-    const std::uint32_t a = new_slot[d_.pair_i[k]];
-    const std::uint32_t b = new_slot[d_.pair_j[k]];
-    move_history(carried.size(), k);
-    carried.push_back({std::min(a, b), std::max(a, b)});
+  for (std::size_t i = 0; i + 1 < d_.first_pair.size(); ++i) {
+    for (std::size_t k = d_.first_pair[i]; k < d_.first_pair[i + 1]; ++k) {
+      if (!holds_history(k)) continue;
+      const std::uint32_t a = new_slot[i];
+      const std::uint32_t b = new_slot[d_.pair_j[k]];
+      move_history(carried.size(), k);
+      carried.push_back({std::min(a, b), std::max(a, b)});
+    }
   }
   p.permute(order);
   report.order = std::move(order);
@@ -128,10 +130,9 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
 
   // The last build's count, with room to grow, avoids both regrowth and doubling slack.
   const std::size_t expected = old_pairs + old_pairs / 8 + 16;
-  for (auto* v : {&d_.pair_i, &d_.pair_j}) {
-    v->clear();
-    if (v->capacity() < expected) v->reserve(expected);
-  }
+  d_.pair_j.clear();
+  if (d_.pair_j.capacity() < expected) d_.pair_j.reserve(expected);
+  d_.first_pair.assign(n + 1, 0);
   d_.pair_shift.clear();
   if (d_.pair_shift.capacity() < expected) d_.pair_shift.reserve(expected);
   for (int cz = 0; cz < grid.count[2]; ++cz) {
@@ -139,6 +140,8 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
       for (int cx = 0; cx < grid.count[0]; ++cx) {
         const std::uint32_t home = grid.index(cx, cy, cz);
         for (std::uint32_t i = cell_start[home]; i < cell_start[home + 1]; ++i) {
+          // Slots increase through the cells (the particles are sorted by cell).
+          d_.first_pair[i] = static_cast<std::uint32_t>(d_.pair_j.size());
           const Vec3 xi = p.position[i];
           const double ri = p.radius[i];
           for (int dz = -1; dz <= 1; ++dz) {
@@ -166,7 +169,6 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
                   const Vec3 d = p.position[j] + shift - xi;
                   const double cut = ri + p.radius[j] + cutoff_extra;
                   if (dot(d, d) >= cut * cut) continue;
-                  d_.pair_i.push_back(i);
                   d_.pair_j.push_back(j);
                   d_.pair_shift.push_back(code);
                 }
@@ -180,9 +182,13 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
 
   // Spare room from the first build's doubling is given back; the few percent a later build
   // reserves are kept (shrinking copies the array).
-  const std::size_t pairs = d_.pair_i.size();
-  if (d_.pair_i.capacity() > spare_room_limit(pairs)) {
-    for (auto* v : {&d_.pair_i, &d_.pair_j}) v->shrink_to_fit();
+  // The cells are done with: their memory goes before the states' arrays grow (the build's
+  // peak, and at set-up the process's).
+  std::vector<std::uint32_t>().swap(cell_start);
+  const std::size_t pairs = d_.pair_j.size();
+  d_.first_pair[n] = static_cast<std::uint32_t>(pairs);
+  if (d_.pair_j.capacity() > spare_room_limit(pairs)) {
+    d_.pair_j.shrink_to_fit();
     d_.pair_shift.shrink_to_fit();
   }
   carry_states(p, carried, new_slot, report);
@@ -202,7 +208,7 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
 void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried,
                               std::vector<std::uint32_t>& scratch, RebuildReport& report) {
   const std::size_t n = p.size();
-  const std::size_t pairs = d_.pair_i.size();
+  const std::size_t pairs = d_.pair_j.size();
   const std::size_t count = carried.size();
   // The histories sit at the front of the state array in the old list's order. Sort them by
   // their first slot, as the new pairs are (a counting sort, moving each history once along
@@ -230,10 +236,9 @@ void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried
   // increase), and so are the histories whose first slot is i. `target` becomes the new list
   // index of each history, or `unset` for one whose pair left the cut-off.
   std::size_t h = 0;
-  for (std::size_t k = 0; k < pairs && h < count;) {
-    const std::uint32_t i = d_.pair_i[k];
-    std::size_t group_end = k;
-    while (group_end < pairs && d_.pair_i[group_end] == i) ++group_end;
+  for (std::uint32_t i = 0; i < n && h < count; ++i) {
+    const std::size_t k = d_.first_pair[i];
+    const std::size_t group_end = d_.first_pair[i + 1];
     while (h < count && carried[h].first < i) ++h;  // unmatched: dropped below
     std::size_t run_end = h;
     while (run_end < count && carried[run_end].first == i) ++run_end;
@@ -253,7 +258,6 @@ void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried
       }
     }
     h = run_end;
-    k = group_end;
   }
   // A history whose pair moved beyond the cut-off cannot act any more (the reach bounds every
   // model's range); give its bridge liquid back so the liquid balance stays exact.

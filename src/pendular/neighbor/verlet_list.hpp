@@ -6,6 +6,7 @@
 // missing in between. On every rebuild the particles are sorted by cell (memory locality) and the
 // pair history, stored beside each candidate for a hash-free inner loop, is carried over to the
 // new pair of the same particles.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <utility>
@@ -42,8 +43,18 @@ class VerletList {
   /// (i < j by slot). `reach` is the model's largest interaction gap, `skin` the Verlet skin (m).
   RebuildReport build(ParticleStore& particles, const Domain& domain, double reach, double skin);
 
-  [[nodiscard]] std::size_t pair_count() const noexcept { return d_.pair_i.size(); }
-  [[nodiscard]] std::uint32_t first(std::size_t k) const noexcept { return d_.pair_i[k]; }
+  [[nodiscard]] std::size_t pair_count() const noexcept { return d_.pair_j.size(); }
+  /// The lower slot of pair k: a search over the slots' pair ranges (O(log n)); loops over the
+  /// pairs walk the ranges instead (pairs_from).
+  [[nodiscard]] std::uint32_t first(std::size_t k) const noexcept {
+    const auto after = std::upper_bound(d_.first_pair.begin(), d_.first_pair.end(), k);
+    return static_cast<std::uint32_t>(after - d_.first_pair.begin() - 1);
+  }
+  /// The first pair whose lower slot is `slot` or above (pair_count() for slot n): slot i's
+  /// pairs are [pairs_from(i), pairs_from(i + 1)).
+  [[nodiscard]] std::size_t pairs_from(std::size_t slot) const noexcept {
+    return d_.first_pair[slot];
+  }
   [[nodiscard]] std::uint32_t second(std::size_t k) const noexcept { return d_.pair_j[k]; }
   /// Image shift to add to the second particle's position (zero unless across a periodic face).
   [[nodiscard]] const Vec3& shift(std::size_t k) const noexcept {
@@ -74,7 +85,10 @@ class VerletList {
 
   /// The list's arrays, for checkpoints (a restored list continues bit-identically).
   struct Snapshot {
-    std::vector<std::uint32_t> pair_i, pair_j;
+    /// The pairs by their lower slot, i < j: slot i's are [first_pair[i], first_pair[i + 1])
+    /// (n + 1 entries), with their higher slots in pair_j. A first slot per pair would take 4 B
+    /// per pair where this takes 4 B per particle.
+    std::vector<std::uint32_t> first_pair, pair_j;
     std::vector<std::uint8_t> pair_shift;  ///< index into shifts
     /// Pair k's history is unpack_state(state_values[k], state_flags[k]).
     std::vector<PairStateValues> state_values;

@@ -267,12 +267,21 @@ PENDULAR_LANES_INLINE void store_pair_forces(const StagedPairs& s, std::size_t f
   for (std::size_t c = 0; c < 12; ++c) store(out[c], *parts[c]);
 }
 
+/// The lower slot of list pair k: a search over the slots' pair ranges (VerletList::first).
+PENDULAR_LANES_INLINE std::uint32_t lower_slot_of(const DryContactArrays& a, std::size_t k) {
+  const std::uint32_t* after =
+      std::upper_bound(a.first_pair, a.first_pair + a.particle_count + 1, k);
+  return static_cast<std::uint32_t>(after - a.first_pair - 1);
+}
+
 /// Stage 1, the scalar loop's filter unchanged, for list pairs [block_start, block_end): a pair
 /// without history is skipped when its centres are farther apart than the radii plus the reach.
 /// Returns the pairs staged; the stage is padded to whole vectors with copies of the last pair,
-/// whose lanes are computed and never stored.
+/// whose lanes are computed and never stored. `lower` is the lower slot of pair block_start on
+/// entry, of pair block_end - 1 on return (the pairs are grouped by it, VerletList::first_pair).
 PENDULAR_LANES_INLINE std::size_t filter_block(const DryContactArrays& a, StagedPairs& s,
-                                               std::size_t block_start, std::size_t block_end) {
+                                               std::size_t block_start, std::size_t block_end,
+                                               std::uint32_t& lower) {
   std::size_t staged = 0;
   const std::uint8_t* const flags = a.state_flags;
   const double reach = a.reach;
@@ -280,7 +289,11 @@ PENDULAR_LANES_INLINE std::size_t filter_block(const DryContactArrays& a, Staged
     // The filter reads only the flags; the geometry stage then needs the values of the pairs
     // it keeps, soon and in a dependency chain.
     __builtin_prefetch(a.state_values + k);
-    const std::uint32_t i = a.pair_i[k];
+    // The next slot's pairs begin every few pairs in no pattern: one step without a branch,
+    // then a loop only over slots without pairs of their own (rare).
+    lower += a.first_pair[lower + 1] <= k ? 1U : 0U;
+    while (a.first_pair[lower + 1] <= k) ++lower;
+    const std::uint32_t i = lower;
     const std::uint32_t j = a.pair_j[k];
     const Vec3 d = a.position[j] + a.shifts[a.pair_shift[k]] - a.position[i];
     const double squared = pendular::dot(d, d);
