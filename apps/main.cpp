@@ -1,6 +1,7 @@
 // `pendular`: the command-line front end. Parses the command line, runs one sub-command and turns
 // every error into a clear message on stderr and a documented exit code (pendular::ExitCode).
 #include <fmt/format.h>
+#include <malloc.h>
 
 #include <iostream>
 #include <map>
@@ -50,6 +51,11 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Arrays of 128 KiB and more come from mmap and go back to the system when freed. glibc raises
+  // this threshold by itself after such a free (to the freed size: a sphere file's 9 MB), and
+  // the many-particle set-up's arrays then landed in the heap, whose freed parts are not given
+  // back: 1-2 % more peak memory in a 100k-particle bed. A fixed threshold keeps the rule.
+  ::mallopt(M_MMAP_THRESHOLD, 128 * 1024);
   // Nothing may escape main: even building the command line (allocation) is guarded.
   try {
     return run(argc, argv);

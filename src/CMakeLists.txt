@@ -1,5 +1,10 @@
-# GSL (Debian libgsl-dev): linear regression and the optimisers of `pendular fit`.
+# GSL (Debian libgsl-dev): linear regression and the optimisers of `pendular fit`. From its
+# static archive where the package has one: only `fit` uses it, and the shared library's
+# relocated pages cost every run ~0.6 MB of resident memory (6 B per particle at 100 000).
+set(pendular_library_suffixes ${CMAKE_FIND_LIBRARY_SUFFIXES})
+list(PREPEND CMAKE_FIND_LIBRARY_SUFFIXES .a)
 find_package(GSL REQUIRED)
+set(CMAKE_FIND_LIBRARY_SUFFIXES ${pendular_library_suffixes})
 # OpenMP (GCC's libgomp; Debian libomp-14-dev for Clang): the many-particle engine's threads.
 find_package(OpenMP REQUIRED)
 

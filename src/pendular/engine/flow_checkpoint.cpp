@@ -183,11 +183,16 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
   w.value(static_cast<std::uint64_t>(dropped_states_));
   w.value(static_cast<std::uint64_t>(wall_states_.size()));
   for (const auto& states : wall_states_) {
-    std::vector<std::pair<ParticleId, WallContactState>> sorted(states.begin(), states.end());
+    // In id order, by reference: a copy of the states would be a run's peak (a bed's floor
+    // holds a link per bottom particle).
+    std::vector<const std::pair<const ParticleId, WallContactState>*> sorted;
+    sorted.reserve(states.size());
+    for (const auto& link : states) sorted.push_back(&link);
     std::sort(sorted.begin(), sorted.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
+              [](const auto* a, const auto* b) { return a->first < b->first; });
     w.value(static_cast<std::uint64_t>(sorted.size()));
-    for (const auto& [id, s] : sorted) {
+    for (const auto* link : sorted) {
+      const auto& [id, s] = *link;
       w.value(id);
       w.value(s.tangential_spring);
       w.value(s.last_step);
