@@ -166,12 +166,16 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
   const VerletList::Snapshot& list = list_.snapshot();
   // Format 3 holds each pair's lower slot (the list keeps where each slot's pairs start).
   std::uint32_t lower = 0;
-  w.derived_array<std::uint32_t>(list.pair_j.size(), [&](std::size_t k) {
+  const std::size_t pairs = list.pair_code.size();
+  w.derived_array<std::uint32_t>(pairs, [&](std::size_t k) {
     while (list.first_pair[lower + 1] <= k) ++lower;
     return lower;
   });
-  w.array(list.pair_j);
-  w.array(list.pair_shift);
+  // and each pair's higher slot and image shift apart (the list packs them into one word).
+  w.derived_array<std::uint32_t>(pairs, [&](std::size_t k) { return list_.second(k); });
+  w.derived_array<std::uint8_t>(pairs, [&](std::size_t k) {
+    return static_cast<std::uint8_t>(list.pair_code[k] >> pair_slot_bits);
+  });
   w.value(static_cast<std::uint64_t>(list.state_flags.size()));
   for (std::size_t k = 0; k < list.state_flags.size(); ++k) w.state(list_.state(k));
   w.array(list.position_at_build);
@@ -248,11 +252,11 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
     if (m >= materials_.material_count()) r.corrupt();
   VerletList::Snapshot list;
   const std::vector<std::uint32_t> pair_i = r.array<std::uint32_t>();
-  list.pair_j = r.array<std::uint32_t>();
-  list.pair_shift = r.array<std::uint8_t>();
+  const std::vector<std::uint32_t> pair_j = r.array<std::uint32_t>();
+  const std::vector<std::uint8_t> pair_shift = r.array<std::uint8_t>();
   const auto state_count = r.value<std::uint64_t>();
-  if (state_count != pair_i.size() || list.pair_j.size() != state_count ||
-      list.pair_shift.size() != state_count)
+  if (state_count != pair_i.size() || pair_j.size() != state_count ||
+      pair_shift.size() != state_count || n > max_list_particles)
     r.corrupt();
   list.state_values.reserve(state_count);
   list.state_flags.reserve(state_count);
@@ -263,9 +267,12 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   }
   // The pair loop relies on the build's order: firsts increasing, each below its second.
   for (std::size_t k = 0; k < state_count; ++k)
-    if (pair_i[k] >= n || list.pair_j[k] >= n || list.pair_shift[k] >= 27 ||
-        pair_i[k] >= list.pair_j[k] || (k > 0 && pair_i[k] < pair_i[k - 1]))
+    if (pair_i[k] >= n || pair_j[k] >= n || pair_shift[k] >= 27 || pair_i[k] >= pair_j[k] ||
+        (k > 0 && pair_i[k] < pair_i[k - 1]))
       r.corrupt();
+  list.pair_code.resize(state_count);
+  for (std::size_t k = 0; k < state_count; ++k)
+    list.pair_code[k] = pair_j[k] | std::uint32_t{pair_shift[k]} << pair_slot_bits;
   list.first_pair.assign(n + 1, 0);
   for (const std::uint32_t i : pair_i) ++list.first_pair[i + 1];
   for (std::size_t i = 0; i < n; ++i) list.first_pair[i + 1] += list.first_pair[i];

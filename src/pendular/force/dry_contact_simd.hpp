@@ -14,6 +14,7 @@
 #include "pendular/contact/material.hpp"
 #include "pendular/core/pair_state_store.hpp"
 #include "pendular/core/vec3.hpp"
+#include "pendular/neighbor/verlet_list.hpp"
 
 namespace pendular {
 
@@ -29,9 +30,9 @@ struct DryContactArrays {
   /// The list's pairs: slot i's are [first_pair[i], first_pair[i + 1]), i < particle_count.
   const std::uint32_t* first_pair = nullptr;
   std::size_t particle_count = 0;
-  const std::uint32_t* pair_j = nullptr;
-  const std::uint8_t* pair_shift = nullptr;
-  const Vec3* shifts = nullptr;             ///< periodic image shifts, indexed by pair_shift
+  /// Each pair's higher slot and image shift (VerletList::Snapshot::pair_code).
+  const std::uint32_t* pair_code = nullptr;
+  const Vec3* shifts = nullptr;  ///< periodic image shifts, indexed by the pair codes' top bits
   PairStateValues* state_values = nullptr;  ///< the list's histories (VerletList::state_values)
   std::uint8_t* state_flags = nullptr;      ///< and their pair_flag bits
   const PairMaterial* materials = nullptr;  ///< material_count^2 entries, row a, column b

@@ -1,9 +1,12 @@
 #include "pendular/neighbor/verlet_list.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "pendular/core/error.hpp"
 #include "pendular/liquid/bridge.hpp"
 
 namespace pendular {
@@ -73,6 +76,12 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
   d_.skin = skin;
   ++d_.build_count;
   const std::size_t n = p.size();
+  if (n > max_list_particles) {
+    throw InputError(fmt::format(
+        "error: {} particles: one process's neighbour list holds at most {} (a pair's slot "
+        "shares its 32 bits with the image shift)",
+        n, max_list_particles));
+  }
 
   for (Vec3& x : p.position) wrap_into_domain(x, domain);
 
@@ -114,7 +123,7 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
     for (std::size_t k = d_.first_pair[i]; k < d_.first_pair[i + 1]; ++k) {
       if (!holds_history(k)) continue;
       const std::uint32_t a = new_slot[i];
-      const std::uint32_t b = new_slot[d_.pair_j[k]];
+      const std::uint32_t b = new_slot[second(k)];
       move_history(carried.size(), k);
       carried.push_back({std::min(a, b), std::max(a, b)});
     }
@@ -130,18 +139,16 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
 
   // The last build's count, with room to grow, avoids both regrowth and doubling slack.
   const std::size_t expected = old_pairs + old_pairs / 8 + 16;
-  d_.pair_j.clear();
-  if (d_.pair_j.capacity() < expected) d_.pair_j.reserve(expected);
+  d_.pair_code.clear();
+  if (d_.pair_code.capacity() < expected) d_.pair_code.reserve(expected);
   d_.first_pair.assign(n + 1, 0);
-  d_.pair_shift.clear();
-  if (d_.pair_shift.capacity() < expected) d_.pair_shift.reserve(expected);
   for (int cz = 0; cz < grid.count[2]; ++cz) {
     for (int cy = 0; cy < grid.count[1]; ++cy) {
       for (int cx = 0; cx < grid.count[0]; ++cx) {
         const std::uint32_t home = grid.index(cx, cy, cz);
         for (std::uint32_t i = cell_start[home]; i < cell_start[home + 1]; ++i) {
           // Slots increase through the cells (the particles are sorted by cell).
-          d_.first_pair[i] = static_cast<std::uint32_t>(d_.pair_j.size());
+          d_.first_pair[i] = static_cast<std::uint32_t>(d_.pair_code.size());
           const Vec3 xi = p.position[i];
           const double ri = p.radius[i];
           for (int dz = -1; dz <= 1; ++dz) {
@@ -169,8 +176,7 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
                   const Vec3 d = p.position[j] + shift - xi;
                   const double cut = ri + p.radius[j] + cutoff_extra;
                   if (dot(d, d) >= cut * cut) continue;
-                  d_.pair_j.push_back(j);
-                  d_.pair_shift.push_back(code);
+                  d_.pair_code.push_back(j | std::uint32_t{code} << pair_slot_bits);
                 }
               }
             }
@@ -185,12 +191,9 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
   // The cells are done with: their memory goes before the states' arrays grow (the build's
   // peak, and at set-up the process's).
   std::vector<std::uint32_t>().swap(cell_start);
-  const std::size_t pairs = d_.pair_j.size();
+  const std::size_t pairs = d_.pair_code.size();
   d_.first_pair[n] = static_cast<std::uint32_t>(pairs);
-  if (d_.pair_j.capacity() > spare_room_limit(pairs)) {
-    d_.pair_j.shrink_to_fit();
-    d_.pair_shift.shrink_to_fit();
-  }
+  if (d_.pair_code.capacity() > spare_room_limit(pairs)) d_.pair_code.shrink_to_fit();
   carry_states(p, carried, new_slot, report);
   d_.build_origin = n > 0 ? p.position[0] : Vec3{};
   d_.position_at_build.resize(n);
@@ -208,7 +211,7 @@ RebuildReport VerletList::build(ParticleStore& p, const Domain& domain, double r
 void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried,
                               std::vector<std::uint32_t>& scratch, RebuildReport& report) {
   const std::size_t n = p.size();
-  const std::size_t pairs = d_.pair_j.size();
+  const std::size_t pairs = d_.pair_code.size();
   const std::size_t count = carried.size();
   // The histories sit at the front of the state array in the old list's order. Sort them by
   // their first slot, as the new pairs are (a counting sort, moving each history once along
@@ -244,7 +247,7 @@ void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried
     while (run_end < count && carried[run_end].first == i) ++run_end;
     for (std::size_t q = k; q < group_end; ++q) {
       for (std::size_t r = h; r < run_end; ++r) {
-        if (target[r] != unset || carried[r].second != d_.pair_j[q]) continue;
+        if (target[r] != unset || carried[r].second != second(q)) continue;
         target[r] = static_cast<std::uint32_t>(q);
         break;
       }
@@ -305,8 +308,8 @@ void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried
 void VerletList::index_second_slots() {
   largest_second_.clear();
   std::uint32_t largest = 0;
-  for (std::size_t k = 0; k < d_.pair_j.size(); ++k) {
-    largest = std::max(largest, d_.pair_j[k]);
+  for (std::size_t k = 0; k < d_.pair_code.size(); ++k) {
+    largest = std::max(largest, second(k));
     if ((k + 1) % second_slot_block == 0) largest_second_.push_back(largest);
   }
 }
@@ -315,7 +318,7 @@ std::size_t VerletList::slots_touched_before(std::size_t k) const noexcept {
   const std::size_t blocks = k / second_slot_block;
   std::size_t touched = blocks > 0 ? std::size_t{largest_second_[blocks - 1]} + 1 : 0;
   for (std::size_t q = blocks * second_slot_block; q < k; ++q)
-    touched = std::max(touched, std::size_t{d_.pair_j[q]} + 1);
+    touched = std::max(touched, std::size_t{second(q)} + 1);
   return touched;
 }
 

@@ -18,6 +18,13 @@
 
 namespace pendular {
 
+/// A pair's higher slot and the index of its periodic image shift share one word: the slot in
+/// the low 27 bits, the shift (one of 27) above them, 1 B per pair less than a byte of its own.
+inline constexpr unsigned pair_slot_bits = 27;
+inline constexpr std::uint32_t pair_slot_mask = (1U << pair_slot_bits) - 1U;
+/// The most particles a list holds (134 217 728: ~60 GB at this engine's memory per particle).
+inline constexpr std::size_t max_list_particles = std::size_t{pair_slot_mask} + 1;
+
 /// What a rebuild did, for statistics and the liquid balance.
 struct RebuildReport {
   std::size_t dropped_states = 0;    ///< histories whose pair left the cut-off (should stay 0)
@@ -43,7 +50,7 @@ class VerletList {
   /// (i < j by slot). `reach` is the model's largest interaction gap, `skin` the Verlet skin (m).
   RebuildReport build(ParticleStore& particles, const Domain& domain, double reach, double skin);
 
-  [[nodiscard]] std::size_t pair_count() const noexcept { return d_.pair_j.size(); }
+  [[nodiscard]] std::size_t pair_count() const noexcept { return d_.pair_code.size(); }
   /// The lower slot of pair k: a search over the slots' pair ranges (O(log n)); loops over the
   /// pairs walk the ranges instead (pairs_from).
   [[nodiscard]] std::uint32_t first(std::size_t k) const noexcept {
@@ -55,10 +62,12 @@ class VerletList {
   [[nodiscard]] std::size_t pairs_from(std::size_t slot) const noexcept {
     return d_.first_pair[slot];
   }
-  [[nodiscard]] std::uint32_t second(std::size_t k) const noexcept { return d_.pair_j[k]; }
+  [[nodiscard]] std::uint32_t second(std::size_t k) const noexcept {
+    return d_.pair_code[k] & pair_slot_mask;
+  }
   /// Image shift to add to the second particle's position (zero unless across a periodic face).
   [[nodiscard]] const Vec3& shift(std::size_t k) const noexcept {
-    return d_.shifts[d_.pair_shift[k]];
+    return d_.shifts[d_.pair_code[k] >> pair_slot_bits];
   }
   /// Pair k's history, a copy (the list stores its values and flags apart: set_state writes a
   /// changed one back).
@@ -86,10 +95,11 @@ class VerletList {
   /// The list's arrays, for checkpoints (a restored list continues bit-identically).
   struct Snapshot {
     /// The pairs by their lower slot, i < j: slot i's are [first_pair[i], first_pair[i + 1])
-    /// (n + 1 entries), with their higher slots in pair_j. A first slot per pair would take 4 B
-    /// per pair where this takes 4 B per particle.
-    std::vector<std::uint32_t> first_pair, pair_j;
-    std::vector<std::uint8_t> pair_shift;  ///< index into shifts
+    /// (n + 1 entries). A first slot per pair would take 4 B per pair where this takes 4 B per
+    /// particle.
+    std::vector<std::uint32_t> first_pair;
+    /// Each pair's higher slot | (index into shifts) << pair_slot_bits.
+    std::vector<std::uint32_t> pair_code;
     /// Pair k's history is unpack_state(state_values[k], state_flags[k]).
     std::vector<PairStateValues> state_values;
     std::vector<std::uint8_t> state_flags;
@@ -130,7 +140,7 @@ class VerletList {
     d_.state_values[k] = PairStateValues{};
     d_.state_flags[k] = 0;
   }
-  /// Fills largest_second_: the running maximum of pair_j at the end of every block of
+  /// Fills largest_second_: the running maximum of the second slots at the end of every block of
   /// second_slot_block pairs.
   void index_second_slots();
   static constexpr std::size_t second_slot_block = 1024;

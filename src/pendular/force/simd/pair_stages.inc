@@ -294,8 +294,9 @@ PENDULAR_LANES_INLINE std::size_t filter_block(const DryContactArrays& a, Staged
     lower += a.first_pair[lower + 1] <= k ? 1U : 0U;
     while (a.first_pair[lower + 1] <= k) ++lower;
     const std::uint32_t i = lower;
-    const std::uint32_t j = a.pair_j[k];
-    const Vec3 d = a.position[j] + a.shifts[a.pair_shift[k]] - a.position[i];
+    const std::uint32_t code = a.pair_code[k];
+    const std::uint32_t j = code & pair_slot_mask;
+    const Vec3 d = a.position[j] + a.shifts[code >> pair_slot_bits] - a.position[i];
     const double squared = pendular::dot(d, d);
     const double radius_sum = a.radius[i] + a.radius[j];
     // Written always and kept or overwritten: a quarter of a bed's candidates fail the test in
