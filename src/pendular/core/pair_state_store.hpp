@@ -87,6 +87,13 @@ inline constexpr std::uint8_t bridge_formed_now = 1U << 7U;
       bit(s.bridge_formed_now, pair_flag::bridge_formed_now));
 }
 
+/// Stores `s` as its values and flag byte (the inverse of unpack_state).
+constexpr void pack_state(const PairState& s, PairStateValues& values,
+                          std::uint8_t& flags) noexcept {
+  values = static_cast<const PairStateValues&>(s);
+  flags = pack_flags(s);
+}
+
 /// The PairState of stored values and flags.
 [[nodiscard]] constexpr PairState unpack_state(const PairStateValues& values,
                                                std::uint8_t flags) noexcept {

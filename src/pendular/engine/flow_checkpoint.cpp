@@ -168,8 +168,7 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
   std::uint32_t lower = 0;
   const std::size_t pairs = list.pair_code.size();
   w.derived_array<std::uint32_t>(pairs, [&](std::size_t k) {
-    while (list.first_pair[lower + 1] <= k) ++lower;
-    return lower;
+    return lower = advance_lower_slot(list.first_pair.data(), lower, k);
   });
   // and each pair's higher slot and image shift apart (the list packs them into one word).
   w.derived_array<std::uint32_t>(pairs, [&](std::size_t k) { return list_.second(k); });

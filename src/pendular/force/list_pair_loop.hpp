@@ -306,6 +306,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
       std::array<PairGeometry, pair_block> geometry;
       std::array<std::size_t, pair_block> slot{};
       std::array<std::uint32_t, pair_block> lower_slot_of{};
+      const std::uint32_t* const first_pair = list.snapshot().first_pair.data();
       std::uint32_t lower = list.first(from);  // the pairs are grouped by it
       for (std::size_t block_start = from; block_start < to; block_start += pair_block) {
         const std::size_t block_end = std::min(to, block_start + pair_block);
@@ -314,8 +315,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
         // the chains of consecutive pairs instead of waiting for each before the force laws.
         std::size_t staged = 0;
         for (std::size_t k = block_start; k < block_end; ++k) {
-          lower += list.pairs_from(lower + 1) <= k ? 1U : 0U;  // as the vectorised filter
-          while (list.pairs_from(lower + 1) <= k) ++lower;
+          lower = advance_lower_slot(first_pair, lower, k);
           const std::uint32_t i = lower;
           const std::uint32_t j = list.second(k);
           const Vec3 d = p.position[j] + list.shift(k) - p.position[i];

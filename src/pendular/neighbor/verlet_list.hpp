@@ -25,6 +25,26 @@ inline constexpr std::uint32_t pair_slot_mask = (1U << pair_slot_bits) - 1U;
 /// The most particles a list holds (134 217 728: ~60 GB at this engine's memory per particle).
 inline constexpr std::size_t max_list_particles = std::size_t{pair_slot_mask} + 1;
 
+/// The lower slot of pair k, where slot i's pairs are [first_pair[i], first_pair[i + 1]) for the
+/// `particles` slots: a search, for a single pair.
+[[nodiscard]] inline std::uint32_t lower_slot_of_pair(const std::uint32_t* first_pair,
+                                                      std::size_t particles,
+                                                      std::size_t k) noexcept {
+  const std::uint32_t* after = std::upper_bound(first_pair, first_pair + particles + 1, k);
+  return static_cast<std::uint32_t>(after - first_pair - 1);
+}
+
+/// The lower slot of pair k from `lower`, that of an earlier pair: the cursor of the loops over
+/// the pairs. The next slot's pairs begin every few pairs in no pattern: one step without a
+/// branch, then a loop only over slots without pairs of their own (rare). A plain loop was
+/// mispredicted every few pairs.
+[[nodiscard]] inline std::uint32_t advance_lower_slot(const std::uint32_t* first_pair,
+                                                      std::uint32_t lower, std::size_t k) noexcept {
+  lower += first_pair[lower + 1] <= k ? 1U : 0U;
+  while (first_pair[lower + 1] <= k) ++lower;
+  return lower;
+}
+
 /// What a rebuild did, for statistics and the liquid balance.
 struct RebuildReport {
   std::size_t dropped_states = 0;    ///< histories whose pair left the cut-off (should stay 0)
@@ -54,8 +74,7 @@ class VerletList {
   /// The lower slot of pair k: a search over the slots' pair ranges (O(log n)); loops over the
   /// pairs walk the ranges instead (pairs_from).
   [[nodiscard]] std::uint32_t first(std::size_t k) const noexcept {
-    const auto after = std::upper_bound(d_.first_pair.begin(), d_.first_pair.end(), k);
-    return static_cast<std::uint32_t>(after - d_.first_pair.begin() - 1);
+    return lower_slot_of_pair(d_.first_pair.data(), d_.first_pair.size() - 1, k);
   }
   /// The first pair whose lower slot is `slot` or above (pair_count() for slot n): slot i's
   /// pairs are [pairs_from(i), pairs_from(i + 1)).
@@ -75,8 +94,7 @@ class VerletList {
     return unpack_state(d_.state_values[k], d_.state_flags[k]);
   }
   void set_state(std::size_t k, const PairState& s) noexcept {
-    d_.state_values[k] = static_cast<const PairStateValues&>(s);
-    d_.state_flags[k] = pack_flags(s);
+    pack_state(s, d_.state_values[k], d_.state_flags[k]);
   }
   /// True if pair k holds history (PairState::active), without unpacking it.
   [[nodiscard]] bool holds_history(std::size_t k) const noexcept {

@@ -67,7 +67,7 @@ PENDULAR_LANES_TARGET void accumulate_pairs(const DryContactArrays& a, std::size
   if (uniform) uniform_material = lane_material(a.materials);
   StagedPairs staged_pairs;
   StagedPairs& s = staged_pairs;
-  std::uint32_t lower_slot = lower_slot_of(a, begin);
+  std::uint32_t lower_slot = lower_slot_of_pair(a.first_pair, a.particle_count, begin);
   for (std::size_t block_start = begin; block_start < end; block_start += block) {
     const std::size_t block_end = std::min(end, block_start + block);
     const std::size_t staged = filter_block(a, s, block_start, block_end, lower_slot);

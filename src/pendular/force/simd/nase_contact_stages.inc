@@ -125,8 +125,7 @@ template <class Model>
       model, HertzContact{}, g, k, i, j, state, w.film, m,
       a.angular_velocity[i] - a.angular_velocity[j], a.time_step,
       ListPairSinks{a.force, a.torque, w.liquid_change, a.first_slot, w.formed, nullptr});
-  a.state_values[k] = static_cast<const PairStateValues&>(state);
-  a.state_flags[k] = pack_flags(state);
+  pack_state(state, a.state_values[k], a.state_flags[k]);
 }
 
 /// Stage 3: the model, pair states and forces of the staged pairs from `first`; `count`
@@ -314,7 +313,7 @@ PENDULAR_LANES_TARGET void accumulate_nase_pairs(const Model& model, const WetCo
   if (uniform) uniform_material = lane_material(a.materials);
   StagedPairs staged_pairs;
   StagedPairs& s = staged_pairs;
-  std::uint32_t lower_slot = lower_slot_of(a, begin);
+  std::uint32_t lower_slot = lower_slot_of_pair(a.first_pair, a.particle_count, begin);
   for (std::size_t block_start = begin; block_start < end; block_start += block) {
     const std::size_t block_end = std::min(end, block_start + block);
     const std::size_t staged = filter_block(a, s, block_start, block_end, lower_slot);

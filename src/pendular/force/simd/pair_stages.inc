@@ -267,13 +267,6 @@ PENDULAR_LANES_INLINE void store_pair_forces(const StagedPairs& s, std::size_t f
   for (std::size_t c = 0; c < 12; ++c) store(out[c], *parts[c]);
 }
 
-/// The lower slot of list pair k: a search over the slots' pair ranges (VerletList::first).
-PENDULAR_LANES_INLINE std::uint32_t lower_slot_of(const DryContactArrays& a, std::size_t k) {
-  const std::uint32_t* after =
-      std::upper_bound(a.first_pair, a.first_pair + a.particle_count + 1, k);
-  return static_cast<std::uint32_t>(after - a.first_pair - 1);
-}
-
 /// Stage 1, the scalar loop's filter unchanged, for list pairs [block_start, block_end): a pair
 /// without history is skipped when its centres are farther apart than the radii plus the reach.
 /// Returns the pairs staged; the stage is padded to whole vectors with copies of the last pair,
@@ -289,10 +282,7 @@ PENDULAR_LANES_INLINE std::size_t filter_block(const DryContactArrays& a, Staged
     // The filter reads only the flags; the geometry stage then needs the values of the pairs
     // it keeps, soon and in a dependency chain.
     __builtin_prefetch(a.state_values + k);
-    // The next slot's pairs begin every few pairs in no pattern: one step without a branch,
-    // then a loop only over slots without pairs of their own (rare).
-    lower += a.first_pair[lower + 1] <= k ? 1U : 0U;
-    while (a.first_pair[lower + 1] <= k) ++lower;
+    lower = advance_lower_slot(a.first_pair, lower, k);
     const std::uint32_t i = lower;
     const std::uint32_t code = a.pair_code[k];
     const std::uint32_t j = code & pair_slot_mask;
