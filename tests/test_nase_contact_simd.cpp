@@ -37,7 +37,8 @@ struct WetPacking {
 /// with random velocities and spins. Most carry 1 % liquid, a tenth none and a tenth a trace
 /// (their bridges hold less than min_active_bridge_volume). Half the contacts start with a
 /// bridge and a tangential spring, and two fifths of the pairs apart within the reach with a
-/// bridge of random volume, many of them beyond their rupture distance.
+/// bridge of random volume, many of them beyond their rupture distance, a few large enough for
+/// filling angles beyond pi/4.
 WetPacking make_wet_packing(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -80,7 +81,8 @@ WetPacking make_wet_packing(std::uint64_t seed) {
       s.active = true;
       s.ever_touched = true;
       s.bridge_formed = true;
-      s.bridge_volume = std::pow(10.0, -14.5 + 2.5 * unit(rng));
+      // A twentieth hold 1e-10 m^3: Rabinovich's filling angle beyond the series' reach.
+      s.bridge_volume = unit(rng) < 0.05 ? 1e-10 : std::pow(10.0, -14.5 + 2.5 * unit(rng));
     }
     pk.list.set_state(k, s);
   }
@@ -147,11 +149,11 @@ void expect_kernel_matches_scalar_loop(const Model& model, DryContactSimd simd, 
   }
 }
 
-NaseParameters parameters(CapillaryLaw law, bool capillary = true) {
+NaseParameters parameters(CapillaryLaw law, bool capillary = true, double contact_angle = 0.3) {
   NaseParameters p;
   p.liquid.viscosity = 0.1;
   p.liquid.surface_tension = 0.02;
-  p.liquid.contact_angle = 0.3;
+  p.liquid.contact_angle = contact_angle;
   p.capillary = capillary;
   p.capillary_law = law;
   p.bridge_volume_fraction = 0.4;  // washino: three new bridges take more than a film holds
@@ -166,6 +168,14 @@ TEST(NaseContactSimd, EasoAvx512EqualsTheScalarLoopBitForBit) {
 TEST(NaseContactSimd, WashinoAvx512EqualsTheScalarLoopBitForBit) {
   expect_kernel_matches_scalar_loop(WashinoModel{parameters(CapillaryLaw::model_default)},
                                     DryContactSimd::avx512, 1);
+}
+
+// A contact angle of 0 takes Rabinovich's filling term without cos alpha (sin theta = 0).
+TEST(NaseContactSimd, WashinoAtZeroContactAngleEqualsTheScalarLoopBitForBit) {
+  for (const DryContactSimd simd : {DryContactSimd::avx512, DryContactSimd::avx2}) {
+    expect_kernel_matches_scalar_loop(
+        WashinoModel{parameters(CapillaryLaw::model_default, true, 0.0)}, simd, 1);
+  }
 }
 
 TEST(NaseContactSimd, EasoAvx2EqualsTheScalarLoopBitForBit) {

@@ -1,6 +1,7 @@
 #include "pendular/force/nase_contact_simd.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>

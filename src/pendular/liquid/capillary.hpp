@@ -32,8 +32,10 @@ inline double soulie_capillary_force(double gap, double r_i, double r_j, double 
 }
 
 /// Filling angles up to which rabinovich_capillary_force_apart takes their sine and cosine from
-/// series_sin_cos (pi/4); larger ones (bridges of V > ~0.3 R^3) from libm.
+/// the series below (pi/4); larger ones (bridges of V > ~0.3 R^3) from libm. The law compares
+/// the angle's square with the square of the limit.
 inline constexpr double series_angle_limit = 0.78539816339744830962;
+inline constexpr double series_angle_limit_squared = series_angle_limit * series_angle_limit;
 
 /// Taylor coefficients of sin(x)/x and cos(x) in powers of x^2, to x^16 and x^18: for
 /// |x| <= pi/4 the first term left out is below 1e-19.
@@ -57,41 +59,69 @@ inline constexpr std::array<double, 10> cosine_series = {1.0,
                                                          1.0 / 20922789888000.0,
                                                          -1.0 / 6402373705728000.0};
 
+/// sin(x)/x and cos(x) from x^2 = `squared` by Horner's rule: a fixed sequence of products and
+/// sums, which the vectorised wet kernel repeats lane by lane for the same bits (libm's sincos
+/// would be one call per lane).
+inline double series_sine_over_angle(double squared) noexcept {
+  double s = sine_series.back();
+  for (std::size_t k = sine_series.size() - 1; k-- > 0;) s = s * squared + sine_series[k];
+  return s;
+}
+inline double series_cosine(double squared) noexcept {
+  double c = cosine_series.back();
+  for (std::size_t k = cosine_series.size() - 1; k-- > 0;) c = c * squared + cosine_series[k];
+  return c;
+}
+
 struct SinCos {
   double sin = 0.0;
   double cos = 1.0;
 };
 
-/// sin x and cos x for 0 <= x <= series_angle_limit by Horner's rule in x^2, within two ulp of
-/// libm (tested). A fixed sequence of products and sums, which the vectorised wet kernel repeats
-/// lane by lane for the same bits (libm's sincos would be one call per lane).
+/// sin x and cos x for 0 <= x <= series_angle_limit, within two ulp of libm (tested).
 inline SinCos series_sin_cos(double x) noexcept {
   const double x2 = x * x;
-  double s = sine_series.back();
-  for (std::size_t k = sine_series.size() - 1; k-- > 0;) s = s * x2 + sine_series[k];
-  double c = cosine_series.back();
-  for (std::size_t k = cosine_series.size() - 1; k-- > 0;) c = c * x2 + cosine_series[k];
-  return {x * s, c};
+  return {x * series_sine_over_angle(x2), series_cosine(x2)};
+}
+
+/// Rabinovich's sin(alpha) sin(alpha + theta) = sin alpha (sin alpha cos theta + cos alpha sin
+/// theta) from libm, for filling angles beyond the series (alpha^2 = `alpha_squared`).
+inline double rabinovich_filling_term_libm(double alpha_squared, double cos_theta,
+                                           double sin_theta) noexcept {
+  const double alpha = std::sqrt(alpha_squared);
+  const double sine = std::sin(alpha);
+  return sine * (sine * cos_theta + std::cos(alpha) * sin_theta);
 }
 
 /// Rabinovich et al. (LIGGGHTS washino). Solids apart: -2 pi r_eff gamma [cos theta / (1 +
 /// h/(2 d_sp)) + sin alpha sin(alpha + theta)]; in overlap -2 pi r_eff gamma cos theta
 /// [1 - h sqrt(pi r_eff / (2 V_b))] with h < 0.
 /// The solids-apart branch (gap > 0) with cos theta and sin theta given: the pair loop's models
-/// compute them once. sin(alpha + theta) is expanded, so that one sine and cosine serve both
-/// factors.
+/// compute them once. With q = sqrt(1 + 2 V_b/(pi r_eff h^2)) the half-width is
+/// d_sp = h (q - 1)/2, so 1 + h/(2 d_sp) = q/(q - 1) and alpha^2 = 2 d_sp/r_eff =
+/// (h/r_eff)(q - 1): two divisions and one root. sin(alpha + theta) is expanded; at theta = 0
+/// the term is sin^2 alpha, from the series in alpha^2 with no root for alpha itself.
 inline double rabinovich_capillary_force_apart(double gap, double effective_radius,
                                                double bridge_volume, double surface_tension,
                                                double cos_theta, double sin_theta) noexcept {
   const double scale = -2.0 * pi * effective_radius * surface_tension;
-  const double root =
-      -1.0 + std::sqrt(1.0 + 2.0 * bridge_volume / (pi * effective_radius * gap * gap));
-  // 1 + h/(2 d_sp) with the half-width d_sp = h root / 2.
-  const double width_term = 1.0 + 1.0 / root;
-  const double alpha = std::sqrt(gap / effective_radius * root);
-  const SinCos a = alpha <= series_angle_limit ? series_sin_cos(alpha)
-                                               : SinCos{std::sin(alpha), std::cos(alpha)};
-  return scale * (cos_theta / width_term + a.sin * (a.sin * cos_theta + a.cos * sin_theta));
+  const double inverse_area = 1.0 / (pi * effective_radius * gap * gap);
+  const double q = std::sqrt(1.0 + 2.0 * bridge_volume * inverse_area);
+  const double neck = cos_theta * (1.0 - 1.0 / q);  // cos theta / (1 + h/(2 d_sp))
+  const double alpha_squared = pi * gap * gap * gap * inverse_area * (q - 1.0);
+  double filling = 0.0;  // sin alpha sin(alpha + theta)
+  if (alpha_squared <= series_angle_limit_squared) {
+    const double sine_over_angle = series_sine_over_angle(alpha_squared);
+    if (sin_theta == 0.0) {
+      filling = alpha_squared * sine_over_angle * sine_over_angle * cos_theta;
+    } else {
+      const double sine = std::sqrt(alpha_squared) * sine_over_angle;
+      filling = sine * (sine * cos_theta + series_cosine(alpha_squared) * sin_theta);
+    }
+  } else {
+    filling = rabinovich_filling_term_libm(alpha_squared, cos_theta, sin_theta);
+  }
+  return scale * (neck + filling);
 }
 
 inline double rabinovich_capillary_force(double gap, double effective_radius, double bridge_volume,

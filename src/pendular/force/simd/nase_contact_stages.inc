@@ -30,6 +30,9 @@ struct NaseLaneConstants {
   V cos_contact_angle;
   V sin_contact_angle;
   V min_active_volume;
+  double cos_theta = 1.0;  ///< the scalar values, for lanes that take libm
+  double sin_theta = 0.0;
+  bool sine_term = true;  ///< sin theta != 0: Rabinovich's filling term needs cos alpha
   bool capillary = true;
   bool rabinovich = false;  ///< Rabinovich's overlap branch, else the cached gap-0 force
 };
@@ -51,10 +54,24 @@ PENDULAR_LANES_INLINE NaseLaneConstants nase_lane_constants(const Model& model) 
   c.cos_contact_angle = broadcast(model.cos_contact_angle());
   c.sin_contact_angle = broadcast(model.sin_contact_angle());
   c.min_active_volume = broadcast(min_active_bridge_volume);
+  c.cos_theta = model.cos_contact_angle();
+  c.sin_theta = model.sin_contact_angle();
+  c.sine_term = c.sin_theta != 0.0;
   c.capillary = p.capillary;
   c.rabinovich = model.capillary_law() == CapillaryLaw::rabinovich;
   return c;
 }
+
+/// Bit l set where byte l of `flag_bytes` has `flag` set (one bit of pair_flag): each byte's
+/// bit moved to bit 0 of its byte, then the eight bytes' bits gathered into the top byte by one
+/// product, whose partial products fall on distinct bits (no carries).
+constexpr int lanes_with_flag(std::uint64_t flag_bytes, std::uint8_t flag) {
+  const std::uint64_t ones = (flag_bytes >> std::countr_zero(flag)) & 0x0101010101010101ULL;
+  return static_cast<int>((ones * 0x0102040810204080ULL) >> 56U);
+}
+static_assert(lanes_with_flag(0x0000000000000100ULL, 1) == 0b10);
+static_assert(lanes_with_flag(0x4001000001000040ULL, 0x40) == 0b10000001);
+static_assert(lanes_with_flag(0xFFFFFFFFFFFFFFFFULL, 0x08) == 0xFF);
 
 /// Bits of the lanes where within_rupture_distance(g, volume) holds: the gap below the cut-off
 /// (S_max - 1)(r_i + r_j), and either in overlap or gap^3 < (1 + theta/2)^3 volume.
@@ -65,44 +82,54 @@ PENDULAR_LANES_INLINE int within_rupture_bits(const NaseLaneConstants& c, V gap,
   return ~beyond_cut & (closed | inside);
 }
 
+/// series_sine_over_angle and series_cosine of the lanes, in their operations.
+PENDULAR_LANES_INLINE V series_sine_over_angle(V squared) {
+  V s = broadcast(sine_series.back());
+  for (std::size_t k = sine_series.size() - 1; k-- > 0;)
+    s = add(mul(s, squared), broadcast(sine_series[k]));
+  return s;
+}
+PENDULAR_LANES_INLINE V series_cosine(V squared) {
+  V c = broadcast(cosine_series.back());
+  for (std::size_t k = cosine_series.size() - 1; k-- > 0;)
+    c = add(mul(c, squared), broadcast(cosine_series[k]));
+  return c;
+}
+
 /// rabinovich_capillary_force_apart of the lanes, in its operations, with `scale` = -2 pi r_eff
 /// gamma. The lanes of `used` whose filling angle exceeds series_angle_limit take libm's sine and
 /// cosine, as the scalar function.
 PENDULAR_LANES_INLINE V rabinovich_apart(const NaseLaneConstants& c, V gap, V effective_radius,
                                          V volume, V scale, int used) {
   const V one = broadcast(1.0);
-  const V squeeze =
-      div(mul(broadcast(2.0), volume), mul(mul(mul(broadcast(pi), effective_radius), gap), gap));
-  const V width_root = add(broadcast(-1.0), root(add(one, squeeze)));
-  const V width_term = add(one, div(one, width_root));
-  const V alpha = root(mul(div(gap, effective_radius), width_root));
-  const V alpha_squared = mul(alpha, alpha);
-  V sine = broadcast(sine_series.back());
-  for (std::size_t k = sine_series.size() - 1; k-- > 0;)
-    sine = add(mul(sine, alpha_squared), broadcast(sine_series[k]));
-  V cosine = broadcast(cosine_series.back());
-  for (std::size_t k = cosine_series.size() - 1; k-- > 0;)
-    cosine = add(mul(cosine, alpha_squared), broadcast(cosine_series[k]));
-  sine = mul(alpha, sine);
-  const int large = used & ~lane_bits(at_most(alpha, broadcast(series_angle_limit)));
+  const V inverse_area = div(one, mul(mul(mul(broadcast(pi), effective_radius), gap), gap));
+  const V q = root(add(one, mul(mul(broadcast(2.0), volume), inverse_area)));
+  const V neck = mul(c.cos_contact_angle, sub(one, div(one, q)));
+  const V alpha_squared =
+      mul(mul(mul(mul(mul(broadcast(pi), gap), gap), gap), inverse_area), sub(q, one));
+  const V sine_over_angle = series_sine_over_angle(alpha_squared);
+  V filling;
+  if (c.sine_term) {
+    const V sine = mul(root(alpha_squared), sine_over_angle);
+    const V cosine = series_cosine(alpha_squared);
+    filling = mul(sine, add(mul(sine, c.cos_contact_angle), mul(cosine, c.sin_contact_angle)));
+  } else {
+    filling = mul(mul(mul(alpha_squared, sine_over_angle), sine_over_angle), c.cos_contact_angle);
+  }
+  const int large =
+      used & ~lane_bits(at_most(alpha_squared, broadcast(series_angle_limit_squared)));
   if (large != 0) {
-    alignas(64) double alpha_of[lanes];
-    alignas(64) double sine_of[lanes];
-    alignas(64) double cosine_of[lanes];
-    store(alpha_of, alpha);
-    store(sine_of, sine);
-    store(cosine_of, cosine);
+    alignas(64) double alpha_squared_of[lanes];
+    alignas(64) double filling_of[lanes];
+    store(alpha_squared_of, alpha_squared);
+    store(filling_of, filling);
     for (std::size_t l = 0; l < lanes; ++l) {
       if (((large >> l) & 1) == 0) continue;
-      sine_of[l] = std::sin(alpha_of[l]);
-      cosine_of[l] = std::cos(alpha_of[l]);
+      filling_of[l] = rabinovich_filling_term_libm(alpha_squared_of[l], c.cos_theta, c.sin_theta);
     }
-    sine = load(sine_of);
-    cosine = load(cosine_of);
+    filling = load(filling_of);
   }
-  return mul(scale,
-             add(div(c.cos_contact_angle, width_term),
-                 mul(sine, add(mul(sine, c.cos_contact_angle), mul(cosine, c.sin_contact_angle)))));
+  return mul(scale, add(neck, filling));
 }
 
 /// Off the common path (a bridge forms or ruptures, a pair without one): the scalar loop's
@@ -141,26 +168,22 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
   const V overlap = load(s.overlap + first);
   const V gap = negate(overlap);             // the geometry's gap, bit for bit
   const M contact = greater(overlap, zero);  // gap < 0
-  const V r_i = gather(a.radius, s.i + first);
-  const V r_j = gather(a.radius, s.j + first);
-  const V cut = mul(c.rupture_cut_scale, add(r_i, r_j));
+  const V cut = mul(c.rupture_cut_scale, load(s.radius_sum + first));
 
   // The lanes' history.
   alignas(64) double volume_of[lanes];
   alignas(64) double term_of[lanes];
-  int active = 0;
-  int bridged = 0;
-  int cached = 0;
+  std::uint64_t flag_bytes = 0;  // lane l's flags in byte l
   for (std::size_t l = 0; l < lanes; ++l) {
     const std::size_t k = s.slot[first + l];
     const PairStateValues& values = a.state_values[k];
-    const std::uint8_t flags = a.state_flags[k];
     volume_of[l] = values.bridge_volume;
     term_of[l] = values.capillary_overlap_term;
-    active |= (flags & pair_flag::active) != 0 ? 1 << l : 0;
-    bridged |= (flags & pair_flag::bridge_formed) != 0 ? 1 << l : 0;
-    cached |= (flags & pair_flag::capillary_term_cached) != 0 ? 1 << l : 0;
+    flag_bytes |= std::uint64_t{a.state_flags[k]} << (8 * l);
   }
+  const int active = lanes_with_flag(flag_bytes, pair_flag::active);
+  const int bridged = lanes_with_flag(flag_bytes, pair_flag::bridge_formed);
+  const int cached = lanes_with_flag(flag_bytes, pair_flag::capillary_term_cached);
   const V volume = load(volume_of);
   const int real = (1 << count) - 1;
   const int touching = lane_bits(contact);
@@ -226,17 +249,13 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
       alignas(64) double capillary_of[lanes];
       store(capillary_of, value);
       if (law_lanes != 0) {
-        alignas(64) double r_i_of[lanes];
-        alignas(64) double r_j_of[lanes];
-        store(r_i_of, r_i);
-        store(r_j_of, r_j);
         for (std::size_t l = 0; l < lanes; ++l) {
           if (((law_lanes >> l) & 1) == 0) continue;
           PairGeometry g;
           g.gap = gap_of[l];
           g.effective_radius = radius_of[l];
-          g.radius_i = r_i_of[l];
-          g.radius_j = r_j_of[l];
+          g.radius_i = a.radius[s.i[first + l]];
+          g.radius_j = a.radius[s.j[first + l]];
           capillary_of[l] = model.capillary_force(g, volume_of[l]);
         }
       }
@@ -318,7 +337,9 @@ PENDULAR_LANES_TARGET void accumulate_nase_pairs(const Model& model, const WetCo
     const std::size_t block_end = std::min(end, block_start + block);
     const std::size_t staged = filter_block(a, s, block_start, block_end, lower_slot);
     if (staged == 0) continue;
-    for (std::size_t first = 0; first < staged; first += lanes) geometry_lanes(a, s, first);
+    for (std::size_t first = 0; first < staged; first += lanes) {
+      geometry_lanes<StageRadiusSum::yes>(a, s, first);
+    }
     for (std::size_t first = 0; first < staged; first += lanes) {
       nase_force_lanes(model, constants, w, s, first, std::min(lanes, staged - first),
                        uniform ? &uniform_material : nullptr);

@@ -95,6 +95,7 @@ struct StagedPairs {
   alignas(64) double lever_i[size];
   alignas(64) double lever_j[size];
   alignas(64) double effective_radius[size];
+  alignas(64) double radius_sum[size];  ///< r_i + r_j, staged for the wet kernel's rupture cut
 };
 
 /// Material constants of the lanes' pairs, as the scalar laws combine them.
@@ -123,9 +124,13 @@ PENDULAR_LANES_INLINE LaneMaterial lane_material(const PairMaterial* const* m) {
           gather(m, &PairMaterial::mindlin_damping_scale)};
 }
 
+/// Whether geometry_lanes also stages r_i + r_j (the dry kernel has no use for it).
+enum class StageRadiusSum : bool { no, yes };
+
 /// Stage 2 (after the filter): fill_pair_geometry and add_spin_sliding of the staged pairs from
 /// `first`, lane by lane. The geometries of a block are computed before any force law: their
 /// square-root chains are independent, so the processor overlaps them instead of waiting for each.
+template <StageRadiusSum Stage = StageRadiusSum::no>
 PENDULAR_LANES_INLINE void geometry_lanes(const DryContactArrays& a, StagedPairs& s,
                                           std::size_t first) {
   const V3 d = load(s.separation, first);
@@ -168,6 +173,7 @@ PENDULAR_LANES_INLINE void geometry_lanes(const DryContactArrays& a, StagedPairs
   store(s.lever_i + first, lever_i);
   store(s.lever_j + first, lever_j);
   store(s.effective_radius + first, effective_radius);
+  if constexpr (Stage == StageRadiusSum::yes) store(s.radius_sum + first, radius_sum);
 }
 
 /// The lanes' material constants: the shared ones, or each lane's pair of materials.
