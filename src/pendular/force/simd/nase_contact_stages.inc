@@ -185,20 +185,23 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
   const int bridged = lanes_with_flag(flag_bytes, pair_flag::bridge_formed);
   const int cached = lanes_with_flag(flag_bytes, pair_flag::capillary_term_cached);
   const V volume = load(volume_of);
-  const int real = (1 << count) - 1;
   const int touching = lane_bits(contact);
   const int apart = lane_bits(greater(gap, zero));
   const int within = within_rupture_bits(c, gap, cut, volume);
   // within_interaction_range: easo's bridge forms at contact, washino's within the rupture
-  // distance of the volume it would take.
+  // distance of the volume it would take. Only a lane without history asks (most lanes of a wet
+  // bed hold a bridge), so washino gathers the films only then.
+  const int real = (1 << count) - 1;
   int in_range = touching;
   if constexpr (std::is_same_v<Model, WashinoModel>) {
-    const V share_i = mul(c.bridge_volume_fraction, gather(w.film, s.i + first));
-    const V share_j = mul(c.bridge_volume_fraction, gather(w.film, s.j + first));
-    const V candidate = add(share_i, share_j);
-    const int has_liquid = lane_bits(greater(candidate, zero));
-    in_range =
-        (has_liquid & within_rupture_bits(c, gap, cut, candidate)) | (~has_liquid & touching);
+    if ((real & ~active) != 0) {
+      const V share_i = mul(c.bridge_volume_fraction, gather(w.film, s.i + first));
+      const V share_j = mul(c.bridge_volume_fraction, gather(w.film, s.j + first));
+      const V candidate = add(share_i, share_j);
+      const int has_liquid = lane_bits(greater(candidate, zero));
+      in_range =
+          (has_liquid & within_rupture_bits(c, gap, cut, candidate)) | (~has_liquid & touching);
+    }
   }
   const int skipped = ~active & ~in_range;
   const int liquid_acts = lane_bits(at_least(volume, c.min_active_volume));
@@ -266,9 +269,11 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
     alignas(64) double shape_of[lanes];
     store(shape_of, c.floor_shape);
     const int shape_lanes = steady & beyond_floor & liquid_acts;
-    for (std::size_t l = 0; l < lanes; ++l) {
-      if (((shape_lanes >> l) & 1) != 0)
-        shape_of[l] = Model::tangential_shape(radius_of[l], gap_of[l]);
+    if (shape_lanes != 0) {  // none in a bed whose every bridge is below the floor
+      for (std::size_t l = 0; l < lanes; ++l) {
+        if (((shape_lanes >> l) & 1) != 0)
+          shape_of[l] = Model::tangential_shape(radius_of[l], gap_of[l]);
+      }
     }
     const V tangential_damping = mul(mul(c.six_pi_viscosity, effective_radius), load(shape_of));
     const V3 viscous_tangential = both(acts, scale(sliding, negate(tangential_damping)));
