@@ -59,18 +59,26 @@ inline constexpr std::array<double, 10> cosine_series = {1.0,
                                                          1.0 / 20922789888000.0,
                                                          -1.0 / 6402373705728000.0};
 
-/// sin(x)/x and cos(x) from x^2 = `squared` by Horner's rule: a fixed sequence of products and
-/// sums, which the vectorised wet kernel repeats lane by lane for the same bits (libm's sincos
-/// would be one call per lane).
-inline double series_sine_over_angle(double squared) noexcept {
-  double s = sine_series.back();
-  for (std::size_t k = sine_series.size() - 1; k-- > 0;) s = s * squared + sine_series[k];
-  return s;
+/// sin(x)/x and cos(x) from x^2 = `y` by Estrin's scheme: pairs of terms, then pairs of pairs,
+/// so that the chain of dependent products and sums is 7 deep instead of Horner's 18 (the
+/// filling angle's series sat on the wet kernel's critical path). A fixed sequence of products
+/// and sums, which the vectorised wet kernel repeats lane by lane for the same bits (libm's
+/// sincos would be one call per lane).
+inline double series_sine_over_angle(double y) noexcept {
+  const auto& c = sine_series;
+  const double y2 = y * y;
+  const double y4 = y2 * y2;
+  const double low = (c[0] + c[1] * y) + (c[2] + c[3] * y) * y2;
+  const double high = (c[4] + c[5] * y) + (c[6] + c[7] * y) * y2;
+  return (low + high * y4) + c[8] * (y4 * y4);
 }
-inline double series_cosine(double squared) noexcept {
-  double c = cosine_series.back();
-  for (std::size_t k = cosine_series.size() - 1; k-- > 0;) c = c * squared + cosine_series[k];
-  return c;
+inline double series_cosine(double y) noexcept {
+  const auto& c = cosine_series;
+  const double y2 = y * y;
+  const double y4 = y2 * y2;
+  const double low = (c[0] + c[1] * y) + (c[2] + c[3] * y) * y2;
+  const double high = (c[4] + c[5] * y) + (c[6] + c[7] * y) * y2;
+  return (low + high * y4) + (c[8] + c[9] * y) * (y4 * y4);
 }
 
 struct SinCos {

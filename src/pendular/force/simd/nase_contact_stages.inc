@@ -83,17 +83,26 @@ PENDULAR_LANES_INLINE int within_rupture_bits(const NaseLaneConstants& c, V gap,
 }
 
 /// series_sine_over_angle and series_cosine of the lanes, in their operations.
-PENDULAR_LANES_INLINE V series_sine_over_angle(V squared) {
-  V s = broadcast(sine_series.back());
-  for (std::size_t k = sine_series.size() - 1; k-- > 0;)
-    s = add(mul(s, squared), broadcast(sine_series[k]));
-  return s;
+PENDULAR_LANES_INLINE V series_sine_over_angle(V y) {
+  const auto& c = sine_series;
+  const V y2 = mul(y, y);
+  const V y4 = mul(y2, y2);
+  const V low = add(add(broadcast(c[0]), mul(broadcast(c[1]), y)),
+                    mul(add(broadcast(c[2]), mul(broadcast(c[3]), y)), y2));
+  const V high = add(add(broadcast(c[4]), mul(broadcast(c[5]), y)),
+                     mul(add(broadcast(c[6]), mul(broadcast(c[7]), y)), y2));
+  return add(add(low, mul(high, y4)), mul(broadcast(c[8]), mul(y4, y4)));
 }
-PENDULAR_LANES_INLINE V series_cosine(V squared) {
-  V c = broadcast(cosine_series.back());
-  for (std::size_t k = cosine_series.size() - 1; k-- > 0;)
-    c = add(mul(c, squared), broadcast(cosine_series[k]));
-  return c;
+PENDULAR_LANES_INLINE V series_cosine(V y) {
+  const auto& c = cosine_series;
+  const V y2 = mul(y, y);
+  const V y4 = mul(y2, y2);
+  const V low = add(add(broadcast(c[0]), mul(broadcast(c[1]), y)),
+                    mul(add(broadcast(c[2]), mul(broadcast(c[3]), y)), y2));
+  const V high = add(add(broadcast(c[4]), mul(broadcast(c[5]), y)),
+                     mul(add(broadcast(c[6]), mul(broadcast(c[7]), y)), y2));
+  return add(add(low, mul(high, y4)),
+             mul(add(broadcast(c[8]), mul(broadcast(c[9]), y)), mul(y4, y4)));
 }
 
 /// rabinovich_capillary_force_apart of the lanes, in its operations, with `scale` = -2 pi r_eff
