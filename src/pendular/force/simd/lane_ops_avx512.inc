@@ -82,6 +82,14 @@ PENDULAR_LANES_INLINE V gather(const double* base, const std::uint32_t* index) {
   return _mm512_set_pd(base[index[7]], base[index[6]], base[index[5]], base[index[4]],
                        base[index[3]], base[index[2]], base[index[1]], base[index[0]]);
 }
+/// One field of the pair states base[slot[0 .. 7]]: the loads go straight into the vector
+/// (stores of eight doubles to memory and one vector load of them would wait for the stores).
+PENDULAR_LANES_INLINE V gather(const PairStateValues* base, const std::size_t* slot,
+                               double PairStateValues::*member) {
+  return _mm512_set_pd(base[slot[7]].*member, base[slot[6]].*member, base[slot[5]].*member,
+                       base[slot[4]].*member, base[slot[3]].*member, base[slot[2]].*member,
+                       base[slot[1]].*member, base[slot[0]].*member);
+}
 /// One field of the eight lanes' materials.
 PENDULAR_LANES_INLINE V gather(const PairMaterial* const* m, double PairMaterial::*member) {
   return _mm512_set_pd(m[7]->*member, m[6]->*member, m[5]->*member, m[4]->*member, m[3]->*member,

@@ -180,20 +180,13 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
   const V cut = mul(c.rupture_cut_scale, load(s.radius_sum + first));
 
   // The lanes' history.
-  alignas(64) double volume_of[lanes];
-  alignas(64) double term_of[lanes];
   std::uint64_t flag_bytes = 0;  // lane l's flags in byte l
-  for (std::size_t l = 0; l < lanes; ++l) {
-    const std::size_t k = s.slot[first + l];
-    const PairStateValues& values = a.state_values[k];
-    volume_of[l] = values.bridge_volume;
-    term_of[l] = values.capillary_overlap_term;
-    flag_bytes |= std::uint64_t{a.state_flags[k]} << (8 * l);
-  }
+  for (std::size_t l = 0; l < lanes; ++l)
+    flag_bytes |= std::uint64_t{a.state_flags[s.slot[first + l]]} << (8 * l);
   const int active = lanes_with_flag(flag_bytes, pair_flag::active);
   const int bridged = lanes_with_flag(flag_bytes, pair_flag::bridge_formed);
   const int cached = lanes_with_flag(flag_bytes, pair_flag::capillary_term_cached);
-  const V volume = load(volume_of);
+  const V volume = gather(a.state_values, s.slot + first, &PairStateValues::bridge_volume);
   const int touching = lane_bits(contact);
   const int apart = lane_bits(greater(gap, zero));
   const int within = within_rupture_bits(c, gap, cut, volume);
@@ -248,7 +241,7 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
       // In overlap, from the cached term; apart, the law itself: Rabinovich's in the lanes, the
       // other laws lane by lane.
       int law_lanes = steady & apart & liquid_acts;
-      V value = load(term_of);
+      V value = gather(a.state_values, s.slot + first, &PairStateValues::capillary_overlap_term);
       if (c.rabinovich) {
         const V scale = mul(mul(c.capillary_scale, effective_radius), c.surface_tension);
         value = mul(mul(scale, c.cos_contact_angle), sub(one, mul(gap, value)));
@@ -268,7 +261,8 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
           g.effective_radius = radius_of[l];
           g.radius_i = a.radius[s.i[first + l]];
           g.radius_j = a.radius[s.j[first + l]];
-          capillary_of[l] = model.capillary_force(g, volume_of[l]);
+          capillary_of[l] =
+              model.capillary_force(g, a.state_values[s.slot[first + l]].bridge_volume);
         }
       }
       capillary = both(acts, load(capillary_of));
