@@ -36,6 +36,12 @@ template <class Model>
   }
 }
 
+/// What one thread's pairs did to the liquid in an evaluation.
+struct LiquidEvents {
+  std::size_t formed = 0;  ///< bridges formed
+  std::size_t moved = 0;   ///< pairs that changed a film (a bridge formed or ruptured)
+};
+
 /// Where one thread's pairs add what they produce.
 struct ListPairSinks {
   /// Slot q's force, torque and film change are at [q - first_slot] (a thread's buffers cover
@@ -44,7 +50,7 @@ struct ListPairSinks {
   Vec3* torque = nullptr;
   double* liquid_change = nullptr;  ///< film changes (m^3); null for a dry run
   std::size_t first_slot = 0;
-  std::size_t* formed = nullptr;  ///< bridges formed in this evaluation
+  LiquidEvents* events = nullptr;  ///< the thread's, for this evaluation
   std::vector<PendingImpulse>* impulses = nullptr;
 };
 
@@ -72,8 +78,9 @@ template <class Model, ContactLaw Law>
   if (out.liquid_change != nullptr) {
     out.liquid_change[i - out.first_slot] += film_i - film[i];
     out.liquid_change[j - out.first_slot] += film_j - film[j];
+    out.events->moved += film_i != film[i] || film_j != film[j] ? 1 : 0;
     state.bridge_formed_now = state.bridge_formed && !had_bridge;
-    if (state.bridge_formed_now) ++*out.formed;
+    if (state.bridge_formed_now) ++out.events->formed;
   }
   if (r.impulse != 0.0)
     out.impulses->push_back({k, i, j, g.normal, r.impulse, r.impulse_lead_time});

@@ -84,7 +84,7 @@ struct ListLoopScratch {
   std::vector<ThreadAccumulators> threads;            ///< index t - 1 for thread t >= 1
   std::vector<double> liquid;                         ///< thread 0's film changes (zero between)
   std::vector<std::vector<PendingImpulse>> impulses;  ///< per thread
-  std::vector<std::size_t> formed;                    ///< bridges formed, per thread
+  std::vector<LiquidEvents> events;                   ///< per thread
   std::vector<PendingFormation> formations;  ///< of particles short of liquid, in pair order
   /// (particle, formation in pair order, side 0 = i / 1 = j), for the shortage check.
   std::vector<std::tuple<std::uint32_t, std::size_t, int>> requests;
@@ -208,7 +208,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
                        : 1;
   scratch.threads.resize(static_cast<std::size_t>(team - 1));
   scratch.impulses.resize(static_cast<std::size_t>(team));
-  scratch.formed.assign(static_cast<std::size_t>(team), 0);
+  scratch.events.assign(static_cast<std::size_t>(team), LiquidEvents{});
   // The buffers are zero between evaluations (the summation below empties them as it reads
   // them), so only a new size clears them: no pass over n particles before the pairs.
   if (wet && scratch.liquid.size() != n) scratch.liquid.assign(n, 0.0);
@@ -243,7 +243,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
     std::size_t buffered_end = begin;
     const ListPairSinks direct{
         p.force.data(),     p.torque.data(), wet ? scratch.liquid.data() : nullptr, 0,
-        &scratch.formed[t], &impulses};
+        &scratch.events[t], &impulses};
     ListPairSinks buffered = direct;
     if (t > 0) {
       ThreadAccumulators& acc = scratch.threads[t - 1];
@@ -267,7 +267,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
       }
       if (wet && acc.liquid.size() < acc.count) acc.liquid.resize(acc.count, 0.0);
       buffered = {acc.force.data(), acc.torque.data(),  wet ? acc.liquid.data() : nullptr,
-                  acc.first,        &scratch.formed[t], &impulses};
+                  acc.first,        &scratch.events[t], &impulses};
     }
 
     const auto add_pair_forces = [&](std::size_t from, std::size_t to, const ListPairSinks& out) {
@@ -296,7 +296,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
         if constexpr (nase_model) {
           accumulate_nase_hertz_pairs_simd(
               model,
-              WetContactArrays{contact, p.liquid_volume.data(), out.liquid_change, out.formed},
+              WetContactArrays{contact, p.liquid_volume.data(), out.liquid_change, out.events},
               from, to);
         } else {
           accumulate_dry_hertz_pairs_simd(contact, from, to);
@@ -351,7 +351,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
     // same counts after the loop's barrier, so all or none enter the single.
     if constexpr (requires(const PairGeometry& g) { model.candidate_share_i(g, 0.0); }) {
       std::size_t formed_in_all = 0;
-      for (const std::size_t count : scratch.formed) formed_in_all += count;
+      for (const LiquidEvents& e : scratch.events) formed_in_all += e.formed;
       if (wet && formed_in_all >= 2) {
 #pragma omp single
         resolve_liquid_shortages(
@@ -365,6 +365,14 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
                                model.candidate_share_j(radii, p.liquid_volume[j])};
             });
       }
+    }
+
+    // Without a film changed in this evaluation (most steps of a settled wet bed) every
+    // film-change buffer holds +0 (film - film), which changes no film: the pass over them is
+    // skipped. Shortages change films only where bridges formed, which changed films too.
+    bool liquid_moved = false;
+    if (wet) {
+      for (const LiquidEvents& e : scratch.events) liquid_moved = liquid_moved || e.moved != 0;
     }
 
     // Sum the other threads' buffers into the store, particle by particle in thread order,
@@ -386,7 +394,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
           acc.torque[q - acc.first] = {};
         }
       }
-      if (wet) {
+      if (liquid_moved) {
         for (std::size_t q = first; q < last; ++q) {
           double change = scratch.liquid[q];
           scratch.liquid[q] = 0.0;

@@ -14,12 +14,14 @@
 
 namespace pendular {
 
+struct LiquidEvents;  // list_pair_evaluation.hpp
+
 /// What the wet kernel reads and writes beyond the dry kernel's arrays.
 struct WetContactArrays {
   DryContactArrays contact;
   const double* film = nullptr;     ///< the films (m^3) at the start of the evaluation
   double* liquid_change = nullptr;  ///< the thread's film-change buffer
-  std::size_t* formed = nullptr;    ///< the thread's count of bridges formed in the evaluation
+  LiquidEvents* events = nullptr;   ///< the thread's, for the evaluation
 };
 
 /// The forces of list pairs [begin, end) under `model`, as the scalar loop computes them. Only

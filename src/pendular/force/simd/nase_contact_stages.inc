@@ -160,7 +160,7 @@ template <class Model>
   evaluate_list_pair(
       model, HertzContact{}, g, k, i, j, state, w.film, m,
       a.angular_velocity[i] - a.angular_velocity[j], a.time_step,
-      ListPairSinks{a.force, a.torque, w.liquid_change, a.first_slot, w.formed, nullptr});
+      ListPairSinks{a.force, a.torque, w.liquid_change, a.first_slot, w.events, nullptr});
   pack_state(state, a.state_values[k], a.state_flags[k]);
 }
 
