@@ -59,26 +59,29 @@ inline constexpr std::array<double, 10> cosine_series = {1.0,
                                                          1.0 / 20922789888000.0,
                                                          -1.0 / 6402373705728000.0};
 
-/// sin(x)/x and cos(x) from x^2 = `y` by Estrin's scheme: pairs of terms, then pairs of pairs,
-/// so that the chain of dependent products and sums is 7 deep instead of Horner's 18 (the
-/// filling angle's series sat on the wet kernel's critical path). A fixed sequence of products
-/// and sums, which the vectorised wet kernel repeats lane by lane for the same bits (libm's
-/// sincos would be one call per lane).
-inline double series_sine_over_angle(double y) noexcept {
-  const auto& c = sine_series;
+/// The series c[0] + c[1] y + ... + c[N-1] y^(N-1) of 9 or 10 terms by Estrin's scheme: pairs
+/// of terms, then pairs of pairs, so that the chain of dependent products and sums is 7 deep
+/// instead of Horner's 18 (the filling angle's series sat on the wet kernel's critical path). A
+/// fixed sequence of products and sums, which the vectorised wet kernel repeats lane by lane for
+/// the same bits (libm's sincos would be one call per lane).
+template <std::size_t N>
+inline double estrin_series(const std::array<double, N>& c, double y) noexcept {
+  static_assert(N == 9 || N == 10);
   const double y2 = y * y;
   const double y4 = y2 * y2;
   const double low = (c[0] + c[1] * y) + (c[2] + c[3] * y) * y2;
   const double high = (c[4] + c[5] * y) + (c[6] + c[7] * y) * y2;
-  return (low + high * y4) + c[8] * (y4 * y4);
+  double last = c[8];
+  if constexpr (N == 10) last = c[8] + c[9] * y;
+  return (low + high * y4) + last * (y4 * y4);
+}
+
+/// sin(x)/x and cos(x) from x^2 = `y`.
+inline double series_sine_over_angle(double y) noexcept {
+  return estrin_series(sine_series, y);
 }
 inline double series_cosine(double y) noexcept {
-  const auto& c = cosine_series;
-  const double y2 = y * y;
-  const double y4 = y2 * y2;
-  const double low = (c[0] + c[1] * y) + (c[2] + c[3] * y) * y2;
-  const double high = (c[4] + c[5] * y) + (c[6] + c[7] * y) * y2;
-  return (low + high * y4) + (c[8] + c[9] * y) * (y4 * y4);
+  return estrin_series(cosine_series, y);
 }
 
 struct SinCos {

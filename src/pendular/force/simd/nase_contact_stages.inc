@@ -82,27 +82,18 @@ PENDULAR_LANES_INLINE int within_rupture_bits(const NaseLaneConstants& c, V gap,
   return ~beyond_cut & (closed | inside);
 }
 
-/// series_sine_over_angle and series_cosine of the lanes, in their operations.
-PENDULAR_LANES_INLINE V series_sine_over_angle(V y) {
-  const auto& c = sine_series;
+/// estrin_series of the lanes, in its operations.
+template <std::size_t N>
+PENDULAR_LANES_INLINE V estrin_series(const std::array<double, N>& c, V y) {
   const V y2 = mul(y, y);
   const V y4 = mul(y2, y2);
   const V low = add(add(broadcast(c[0]), mul(broadcast(c[1]), y)),
                     mul(add(broadcast(c[2]), mul(broadcast(c[3]), y)), y2));
   const V high = add(add(broadcast(c[4]), mul(broadcast(c[5]), y)),
                      mul(add(broadcast(c[6]), mul(broadcast(c[7]), y)), y2));
-  return add(add(low, mul(high, y4)), mul(broadcast(c[8]), mul(y4, y4)));
-}
-PENDULAR_LANES_INLINE V series_cosine(V y) {
-  const auto& c = cosine_series;
-  const V y2 = mul(y, y);
-  const V y4 = mul(y2, y2);
-  const V low = add(add(broadcast(c[0]), mul(broadcast(c[1]), y)),
-                    mul(add(broadcast(c[2]), mul(broadcast(c[3]), y)), y2));
-  const V high = add(add(broadcast(c[4]), mul(broadcast(c[5]), y)),
-                     mul(add(broadcast(c[6]), mul(broadcast(c[7]), y)), y2));
-  return add(add(low, mul(high, y4)),
-             mul(add(broadcast(c[8]), mul(broadcast(c[9]), y)), mul(y4, y4)));
+  V last = broadcast(c[8]);
+  if constexpr (N == 10) last = add(broadcast(c[8]), mul(broadcast(c[9]), y));
+  return add(add(low, mul(high, y4)), mul(last, mul(y4, y4)));
 }
 
 /// rabinovich_capillary_force_apart of the lanes, in its operations, with `scale` = -2 pi r_eff
@@ -116,11 +107,11 @@ PENDULAR_LANES_INLINE V rabinovich_apart(const NaseLaneConstants& c, V gap, V ef
   const V neck = mul(c.cos_contact_angle, sub(one, div(one, q)));
   const V alpha_squared =
       mul(mul(mul(mul(mul(broadcast(pi), gap), gap), gap), inverse_area), sub(q, one));
-  const V sine_over_angle = series_sine_over_angle(alpha_squared);
+  const V sine_over_angle = estrin_series(sine_series, alpha_squared);
   V filling;
   if (c.sine_term) {
     const V sine = mul(root(alpha_squared), sine_over_angle);
-    const V cosine = series_cosine(alpha_squared);
+    const V cosine = estrin_series(cosine_series, alpha_squared);
     filling = mul(sine, add(mul(sine, c.cos_contact_angle), mul(cosine, c.sin_contact_angle)));
   } else {
     filling = mul(mul(mul(alpha_squared, sine_over_angle), sine_over_angle), c.cos_contact_angle);
