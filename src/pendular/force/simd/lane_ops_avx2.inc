@@ -84,7 +84,7 @@ PENDULAR_LANES_INLINE V gather(const double* base, const std::uint32_t* index) {
   return _mm256_set_pd(base[index[3]], base[index[2]], base[index[1]], base[index[0]]);
 }
 /// One field of the pair states base[slot[0 .. 3]]: the loads go straight into the vector
-/// (stores of eight doubles to memory and one vector load of them would wait for the stores).
+/// (a store of each lane's double and one vector load of them would wait for the stores).
 PENDULAR_LANES_INLINE V gather(const PairStateValues* base, const std::size_t* slot,
                                double PairStateValues::*member) {
   return _mm256_set_pd(base[slot[3]].*member, base[slot[2]].*member, base[slot[1]].*member,

@@ -31,8 +31,7 @@ struct NaseLaneConstants {
   V sin_contact_angle;
   V min_active_volume;
   double cos_theta = 1.0;  ///< the scalar values, for lanes that take libm
-  double sin_theta = 0.0;
-  bool sine_term = true;  ///< sin theta != 0: Rabinovich's filling term needs cos alpha
+  double sin_theta = 0.0;  ///< != 0: Rabinovich's filling term needs cos alpha
   bool capillary = true;
   bool rabinovich = false;  ///< Rabinovich's overlap branch, else the cached gap-0 force
 };
@@ -56,7 +55,6 @@ PENDULAR_LANES_INLINE NaseLaneConstants nase_lane_constants(const Model& model) 
   c.min_active_volume = broadcast(min_active_bridge_volume);
   c.cos_theta = model.cos_contact_angle();
   c.sin_theta = model.sin_contact_angle();
-  c.sine_term = c.sin_theta != 0.0;
   c.capillary = p.capillary;
   c.rabinovich = model.capillary_law() == CapillaryLaw::rabinovich;
   return c;
@@ -109,7 +107,7 @@ PENDULAR_LANES_INLINE V rabinovich_apart(const NaseLaneConstants& c, V gap, V ef
       mul(mul(mul(mul(mul(broadcast(pi), gap), gap), gap), inverse_area), sub(q, one));
   const V sine_over_angle = estrin_series(sine_series, alpha_squared);
   V filling;
-  if (c.sine_term) {
+  if (c.sin_theta != 0.0) {
     const V sine = mul(root(alpha_squared), sine_over_angle);
     const V cosine = estrin_series(cosine_series, alpha_squared);
     filling = mul(sine, add(mul(sine, c.cos_contact_angle), mul(cosine, c.sin_contact_angle)));
