@@ -50,6 +50,21 @@ inline constexpr std::size_t pair_block = 16;
 /// the particles [b finish_block, (b + 1) finish_block).
 inline constexpr std::size_t finish_block = 64;
 
+/// The largest of `values`, at least 0 (none is NaN). Eight running maxima, which the compiler
+/// keeps in vector registers: one maximum would be a chain of dependent comparisons, a few
+/// cycles per value (this runs over every film at every washino evaluation). The maximum is
+/// the same value in any order.
+[[nodiscard]] inline double largest_non_negative(const std::vector<double>& values) noexcept {
+  std::array<double, 8> largest{};
+  std::size_t k = 0;
+  for (; k + largest.size() <= values.size(); k += largest.size()) {
+    for (std::size_t l = 0; l < largest.size(); ++l)
+      largest[l] = std::max(largest[l], values[k + l]);
+  }
+  for (; k < values.size(); ++k) largest[0] = std::max(largest[0], values[k]);
+  return *std::max_element(largest.begin(), largest.end());
+}
+
 /// Accumulators of a thread other than the first, for the particles [first, first + count)
 /// (see the loop: the slots an earlier thread may add to as well); element q - first is slot
 /// q's. Zero between evaluations: the summation after the pairs empties them as it reads them.
@@ -199,7 +214,7 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
   if constexpr (std::is_same_v<Model, EasoModel> || std::is_same_v<Model, WashinoModel>) {
     double largest_film = 0.0;
     if constexpr (std::is_same_v<Model, WashinoModel>)
-      for (const double v : p.liquid_volume) largest_film = std::max(largest_film, v);
+      largest_film = largest_non_negative(p.liquid_volume);
     reach = std::min(reach, model.onset_reach(largest_film));
   }
   // Below a few thousand pairs or particles a thread team costs more than it saves.

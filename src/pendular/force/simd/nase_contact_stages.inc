@@ -169,9 +169,8 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
   const V cut = mul(c.rupture_cut_scale, load(s.radius_sum + first));
 
   // The lanes' history.
-  std::uint64_t flag_bytes = 0;  // lane l's flags in byte l
-  for (std::size_t l = 0; l < lanes; ++l)
-    flag_bytes |= std::uint64_t{a.state_flags[s.slot[first + l]]} << (8 * l);
+  std::uint64_t flag_bytes = 0;  // lane l's flags in byte l (x86-64 is little-endian)
+  std::memcpy(&flag_bytes, s.flags + first, lanes);
   const int active = lanes_with_flag(flag_bytes, pair_flag::active);
   const int bridged = lanes_with_flag(flag_bytes, pair_flag::bridge_formed);
   const int cached = lanes_with_flag(flag_bytes, pair_flag::capillary_term_cached);
@@ -312,9 +311,11 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
         static_cast<std::uint8_t>(pair_flag::in_contact | pair_flag::ever_touched);
     constexpr auto cleared =
         static_cast<std::uint8_t>(~(pair_flag::in_contact | pair_flag::bridge_formed_now));
+    // The staged flags are the pair's: only its own evaluation writes them.
+    const std::uint8_t old_flags = s.flags[first + l];
     const auto updated =
-        static_cast<std::uint8_t>((flags[k] & cleared) | (in_contact ? touched : 0));
-    if (updated != flags[k]) flags[k] = updated;
+        static_cast<std::uint8_t>((old_flags & cleared) | (in_contact ? touched : 0));
+    if (updated != old_flags) flags[k] = updated;
   }
 }
 
@@ -332,10 +333,11 @@ PENDULAR_LANES_TARGET void accumulate_nase_pairs(const Model& model, const WetCo
   std::uint32_t lower_slot = lower_slot_of_pair(a.first_pair, a.particle_count, begin);
   for (std::size_t block_start = begin; block_start < end; block_start += block) {
     const std::size_t block_end = std::min(end, block_start + block);
-    const std::size_t staged = filter_block(a, s, block_start, block_end, lower_slot);
+    const std::size_t staged =
+        filter_block<WetStages::yes>(a, s, block_start, block_end, lower_slot);
     if (staged == 0) continue;
     for (std::size_t first = 0; first < staged; first += lanes) {
-      geometry_lanes<StageRadiusSum::yes>(a, s, first);
+      geometry_lanes<WetStages::yes>(a, s, first);
     }
     for (std::size_t first = 0; first < staged; first += lanes) {
       nase_force_lanes(model, constants, w, s, first, std::min(lanes, staged - first),

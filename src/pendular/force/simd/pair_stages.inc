@@ -96,6 +96,7 @@ struct StagedPairs {
   alignas(64) double lever_j[size];
   alignas(64) double effective_radius[size];
   alignas(64) double radius_sum[size];  ///< r_i + r_j, staged for the wet kernel's rupture cut
+  alignas(8) std::uint8_t flags[size];  ///< the pair's flags, staged for the wet kernel
 };
 
 /// Material constants of the lanes' pairs, as the scalar laws combine them.
@@ -124,13 +125,14 @@ PENDULAR_LANES_INLINE LaneMaterial lane_material(const PairMaterial* const* m) {
           gather(m, &PairMaterial::mindlin_damping_scale)};
 }
 
-/// Whether geometry_lanes also stages r_i + r_j (the dry kernel has no use for it).
-enum class StageRadiusSum : bool { no, yes };
+/// Whether the stages also stage what only the wet kernel reads: the filter the pairs' flags,
+/// geometry_lanes r_i + r_j.
+enum class WetStages : bool { no, yes };
 
 /// Stage 2 (after the filter): fill_pair_geometry and add_spin_sliding of the staged pairs from
 /// `first`, lane by lane. The geometries of a block are computed before any force law: their
 /// square-root chains are independent, so the processor overlaps them instead of waiting for each.
-template <StageRadiusSum Stage = StageRadiusSum::no>
+template <WetStages Wet = WetStages::no>
 PENDULAR_LANES_INLINE void geometry_lanes(const DryContactArrays& a, StagedPairs& s,
                                           std::size_t first) {
   const V3 d = load(s.separation, first);
@@ -173,7 +175,7 @@ PENDULAR_LANES_INLINE void geometry_lanes(const DryContactArrays& a, StagedPairs
   store(s.lever_i + first, lever_i);
   store(s.lever_j + first, lever_j);
   store(s.effective_radius + first, effective_radius);
-  if constexpr (Stage == StageRadiusSum::yes) store(s.radius_sum + first, radius_sum);
+  if constexpr (Wet == WetStages::yes) store(s.radius_sum + first, radius_sum);
 }
 
 /// The lanes' material constants: the shared ones, or each lane's pair of materials.
@@ -278,6 +280,7 @@ PENDULAR_LANES_INLINE void store_pair_forces(const StagedPairs& s, std::size_t f
 /// Returns the pairs staged; the stage is padded to whole vectors with copies of the last pair,
 /// whose lanes are computed and never stored. `lower` is the lower slot of pair block_start on
 /// entry, of pair block_end - 1 on return (the pairs are grouped by it, VerletList::first_pair).
+template <WetStages Wet = WetStages::no>
 PENDULAR_LANES_INLINE std::size_t filter_block(const DryContactArrays& a, StagedPairs& s,
                                                std::size_t block_start, std::size_t block_end,
                                                std::uint32_t& lower) {
@@ -301,6 +304,7 @@ PENDULAR_LANES_INLINE std::size_t filter_block(const DryContactArrays& a, Staged
     s.i[staged] = i;
     s.j[staged] = j;
     s.slot[staged] = k;
+    if constexpr (Wet == WetStages::yes) s.flags[staged] = flags[k];
     const bool keep = (flags[k] & pair_flag::active) != 0 ||
                       squared < (radius_sum + reach) * (radius_sum + reach);
     staged += keep ? 1 : 0;
@@ -311,6 +315,7 @@ PENDULAR_LANES_INLINE std::size_t filter_block(const DryContactArrays& a, Staged
     s.i[q] = s.i[staged - 1];
     s.j[q] = s.j[staged - 1];
     s.slot[q] = s.slot[staged - 1];
+    if constexpr (Wet == WetStages::yes) s.flags[q] = s.flags[staged - 1];
   }
   return staged;
 }
