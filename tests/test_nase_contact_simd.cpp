@@ -211,6 +211,23 @@ TEST(NaseContactSimd, WithoutCapillaryForceEqualsTheScalarLoop) {
                                     DryContactSimd::avx512, 1);
 }
 
+// Washino's onset reach takes the largest film from eight running maxima: the same value as
+// one maximum, wherever the largest sits and for sizes around multiples of eight.
+TEST(ListPairLoop, LargestFilmIsTheMaximumForEverySize) {
+  EXPECT_EQ(largest_non_negative({}), 0.0);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> film(0.0, 1e-12);
+  for (std::size_t size = 1; size <= 35; ++size) {
+    for (std::size_t at = 0; at < size; ++at) {
+      std::vector<double> films(size);
+      for (double& v : films) v = film(rng);
+      films[at] = 2e-12;  // the largest, at every place in turn
+      ASSERT_EQ(largest_non_negative(films), 2e-12) << size << " " << at;
+    }
+  }
+  EXPECT_EQ(largest_non_negative(std::vector<double>(9, 0.0)), 0.0);
+}
+
 /// The shipped settling bed's set-up with 1 % liquid on every sphere under `model`.
 std::string wet_settling_bed(const std::string& model) {
   return R"(name = "wet-settling-bed"

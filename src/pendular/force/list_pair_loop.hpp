@@ -50,8 +50,8 @@ inline constexpr std::size_t pair_block = 16;
 /// the particles [b finish_block, (b + 1) finish_block).
 inline constexpr std::size_t finish_block = 64;
 
-/// The largest of `values`, at least 0 (none is NaN). Eight running maxima, which the compiler
-/// keeps in vector registers: one maximum would be a chain of dependent comparisons, a few
+/// The largest of `values`, at least 0 (none is NaN). Eight running maxima, independent chains
+/// that the processor overlaps: one maximum would be a chain of dependent comparisons, a few
 /// cycles per value (this runs over every film at every washino evaluation). The maximum is
 /// the same value in any order.
 [[nodiscard]] inline double largest_non_negative(const std::vector<double>& values) noexcept {
