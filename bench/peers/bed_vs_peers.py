@@ -708,17 +708,29 @@ def run_pendular(exe, csv_path, meta, n, steps, model, threads, work, repeat):
 MEMORY_BASE_N = 1000
 
 
-def pendular_memory_base(exe, csv_path, meta, steps, model, threads, work):
-    """Peak RSS of the same run on the bed's first MEMORY_BASE_N spheres (its bottom layers, same
-    box): what the process takes whatever the particle count (code and shared libraries, and the
-    pages the run first touches: the kernels, libm, the output writers)."""
+def memory_base_bed(csv_path, work):
+    """The bed's first MEMORY_BASE_N spheres (its bottom layers; same box), as a sphere file."""
     sub = os.path.join(work, f"bed-first-{MEMORY_BASE_N}.csv")
     with open(csv_path) as f:
         rows = f.read().splitlines()
     write_atomic(sub, "\n".join(rows[:MEMORY_BASE_N + 1]) + "\n")
-    r = run_pendular(exe, sub, meta, MEMORY_BASE_N, steps, model, threads,
+    return sub
+
+
+def pendular_memory_base(exe, base_csv, meta, steps, model, threads, work):
+    """Peak RSS of the same run on the memory_base_bed: what the process takes whatever the
+    particle count (code and shared libraries, and the pages the run first touches: the kernels,
+    libm, the output writers)."""
+    r = run_pendular(exe, base_csv, meta, MEMORY_BASE_N, steps, model, threads,
                      os.path.join(work, f"memory-base-{MEMORY_BASE_N}"), 1)
     return None if "error" in r else r.get("peak_rss")
+
+
+def added_per_particle(r):
+    """What one particle adds to the peak: (peak(N) - peak(MEMORY_BASE_N)) / (N - MEMORY_BASE_N)."""
+    if not r.get("peak_rss") or not r.get("base_rss"):
+        return None
+    return (r["peak_rss"] - r["base_rss"]) / (r["n"] - MEMORY_BASE_N)
 
 
 # ------------------------------------------------------------------ report
@@ -792,8 +804,7 @@ def report(n, steps, meta, peers, pendular, check, versions, load0, args):
             continue
         ratio = r["pss_core"] / best_peer["pss_core"] if best_peer else None
         per = r["peak_rss"] / r["n"] if r.get("peak_rss") else None
-        added = ((r["peak_rss"] - r["base_rss"]) / (r["n"] - MEMORY_BASE_N)
-                 if r.get("peak_rss") and r.get("base_rss") else None)
+        added = added_per_particle(r)
         lines.append(f"| {r['code']} | {r['model']} | {r['n']} | {r['threads']} | {r['steps']} | "
                      f"{r['loop_s']:.3f} | {r['pss_core']:.4g} | {fmt(ratio, '.2f')} | {fmt(per, '.0f')} "
                      f"| {fmt(added, '.0f')} |")
@@ -837,8 +848,8 @@ def report(n, steps, meta, peers, pendular, check, versions, load0, args):
     worst = max(mems, key=lambda t: t[0]) if mems else None
     extra = [(r["peak_rss"] - r["rss_before"]) / r["n"] for r in ok_pend.values()
              if r.get("peak_rss") and r.get("rss_before") is not None]
-    slopes = [((r["peak_rss"] - r["base_rss"]) / (r["n"] - MEMORY_BASE_N), r)
-              for r in ok_pend.values() if r.get("peak_rss") and r.get("base_rss")]
+    slopes = [(added_per_particle(r), r) for r in ok_pend.values()
+              if added_per_particle(r) is not None]
     steepest = max(slopes, key=lambda t: t[0]) if slopes else None
     target("pendular peak RSS per particle <= 500 B (what a particle adds to the peak)",
            f"(peak(N) - peak({MEMORY_BASE_N}))/(N - {MEMORY_BASE_N}) worst "
@@ -1002,9 +1013,10 @@ def main():
                 for j, (model, threads) in enumerate(runs):
                     pend[j] = merge_best(pend[j], run_pendular(a.pendular, csv_path, meta, n, steps,
                                                                model, threads, work, 1))
+            base_csv = memory_base_bed(csv_path, work) if runs and n > MEMORY_BASE_N else None
             for j, (model, threads) in enumerate(runs):
-                if pend[j] and "error" not in pend[j] and n > MEMORY_BASE_N:
-                    pend[j]["base_rss"] = pendular_memory_base(a.pendular, csv_path, meta, steps,
+                if base_csv and pend[j] and "error" not in pend[j]:
+                    pend[j]["base_rss"] = pendular_memory_base(a.pendular, base_csv, meta, steps,
                                                                model, threads, work)
             text, fails = report(n, steps, meta, peers, pend, check, versions, load0, a)
             out = os.path.join(RESULTS, f"bed-N{n}.md")
