@@ -160,6 +160,18 @@ NaseParameters parameters(CapillaryLaw law, bool capillary = true, double contac
   return p;
 }
 
+/// The kernel of every instruction set this processor has against the scalar loop (skipped
+/// without AVX2): the laws' coverage does not depend on the machine having AVX-512.
+template <class Model>
+void expect_kernels_match_scalar_loop(const Model& model, int threads) {
+  if (processor_simd() == DryContactSimd::none) GTEST_SKIP() << "no AVX2 on this processor";
+  for (const DryContactSimd simd : {DryContactSimd::avx2, DryContactSimd::avx512}) {
+    if (processor_simd() < simd) continue;
+    SCOPED_TRACE(simd == DryContactSimd::avx2 ? "avx2" : "avx512");
+    expect_kernel_matches_scalar_loop(model, simd, threads);
+  }
+}
+
 TEST(NaseContactSimd, EasoAvx512EqualsTheScalarLoopBitForBit) {
   expect_kernel_matches_scalar_loop(EasoModel{parameters(CapillaryLaw::model_default)},
                                     DryContactSimd::avx512, 1);
@@ -172,10 +184,8 @@ TEST(NaseContactSimd, WashinoAvx512EqualsTheScalarLoopBitForBit) {
 
 // A contact angle of 0 takes Rabinovich's filling term without cos alpha (sin theta = 0).
 TEST(NaseContactSimd, WashinoAtZeroContactAngleEqualsTheScalarLoopBitForBit) {
-  for (const DryContactSimd simd : {DryContactSimd::avx512, DryContactSimd::avx2}) {
-    expect_kernel_matches_scalar_loop(
-        WashinoModel{parameters(CapillaryLaw::model_default, true, 0.0)}, simd, 1);
-  }
+  expect_kernels_match_scalar_loop(WashinoModel{parameters(CapillaryLaw::model_default, true, 0.0)},
+                                   1);
 }
 
 TEST(NaseContactSimd, EasoAvx2EqualsTheScalarLoopBitForBit) {
@@ -189,10 +199,8 @@ TEST(NaseContactSimd, WashinoAvx2EqualsTheScalarLoopBitForBit) {
 }
 
 TEST(NaseContactSimd, BothModelsEqualTheScalarLoopOnTwoThreads) {
-  expect_kernel_matches_scalar_loop(EasoModel{parameters(CapillaryLaw::model_default)},
-                                    DryContactSimd::avx512, 2);
-  expect_kernel_matches_scalar_loop(WashinoModel{parameters(CapillaryLaw::model_default)},
-                                    DryContactSimd::avx512, 2);
+  expect_kernels_match_scalar_loop(EasoModel{parameters(CapillaryLaw::model_default)}, 2);
+  expect_kernels_match_scalar_loop(WashinoModel{parameters(CapillaryLaw::model_default)}, 2);
 }
 
 TEST(NaseContactSimd, EveryCapillaryLawEqualsTheScalarLoop) {
@@ -200,16 +208,14 @@ TEST(NaseContactSimd, EveryCapillaryLawEqualsTheScalarLoop) {
        {CapillaryLaw::soulie, CapillaryLaw::rabinovich, CapillaryLaw::willett,
         CapillaryLaw::lian_seville, CapillaryLaw::mikami}) {
     SCOPED_TRACE(static_cast<int>(law));
-    expect_kernel_matches_scalar_loop(EasoModel{parameters(law)}, DryContactSimd::avx512, 1);
-    expect_kernel_matches_scalar_loop(WashinoModel{parameters(law)}, DryContactSimd::avx512, 1);
+    expect_kernels_match_scalar_loop(EasoModel{parameters(law)}, 1);
+    expect_kernels_match_scalar_loop(WashinoModel{parameters(law)}, 1);
   }
 }
 
 TEST(NaseContactSimd, WithoutCapillaryForceEqualsTheScalarLoop) {
-  expect_kernel_matches_scalar_loop(EasoModel{parameters(CapillaryLaw::model_default, false)},
-                                    DryContactSimd::avx512, 1);
-  expect_kernel_matches_scalar_loop(WashinoModel{parameters(CapillaryLaw::model_default, false)},
-                                    DryContactSimd::avx512, 1);
+  expect_kernels_match_scalar_loop(EasoModel{parameters(CapillaryLaw::model_default, false)}, 1);
+  expect_kernels_match_scalar_loop(WashinoModel{parameters(CapillaryLaw::model_default, false)}, 1);
 }
 
 // Washino's onset reach takes the largest film from eight running maxima: the same value as

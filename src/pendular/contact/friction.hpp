@@ -6,8 +6,10 @@
 //    Coulomb mu |F_n| (the displacement is then shortened so the spring holds exactly the Coulomb
 //    force);
 //  - rolling resistance: a constant torque mu_r |F_n| r_eff against the relative spin.
+// The laws themselves are contact/contact_laws.inc, shared with the vector kernels.
 #include <cmath>
 
+#include "pendular/contact/contact_laws.hpp"
 #include "pendular/contact/material.hpp"
 #include "pendular/contact/pair_geometry.hpp"
 
@@ -19,31 +21,18 @@ namespace pendular {
                                                             const PairMaterial& m,
                                                             double normal_force, Vec3& spring,
                                                             double dt) noexcept {
-  // The contact plane turns with the pair: drop the displacement's normal component (as LAMMPS
-  // gran/hertz/history; the length it loses is second order in the rotation per step).
-  spring -= g.normal * dot(spring, g.normal);
-  spring += g.tangential_velocity * dt;
-  const double stiffness = 8.0 * m.effective_shear_modulus * g.contact_root;
-  Vec3 force = spring * -stiffness;
-  const double limit = m.friction * std::abs(normal_force);
-  const double squared = dot(force, force);
-  if (squared > limit * limit) {
-    const double scale = limit / std::sqrt(squared);
-    force *= scale;
-    spring *= scale;
-    return force;
-  }
-  // -2 sqrt(5/6) beta sqrt(k_t m_eff), as the Hertz normal damping with the tangential stiffness.
-  const double damping = m.mindlin_damping_scale * g.contact_root_mass;
-  return force - g.tangential_velocity * damping;
+  const scalar_lanes::MindlinLanes out = scalar_lanes::mindlin_force(
+      spring, g.normal, g.tangential_velocity, dt, 8.0 * m.effective_shear_modulus, g.contact_root,
+      m.friction, normal_force, m.mindlin_damping_scale, g.contact_root_mass);
+  spring = out.spring;
+  return out.force;
 }
 
 /// Rolling-resistance torque on particle i (j gets the opposite) for relative spin w_i - w_j.
 inline Vec3 rolling_resistance_torque(const Vec3& relative_spin, const PairMaterial& m,
                                       double effective_radius, double normal_force) noexcept {
-  const double spin = norm(relative_spin);
-  if (spin == 0.0) return {};
-  return relative_spin * (-m.rolling_friction * std::abs(normal_force) * effective_radius / spin);
+  return scalar_lanes::rolling_resistance(relative_spin, m.rolling_friction, normal_force,
+                                          effective_radius);
 }
 
 }  // namespace pendular

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "pendular/contact/contact_laws.hpp"
 #include "pendular/contact/material.hpp"
 #include "pendular/contact/pair_geometry.hpp"
 
@@ -24,8 +25,10 @@ struct HertzContact {
   /// -2 sqrt(5/6) beta sqrt(S_n m_eff) u comes from the geometry's shared roots.
   [[nodiscard]] NormalForceParts normal_force_parts(const PairGeometry& g,
                                                     const PairMaterial& m) const noexcept {
-    const double spring_kn = 4.0 / 3.0 * m.effective_modulus * g.contact_root;
-    return {spring_kn * -g.gap, m.hertz_damping_scale * g.contact_root_mass * g.approach_speed};
+    return {
+        scalar_lanes::hertz_spring_force(4.0 / 3.0 * m.effective_modulus, g.contact_root, -g.gap),
+        scalar_lanes::hertz_damping_force(m.hertz_damping_scale, g.contact_root_mass,
+                                          g.approach_speed)};
   }
 };
 

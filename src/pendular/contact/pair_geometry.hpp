@@ -3,6 +3,7 @@
 // by every force law of the pair (docs/physics.md §1).
 #include <cmath>
 
+#include "pendular/contact/contact_laws.hpp"
 #include "pendular/core/vec3.hpp"
 
 namespace pendular {
@@ -34,44 +35,21 @@ struct PairGeometry {
 
 /// Sets contact_root and contact_root_mass from the gap, radius and mass already in g.
 inline void set_contact_roots(PairGeometry& g) noexcept {
-  if (g.gap < 0.0) {
-    g.contact_root = std::sqrt(g.effective_radius * -g.gap);
-    g.contact_root_mass = std::sqrt(g.contact_root * g.effective_mass);
-  } else {
-    g.contact_root = 0.0;
-    g.contact_root_mass = 0.0;
-  }
+  scalar_lanes::set_contact_roots(g);
 }
 
 /// Fills g from the centre separation d = x_j - x_i, the velocities, radii and masses, contact
-/// roots included. In place: the pair loop fills a block of geometries, and a returned struct
-/// copied into the block costs a store-forwarding stall per field. The square roots of the
-/// distance and of the overlap form the pair's longest dependency chain, so nothing else waits
-/// in it: the effective radius and mass come from their own division, the normal from another.
+/// roots included (contact/contact_laws.inc, the vector kernels' source too). In place: the pair
+/// loop fills a block of geometries, and a returned struct copied into the block costs a
+/// store-forwarding stall per field.
 inline void fill_pair_geometry(PairGeometry& g, const Vec3& d, const Vec3& v_i, const Vec3& v_j,
                                double r_i, double r_j, double m_i, double m_j) noexcept {
-  const double radius_sum = r_i + r_j;
-  const double mass_sum = m_i + m_j;
-  const double inverse_sums = 1.0 / (radius_sum * mass_sum);  // one division for both sums
-  const double inverse_radius_sum = inverse_sums * mass_sum;
-  g.radius_i = r_i;
-  g.radius_j = r_j;
-  g.effective_radius = r_i * r_j * inverse_radius_sum;
-  g.effective_mass = m_i * m_j * (inverse_sums * radius_sum);
-  g.distance = norm(d);
-  g.gap = g.distance - r_i - r_j;
-  set_contact_roots(g);
-  g.normal = d * (1.0 / g.distance);
-  g.relative_velocity = v_i - v_j;
-  g.approach_speed = dot(g.relative_velocity, g.normal);
-  g.lever_arm_i = g.distance * r_i * inverse_radius_sum;
-  g.lever_arm_j = g.distance * r_j * inverse_radius_sum;
-  g.tangential_velocity = g.relative_velocity - g.normal * g.approach_speed;
+  scalar_lanes::fill_pair_geometry(g, d, v_i, v_j, r_i, r_j, m_i, m_j);
 }
 
 /// The spins' part of the sliding velocity at the contact point.
 inline void add_spin_sliding(PairGeometry& g, const Vec3& w_i, const Vec3& w_j) noexcept {
-  g.tangential_velocity += cross(w_i * g.lever_arm_i + w_j * g.lever_arm_j, g.normal);
+  scalar_lanes::add_spin_sliding(g, w_i, w_j);
 }
 
 /// Builds the geometry of the pair (i, j) from their centres, velocities, radii and masses.

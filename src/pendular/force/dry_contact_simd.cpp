@@ -6,6 +6,9 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "pendular/contact/contact_laws.hpp"
+#include "pendular/liquid/liquid_laws.hpp"
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif

@@ -8,8 +8,10 @@
 #include <cstring>
 #include <type_traits>
 
+#include "pendular/contact/contact_laws.hpp"
 #include "pendular/contact/hertz.hpp"
 #include "pendular/force/list_pair_evaluation.hpp"
+#include "pendular/liquid/liquid_laws.hpp"
 
 #if defined(__x86_64__)
 #include <immintrin.h>

@@ -4,6 +4,7 @@
 // the pair model's response, the solid friction added to it, and the forces and torques on the
 // two particles that follow.
 #include "pendular/contact/contact_law.hpp"
+#include "pendular/contact/contact_laws.hpp"
 #include "pendular/contact/friction.hpp"
 #include "pendular/contact/material.hpp"
 #include "pendular/core/pair_state_store.hpp"
@@ -33,23 +34,13 @@ template <class Model, ContactLaw Law>
   return r;
 }
 
-/// Force on i (j gets the opposite) and the torques on both.
-struct PairForces {
-  Vec3 on_i;
-  Vec3 torque_i;
-  Vec3 torque_j;
-};
+/// Force on i (j gets the opposite) and the torques on both (contact/contact_laws.inc).
+using PairForces = scalar_lanes::PairForces;
 
 inline PairForces pair_forces(const PairGeometry& g, const PairResponse& r,
                               const Vec3& rolling_torque) noexcept {
-  PairForces f;
-  // Repulsive positive: the normal part pushes i against n.
-  f.on_i = r.tangential - g.normal * r.normal_total();
-  // i's arm points along n, j's against it, and j's force is opposite: same sign.
-  const Vec3 arm_cross_force = cross(g.normal, r.tangential);
-  f.torque_i = arm_cross_force * g.lever_arm_i + rolling_torque;
-  f.torque_j = arm_cross_force * g.lever_arm_j - rolling_torque;
-  return f;
+  return scalar_lanes::pair_forces_of(g.normal, r.normal_total(), r.tangential, rolling_torque,
+                                      g.lever_arm_i, g.lever_arm_j);
 }
 
 }  // namespace pendular

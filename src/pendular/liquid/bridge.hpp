@@ -8,6 +8,7 @@
 #include "pendular/contact/pair_geometry.hpp"
 #include "pendular/core/pair_state_store.hpp"
 #include "pendular/liquid/capillary.hpp"
+#include "pendular/liquid/liquid_laws.hpp"
 #include "pendular/liquid/pair_liquid.hpp"
 
 namespace pendular {
@@ -29,10 +30,9 @@ struct LianRupture {
   /// gap < distance(g, V) without the cube root: (1 + theta/2)^3 V against gap^3, as the pair
   /// loop asks this of every bridge every step.
   [[nodiscard]] bool holds(const PairGeometry& g, double bridge_volume) const noexcept {
-    if (g.gap >= (max_separation_ratio - 1.0) * (g.radius_i + g.radius_j)) return false;
-    if (g.gap <= 0.0) return true;
     const double s = 1.0 + 0.5 * contact_angle;
-    return g.gap * g.gap * g.gap < s * s * s * bridge_volume;
+    return scalar_lanes::bridge_holds(
+        g.gap, (max_separation_ratio - 1.0) * (g.radius_i + g.radius_j), s * s * s, bridge_volume);
   }
 
   /// The cut-off over the radius of a wall pair (two spheres of 2r: (S_max - 1) 4 r).

@@ -10,6 +10,8 @@
 #include <string_view>
 
 #include "pendular/core/constants.hpp"
+#include "pendular/liquid/capillary_series.hpp"
+#include "pendular/liquid/liquid_laws.hpp"
 
 namespace pendular {
 
@@ -31,57 +33,12 @@ inline double soulie_capillary_force(double gap, double r_i, double r_j, double 
   return -pi * surface_tension * std::sqrt(r_i * r_j) * (std::exp(a * h / r2 + b) + c);
 }
 
-/// Filling angles up to which rabinovich_capillary_force_apart takes their sine and cosine from
-/// the series below (pi/4); larger ones (bridges of V > ~0.3 R^3) from libm. The law compares
-/// the angle's square with the square of the limit.
-inline constexpr double series_angle_limit = 0.78539816339744830962;
-inline constexpr double series_angle_limit_squared = series_angle_limit * series_angle_limit;
-
-/// Taylor coefficients of sin(x)/x and cos(x) in powers of x^2, to x^16 and x^18: for
-/// |x| <= pi/4 the first term left out is below 1e-19.
-inline constexpr std::array<double, 9> sine_series = {1.0,
-                                                      -1.0 / 6.0,
-                                                      1.0 / 120.0,
-                                                      -1.0 / 5040.0,
-                                                      1.0 / 362880.0,
-                                                      -1.0 / 39916800.0,
-                                                      1.0 / 6227020800.0,
-                                                      -1.0 / 1307674368000.0,
-                                                      1.0 / 355687428096000.0};
-inline constexpr std::array<double, 10> cosine_series = {1.0,
-                                                         -1.0 / 2.0,
-                                                         1.0 / 24.0,
-                                                         -1.0 / 720.0,
-                                                         1.0 / 40320.0,
-                                                         -1.0 / 3628800.0,
-                                                         1.0 / 479001600.0,
-                                                         -1.0 / 87178291200.0,
-                                                         1.0 / 20922789888000.0,
-                                                         -1.0 / 6402373705728000.0};
-
-/// The series c[0] + c[1] y + ... + c[N-1] y^(N-1) of 9 or 10 terms by Estrin's scheme: pairs
-/// of terms, then pairs of pairs, so that the chain of dependent products and sums is 7 deep
-/// instead of Horner's 18 (the filling angle's series sat on the wet kernel's critical path). A
-/// fixed sequence of products and sums, which the vectorised wet kernel repeats lane by lane for
-/// the same bits (libm's sincos would be one call per lane).
-template <std::size_t N>
-inline double estrin_series(const std::array<double, N>& c, double y) noexcept {
-  static_assert(N == 9 || N == 10);
-  const double y2 = y * y;
-  const double y4 = y2 * y2;
-  const double low = (c[0] + c[1] * y) + (c[2] + c[3] * y) * y2;
-  const double high = (c[4] + c[5] * y) + (c[6] + c[7] * y) * y2;
-  double last = c[8];
-  if constexpr (N == 10) last = c[8] + c[9] * y;
-  return (low + high * y4) + last * (y4 * y4);
-}
-
 /// sin(x)/x and cos(x) from x^2 = `y`.
 inline double series_sine_over_angle(double y) noexcept {
-  return estrin_series(sine_series, y);
+  return scalar_lanes::estrin_series(sine_series, y);
 }
 inline double series_cosine(double y) noexcept {
-  return estrin_series(cosine_series, y);
+  return scalar_lanes::estrin_series(cosine_series, y);
 }
 
 struct SinCos {
@@ -95,52 +52,25 @@ inline SinCos series_sin_cos(double x) noexcept {
   return {x * series_sine_over_angle(x2), series_cosine(x2)};
 }
 
-/// Rabinovich's sin(alpha) sin(alpha + theta) = sin alpha (sin alpha cos theta + cos alpha sin
-/// theta) from libm, for filling angles beyond the series (alpha^2 = `alpha_squared`).
-inline double rabinovich_filling_term_libm(double alpha_squared, double cos_theta,
-                                           double sin_theta) noexcept {
-  const double alpha = std::sqrt(alpha_squared);
-  const double sine = std::sin(alpha);
-  return sine * (sine * cos_theta + std::cos(alpha) * sin_theta);
-}
-
-/// Rabinovich et al. (LIGGGHTS washino). Solids apart: -2 pi r_eff gamma [cos theta / (1 +
-/// h/(2 d_sp)) + sin alpha sin(alpha + theta)]; in overlap -2 pi r_eff gamma cos theta
-/// [1 - h sqrt(pi r_eff / (2 V_b))] with h < 0.
+/// Rabinovich et al. (LIGGGHTS washino), liquid/liquid_laws.inc. Solids apart: -2 pi r_eff
+/// gamma [cos theta / (1 + h/(2 d_sp)) + sin alpha sin(alpha + theta)]; in overlap -2 pi r_eff
+/// gamma cos theta [1 - h sqrt(pi r_eff / (2 V_b))] with h < 0.
 /// The solids-apart branch (gap > 0) with cos theta and sin theta given: the pair loop's models
-/// compute them once. With q = sqrt(1 + 2 V_b/(pi r_eff h^2)) the half-width is
-/// d_sp = h (q - 1)/2, so 1 + h/(2 d_sp) = q/(q - 1) and alpha^2 = 2 d_sp/r_eff =
-/// (h/r_eff)(q - 1): two divisions and one root. sin(alpha + theta) is expanded; at theta = 0
-/// the term is sin^2 alpha, from the series in alpha^2 with no root for alpha itself.
+/// compute them once.
 inline double rabinovich_capillary_force_apart(double gap, double effective_radius,
                                                double bridge_volume, double surface_tension,
                                                double cos_theta, double sin_theta) noexcept {
-  const double scale = -2.0 * pi * effective_radius * surface_tension;
-  const double inverse_area = 1.0 / (pi * effective_radius * gap * gap);
-  const double q = std::sqrt(1.0 + 2.0 * bridge_volume * inverse_area);
-  const double neck = cos_theta * (1.0 - 1.0 / q);  // cos theta / (1 + h/(2 d_sp))
-  const double alpha_squared = pi * gap * gap * gap * inverse_area * (q - 1.0);
-  double filling = 0.0;  // sin alpha sin(alpha + theta)
-  if (alpha_squared <= series_angle_limit_squared) {
-    const double sine_over_angle = series_sine_over_angle(alpha_squared);
-    if (sin_theta == 0.0) {
-      filling = alpha_squared * sine_over_angle * sine_over_angle * cos_theta;
-    } else {
-      const double sine = std::sqrt(alpha_squared) * sine_over_angle;
-      filling = sine * (sine * cos_theta + series_cosine(alpha_squared) * sin_theta);
-    }
-  } else {
-    filling = rabinovich_filling_term_libm(alpha_squared, cos_theta, sin_theta);
-  }
-  return scale * (neck + filling);
+  return scalar_lanes::rabinovich_capillary_apart(
+      gap, effective_radius, bridge_volume,
+      scalar_lanes::rabinovich_scale(effective_radius, surface_tension), cos_theta, sin_theta, 1);
 }
 
 inline double rabinovich_capillary_force(double gap, double effective_radius, double bridge_volume,
                                          double surface_tension, double contact_angle) noexcept {
   if (gap <= 0.0) {
-    const double scale = -2.0 * pi * effective_radius * surface_tension;
-    return scale * std::cos(contact_angle) *
-           (1.0 - gap * std::sqrt(pi * effective_radius / (2.0 * bridge_volume)));
+    return scalar_lanes::rabinovich_capillary_in_overlap(
+        scalar_lanes::rabinovich_scale(effective_radius, surface_tension), std::cos(contact_angle),
+        gap, std::sqrt(pi * effective_radius / (2.0 * bridge_volume)));
   }
   return rabinovich_capillary_force_apart(gap, effective_radius, bridge_volume, surface_tension,
                                           std::cos(contact_angle), std::sin(contact_angle));

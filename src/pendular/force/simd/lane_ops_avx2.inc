@@ -62,6 +62,9 @@ PENDULAR_LANES_INLINE M differs(V a, V b) {
 PENDULAR_LANES_INLINE M both_true(M a, M b) {
   return _mm256_and_pd(a, b);
 }
+PENDULAR_LANES_INLINE M either(M a, M b) {
+  return _mm256_or_pd(a, b);
+}
 /// Bit l set where lane l is true.
 PENDULAR_LANES_INLINE int lane_bits(M a) {
   return _mm256_movemask_pd(a);

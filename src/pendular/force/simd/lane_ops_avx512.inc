@@ -63,6 +63,9 @@ PENDULAR_LANES_INLINE M differs(V a, V b) {
 PENDULAR_LANES_INLINE M both_true(M a, M b) {
   return static_cast<M>(a & b);
 }
+PENDULAR_LANES_INLINE M either(M a, M b) {
+  return static_cast<M>(a | b);
+}
 PENDULAR_LANES_INLINE int lane_bits(M a) {
   return a;
 }

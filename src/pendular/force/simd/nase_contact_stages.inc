@@ -11,9 +11,10 @@
 // scalar loop's own code, at its place in pair order. The transcendental functions of the path
 // (the capillary laws apart other than Rabinovich's, whose sine and cosine are a series; the
 // logarithm of the tangential damping) are libm's, called lane by lane, as a vector version
-// would round differently. Every other operation is the scalar path's, in its order
-// (liquid/nase_models.hpp, liquid/capillary.hpp, liquid/viscous.hpp, contact/hertz.hpp,
-// contact/friction.hpp, force/pair_kernel.hpp), so the results are the same bits.
+// would round differently. The laws are the scalar path's own source (contact/contact_laws.inc,
+// liquid/liquid_laws.inc); what is here is the staging, the choice of lanes and the scatter, in
+// the scalar loop's order (liquid/nase_models.hpp, force/list_pair_evaluation.hpp), so the
+// results are the same bits.
 
 /// The model's constants as the lanes use them; each is the value the scalar expression
 /// computes before its first per-pair operand.
@@ -25,10 +26,8 @@ struct NaseLaneConstants {
   V six_pi_viscosity;              ///< 6 pi mu
   V inverse_min_separation_ratio;  ///< 1 / S_min
   V floor_shape;                   ///< the tangential damping's shape at the floor
-  V capillary_scale;               ///< -2 pi (Rabinovich)
   V surface_tension;
   V cos_contact_angle;
-  V sin_contact_angle;
   V min_active_volume;
   double cos_theta = 1.0;  ///< the scalar values, for lanes that take libm
   double sin_theta = 0.0;  ///< != 0: Rabinovich's filling term needs cos alpha
@@ -48,10 +47,8 @@ PENDULAR_LANES_INLINE NaseLaneConstants nase_lane_constants(const Model& model) 
   c.six_pi_viscosity = broadcast(6.0 * pi * p.liquid.viscosity);
   c.inverse_min_separation_ratio = broadcast(model.inverse_min_separation_ratio());
   c.floor_shape = broadcast(model.floor_tangential_shape());
-  c.capillary_scale = broadcast(-2.0 * pi);
   c.surface_tension = broadcast(p.liquid.surface_tension);
   c.cos_contact_angle = broadcast(model.cos_contact_angle());
-  c.sin_contact_angle = broadcast(model.sin_contact_angle());
   c.min_active_volume = broadcast(min_active_bridge_volume);
   c.cos_theta = model.cos_contact_angle();
   c.sin_theta = model.sin_contact_angle();
@@ -71,63 +68,9 @@ static_assert(lanes_with_flag(0x0000000000000100ULL, 1) == 0b10);
 static_assert(lanes_with_flag(0x4001000001000040ULL, 0x40) == 0b10000001);
 static_assert(lanes_with_flag(0xFFFFFFFFFFFFFFFFULL, 0x08) == 0xFF);
 
-/// Bits of the lanes where within_rupture_distance(g, volume) holds: the gap below the cut-off
-/// (S_max - 1)(r_i + r_j), and either in overlap or gap^3 < (1 + theta/2)^3 volume.
+/// Bits of the lanes where the bridge of `volume` holds at `gap` (bridge_holds).
 PENDULAR_LANES_INLINE int within_rupture_bits(const NaseLaneConstants& c, V gap, V cut, V volume) {
-  const int beyond_cut = lane_bits(at_least(gap, cut));
-  const int closed = lane_bits(at_most(gap, zeros()));
-  const int inside = lane_bits(less(mul(mul(gap, gap), gap), mul(c.rupture_cube_scale, volume)));
-  return ~beyond_cut & (closed | inside);
-}
-
-/// estrin_series of the lanes, in its operations.
-template <std::size_t N>
-PENDULAR_LANES_INLINE V estrin_series(const std::array<double, N>& c, V y) {
-  const V y2 = mul(y, y);
-  const V y4 = mul(y2, y2);
-  const V low = add(add(broadcast(c[0]), mul(broadcast(c[1]), y)),
-                    mul(add(broadcast(c[2]), mul(broadcast(c[3]), y)), y2));
-  const V high = add(add(broadcast(c[4]), mul(broadcast(c[5]), y)),
-                     mul(add(broadcast(c[6]), mul(broadcast(c[7]), y)), y2));
-  V last = broadcast(c[8]);
-  if constexpr (N == 10) last = add(broadcast(c[8]), mul(broadcast(c[9]), y));
-  return add(add(low, mul(high, y4)), mul(last, mul(y4, y4)));
-}
-
-/// rabinovich_capillary_force_apart of the lanes, in its operations, with `scale` = -2 pi r_eff
-/// gamma. The lanes of `used` whose filling angle exceeds series_angle_limit take libm's sine and
-/// cosine, as the scalar function.
-PENDULAR_LANES_INLINE V rabinovich_apart(const NaseLaneConstants& c, V gap, V effective_radius,
-                                         V volume, V scale, int used) {
-  const V one = broadcast(1.0);
-  const V inverse_area = div(one, mul(mul(mul(broadcast(pi), effective_radius), gap), gap));
-  const V q = root(add(one, mul(mul(broadcast(2.0), volume), inverse_area)));
-  const V neck = mul(c.cos_contact_angle, sub(one, div(one, q)));
-  const V alpha_squared =
-      mul(mul(mul(mul(mul(broadcast(pi), gap), gap), gap), inverse_area), sub(q, one));
-  const V sine_over_angle = estrin_series(sine_series, alpha_squared);
-  V filling;
-  if (c.sin_theta != 0.0) {
-    const V sine = mul(root(alpha_squared), sine_over_angle);
-    const V cosine = estrin_series(cosine_series, alpha_squared);
-    filling = mul(sine, add(mul(sine, c.cos_contact_angle), mul(cosine, c.sin_contact_angle)));
-  } else {
-    filling = mul(mul(mul(alpha_squared, sine_over_angle), sine_over_angle), c.cos_contact_angle);
-  }
-  const int large =
-      used & ~lane_bits(at_most(alpha_squared, broadcast(series_angle_limit_squared)));
-  if (large != 0) {
-    alignas(64) double alpha_squared_of[lanes];
-    alignas(64) double filling_of[lanes];
-    store(alpha_squared_of, alpha_squared);
-    store(filling_of, filling);
-    for (std::size_t l = 0; l < lanes; ++l) {
-      if (((large >> l) & 1) == 0) continue;
-      filling_of[l] = rabinovich_filling_term_libm(alpha_squared_of[l], c.cos_theta, c.sin_theta);
-    }
-    filling = load(filling_of);
-  }
-  return mul(scale, add(neck, filling));
+  return lane_bits(bridge_holds(gap, cut, c.rupture_cube_scale, volume));
 }
 
 /// Off the common path (a bridge forms or ruptures, a pair without one): the scalar loop's
@@ -162,7 +105,6 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
                                             const LaneMaterial* uniform) {
   const DryContactArrays& a = w.contact;
   const V zero = zeros();
-  const V one = broadcast(1.0);
   const V overlap = load(s.overlap + first);
   const V gap = negate(overlap);             // the geometry's gap, bit for bit
   const M contact = greater(overlap, zero);  // gap < 0
@@ -211,13 +153,8 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
     // floor, in overlap too, 6 pi mu r_eff u / S_min.
     const V floor_gap = mul(c.min_separation_ratio, effective_radius);
     const int beyond_floor = ~touching & lane_bits(greater(gap, floor_gap));
-    V viscous = mul(mul(mul(c.six_pi_viscosity, effective_radius), approach_speed),
-                    c.inverse_min_separation_ratio);
-    if ((steady & beyond_floor) != 0) {  // the division only where a lane needs it
-      const V prefactor = mul(mul(c.six_pi_viscosity, effective_radius), effective_radius);
-      const V viscous_far = mul(mul(prefactor, approach_speed), div(one, gap));
-      viscous = pick(mask_of(beyond_floor), viscous, viscous_far);
-    }
+    V viscous = nase_viscous_force(c.six_pi_viscosity, effective_radius, approach_speed, gap,
+                                   c.inverse_min_separation_ratio, mask_of(steady & beyond_floor));
     viscous = both(acts, viscous);
 
     alignas(64) double gap_of[lanes];
@@ -231,11 +168,12 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
       int law_lanes = steady & apart & liquid_acts;
       V value = gather(a.state_values, s.slot + first, &PairStateValues::capillary_overlap_term);
       if (c.rabinovich) {
-        const V scale = mul(mul(c.capillary_scale, effective_radius), c.surface_tension);
-        value = mul(mul(scale, c.cos_contact_angle), sub(one, mul(gap, value)));
+        const V scale = rabinovich_scale(effective_radius, c.surface_tension);
+        value = rabinovich_capillary_in_overlap(scale, c.cos_contact_angle, gap, value);
         if (law_lanes != 0) {
           value = pick(mask_of(law_lanes), value,
-                       rabinovich_apart(c, gap, effective_radius, volume, scale, law_lanes));
+                       rabinovich_capillary_apart(gap, effective_radius, volume, scale, c.cos_theta,
+                                                  c.sin_theta, law_lanes));
           law_lanes = 0;
         }
       }
@@ -266,8 +204,9 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
           shape_of[l] = Model::tangential_shape(radius_of[l], gap_of[l]);
       }
     }
-    const V tangential_damping = mul(mul(c.six_pi_viscosity, effective_radius), load(shape_of));
-    const V3 viscous_tangential = both(acts, scale(sliding, negate(tangential_damping)));
+    const V3 viscous_tangential = both(
+        acts,
+        tangential_viscous_force(c.six_pi_viscosity, effective_radius, load(shape_of), sliding));
 
     // The solid contact adds the Mindlin force to the response's (viscous) tangential force;
     // the scalar model clears the spring apart (gap >= 0).

@@ -1,56 +1,16 @@
 // The stages that the contact kernels share, written once in the lane operations of
-// lane_ops_avx2.inc or lane_ops_avx512.inc (V, M, lanes, add, pick, gather, ...), which the
-// includer has included just before, inside the same namespace: the filter of a block of list
-// pairs, the staged pairs and their geometry, the solid contact (Hertz, Mindlin, rolling) and
-// the pair forces. PENDULAR_LANES_INLINE carries that instruction set's target attribute.
+// lane_ops_avx2.inc or lane_ops_avx512.inc (V, M, lanes, add, pick, gather, ...) and the laws
+// (contact/contact_laws.inc), which the includer has included just before, inside the same
+// namespace: the filter of a block of list pairs, the staged pairs and their geometry, the solid
+// contact (Hertz, Mindlin, rolling) and the pair forces. PENDULAR_LANES_INLINE carries that
+// instruction set's target attribute.
 //
-// Every operation is the scalar path's, in its order (contact/pair_geometry.hpp,
-// contact/hertz.hpp, contact/friction.hpp, force/pair_kernel.hpp), so the results are the same
-// bits.
+// The laws are the scalar path's own source; every other operation is the scalar path's, in its
+// order (contact/pair_geometry.hpp, force/pair_kernel.hpp), so the results are the same bits.
 
 /// Pairs filtered per block before the vector stages: long enough that the stages' vector loads
 /// find the filter's scalar stores already written back.
 constexpr std::size_t block = 64;
-
-/// Three lanes-wide components; every operation as Vec3's, component by component.
-struct V3 {
-  V x, y, z;
-};
-PENDULAR_LANES_INLINE V3 add(const V3& a, const V3& b) {
-  return {add(a.x, b.x), add(a.y, b.y), add(a.z, b.z)};
-}
-PENDULAR_LANES_INLINE V3 sub(const V3& a, const V3& b) {
-  return {sub(a.x, b.x), sub(a.y, b.y), sub(a.z, b.z)};
-}
-PENDULAR_LANES_INLINE V3 scale(const V3& a, V s) {
-  return {mul(a.x, s), mul(a.y, s), mul(a.z, s)};
-}
-PENDULAR_LANES_INLINE V dot(const V3& a, const V3& b) {
-  return add(add(mul(a.x, b.x), mul(a.y, b.y)), mul(a.z, b.z));
-}
-PENDULAR_LANES_INLINE V3 cross(const V3& a, const V3& b) {
-  return {sub(mul(a.y, b.z), mul(a.z, b.y)), sub(mul(a.z, b.x), mul(a.x, b.z)),
-          sub(mul(a.x, b.y), mul(a.y, b.x))};
-}
-PENDULAR_LANES_INLINE V3 pick(M mask, const V3& when_false, const V3& when_true) {
-  return {pick(mask, when_false.x, when_true.x), pick(mask, when_false.y, when_true.y),
-          pick(mask, when_false.z, when_true.z)};
-}
-PENDULAR_LANES_INLINE V3 both(M mask, const V3& a) {
-  return {both(mask, a.x), both(mask, a.y), both(mask, a.z)};
-}
-/// The Vec3s at p[0 .. lanes - 1].
-PENDULAR_LANES_INLINE V3 gather(const Vec3* const* p) {
-  V3 v;
-  gather(p, v.x, v.y, v.z);
-  return v;
-}
-/// The Vec3s of particles index[0 .. lanes - 1] in `base`.
-PENDULAR_LANES_INLINE V3 gather(const Vec3* base, const std::uint32_t* index) {
-  const Vec3* p[lanes];
-  for (std::size_t l = 0; l < lanes; ++l) p[l] = base + index[l];
-  return gather(p);
-}
 
 /// The pairs that passed the block's filter and then their geometry, structure of arrays;
 /// padded to whole vectors.
@@ -129,53 +89,31 @@ PENDULAR_LANES_INLINE LaneMaterial lane_material(const PairMaterial* const* m) {
 /// geometry_lanes r_i + r_j.
 enum class WetStages : bool { no, yes };
 
-/// Stage 2 (after the filter): fill_pair_geometry and add_spin_sliding of the staged pairs from
-/// `first`, lane by lane. The geometries of a block are computed before any force law: their
-/// square-root chains are independent, so the processor overlaps them instead of waiting for each.
+/// Stage 2 (after the filter): fill_pair_geometry and add_spin_sliding (contact/contact_laws.inc)
+/// of the staged pairs from `first`. The geometries of a block are computed before any force law:
+/// their square-root chains are independent, so the processor overlaps them instead of waiting for
+/// each.
 template <WetStages Wet = WetStages::no>
 PENDULAR_LANES_INLINE void geometry_lanes(const DryContactArrays& a, StagedPairs& s,
                                           std::size_t first) {
-  const V3 d = load(s.separation, first);
-  const V zero = zeros();
-  const V one = broadcast(1.0);
   const V r_i = gather(a.radius, s.i + first);
   const V r_j = gather(a.radius, s.j + first);
-  const V m_i = gather(a.mass, s.i + first);
-  const V m_j = gather(a.mass, s.j + first);
-  const V radius_sum = add(r_i, r_j);
-  const V mass_sum = add(m_i, m_j);
-  const V inverse_sums = div(one, mul(radius_sum, mass_sum));
-  const V inverse_radius_sum = mul(inverse_sums, mass_sum);
-  const V effective_radius = mul(mul(r_i, r_j), inverse_radius_sum);
-  const V effective_mass = mul(mul(m_i, m_j), mul(inverse_sums, radius_sum));
-  const V distance = root(dot(d, d));
-  const V gap = sub(sub(distance, r_i), r_j);
-  const M contact = less(gap, zero);
-  const V overlap = negate(gap);
-  // Lanes apart take the root of a negative number here; the mask makes them 0, as the scalar
-  // path.
-  const V contact_root = both(contact, root(mul(effective_radius, overlap)));
-  const V contact_root_mass = both(contact, root(mul(contact_root, effective_mass)));
-  const V3 normal = scale(d, div(one, distance));
-  const V3 relative_velocity =
-      sub(gather(a.velocity, s.i + first), gather(a.velocity, s.j + first));
-  const V approach_speed = dot(relative_velocity, normal);
-  const V lever_i = mul(mul(distance, r_i), inverse_radius_sum);
-  const V lever_j = mul(mul(distance, r_j), inverse_radius_sum);
-  const V3 spin_i = gather(a.angular_velocity, s.i + first);
-  const V3 spin_j = gather(a.angular_velocity, s.j + first);
-  const V3 sliding = add(sub(relative_velocity, scale(normal, approach_speed)),
-                         cross(add(scale(spin_i, lever_i), scale(spin_j, lever_j)), normal));
-  store(s.normal, first, normal);
-  store(s.overlap + first, overlap);
-  store(s.contact_root + first, contact_root);
-  store(s.contact_root_mass + first, contact_root_mass);
-  store(s.approach_speed + first, approach_speed);
-  store(s.sliding, first, sliding);
-  store(s.lever_i + first, lever_i);
-  store(s.lever_j + first, lever_j);
-  store(s.effective_radius + first, effective_radius);
-  if constexpr (Wet == WetStages::yes) store(s.radius_sum + first, radius_sum);
+  PairGeometryLanes g;
+  fill_pair_geometry(g, load(s.separation, first), gather(a.velocity, s.i + first),
+                     gather(a.velocity, s.j + first), r_i, r_j, gather(a.mass, s.i + first),
+                     gather(a.mass, s.j + first));
+  add_spin_sliding(g, gather(a.angular_velocity, s.i + first),
+                   gather(a.angular_velocity, s.j + first));
+  store(s.normal, first, g.normal);
+  store(s.overlap + first, negate(g.gap));
+  store(s.contact_root + first, g.contact_root);
+  store(s.contact_root_mass + first, g.contact_root_mass);
+  store(s.approach_speed + first, g.approach_speed);
+  store(s.sliding, first, g.tangential_velocity);
+  store(s.lever_i + first, g.lever_arm_i);
+  store(s.lever_j + first, g.lever_arm_j);
+  store(s.effective_radius + first, g.effective_radius);
+  if constexpr (Wet == WetStages::yes) store(s.radius_sum + first, add(r_i, r_j));
 }
 
 /// The lanes' material constants: the shared ones, or each lane's pair of materials.
@@ -214,45 +152,30 @@ PENDULAR_LANES_INLINE SolidContactLanes solid_contact_lanes(const DryContactArra
   const V3 sliding = load(s.sliding, first);
   SolidContactLanes out;
 
-  const V spring_force = mul(mul(mat.normal_stiffness_scale, contact_root), overlap);
-  const V damping_force = mul(mul(mat.hertz_damping_scale, contact_root_mass), approach_speed);
-  out.normal_force = both(contact, add(spring_force, damping_force));
-  const V normal_magnitude = magnitude(out.normal_force);
+  out.normal_force =
+      both(contact,
+           add(hertz_spring_force(mat.normal_stiffness_scale, contact_root, overlap),
+               hertz_damping_force(mat.hertz_damping_scale, contact_root_mass, approach_speed)));
 
   const Vec3* spring_at[lanes];
   for (std::size_t l = 0; l < lanes; ++l)
     spring_at[l] = &a.state_values[s.slot[first + l]].tangential_spring;
   const V3 spring_old = gather(spring_at);
-  const V3 spring_turned = sub(spring_old, scale(normal, dot(spring_old, normal)));
-  const V3 spring = add(spring_turned, scale(sliding, broadcast(a.time_step)));
-  const V stiffness = mul(mat.tangential_stiffness_scale, contact_root);
-  const V3 elastic = scale(spring, negate(stiffness));
-  const V limit = mul(mat.friction, normal_magnitude);
-  const V squared = dot(elastic, elastic);
-  const M slips = greater(squared, mul(limit, limit));
-  const V tangential_damping = mul(mat.mindlin_damping_scale, contact_root_mass);
-  V3 mindlin = sub(elastic, scale(sliding, tangential_damping));
-  V3 spring_new = spring;
-  if (lane_bits(slips) != 0) {  // the Coulomb branch's root and division only if used
-    const V coulomb_scale = div(limit, root(squared));
-    mindlin = pick(slips, mindlin, scale(elastic, coulomb_scale));
-    spring_new = pick(slips, spring, scale(spring, coulomb_scale));
-  }
+  const MindlinLanes mindlin = mindlin_force(
+      spring_old, normal, sliding, broadcast(a.time_step), mat.tangential_stiffness_scale,
+      contact_root, mat.friction, out.normal_force, mat.mindlin_damping_scale, contact_root_mass);
   const M rubs = both_true(contact, greater(mat.friction, zero));
-  out.tangential = pick(rubs, response_tangential, add(response_tangential, mindlin));
-  out.spring_kept = pick(rubs, spring_old, spring_new);
+  out.tangential = pick(rubs, response_tangential, add(response_tangential, mindlin.force));
+  out.spring_kept = pick(rubs, spring_old, mindlin.spring);
 
   out.rolling = V3{zero, zero, zero};
   const M resists = both_true(contact, greater(mat.rolling_friction, zero));
   if (lane_bits(resists) != 0) {
     const V3 relative_spin =
         sub(gather(a.angular_velocity, s.i + first), gather(a.angular_velocity, s.j + first));
-    const V spin = root(dot(relative_spin, relative_spin));
-    const V rolling_scale = div(
-        mul(mul(negate(mat.rolling_friction), normal_magnitude), load(s.effective_radius + first)),
-        spin);
-    const M rolls = both_true(resists, differs(spin, zero));
-    out.rolling = both(rolls, scale(relative_spin, rolling_scale));
+    out.rolling =
+        both(resists, rolling_resistance(relative_spin, mat.rolling_friction, out.normal_force,
+                                         load(s.effective_radius + first)));
   }
   return out;
 }
@@ -264,11 +187,11 @@ PENDULAR_LANES_INLINE void store_pair_forces(const StagedPairs& s, std::size_t f
                                              V normal_total, const V3& tangential,
                                              const V3& rolling, const V3& spring,
                                              double (&out)[12][lanes]) {
-  const V3 normal = load(s.normal, first);
-  const V3 on_i = sub(tangential, scale(normal, normal_total));
-  const V3 arm_cross_force = cross(normal, tangential);
-  const V3 torque_i = add(scale(arm_cross_force, load(s.lever_i + first)), rolling);
-  const V3 torque_j = sub(scale(arm_cross_force, load(s.lever_j + first)), rolling);
+  const PairForces f = pair_forces_of(load(s.normal, first), normal_total, tangential, rolling,
+                                      load(s.lever_i + first), load(s.lever_j + first));
+  const V3& on_i = f.on_i;
+  const V3& torque_i = f.torque_i;
+  const V3& torque_j = f.torque_j;
   const V* parts[12] = {&on_i.x,     &on_i.y,     &on_i.z,     &torque_i.x,
                         &torque_i.y, &torque_i.z, &torque_j.x, &torque_j.y,
                         &torque_j.z, &spring.x,   &spring.y,   &spring.z};

@@ -8,6 +8,7 @@
 #include "pendular/contact/pair_geometry.hpp"
 #include "pendular/core/constants.hpp"
 #include "pendular/liquid/capillary.hpp"
+#include "pendular/liquid/liquid_laws.hpp"
 #include "pendular/liquid/parts/part.hpp"
 
 namespace pendular {
@@ -42,8 +43,9 @@ struct RabinovichCapillary {
     return std::sqrt(pi * g.effective_radius / (2.0 * bridge_volume));
   }
   [[nodiscard]] double force_in_overlap(const PairGeometry& g, double overlap_term) const noexcept {
-    const double scale = -2.0 * pi * g.effective_radius * liquid.surface_tension;
-    return scale * cos_contact_angle_ * (1.0 - g.gap * overlap_term);
+    return scalar_lanes::rabinovich_capillary_in_overlap(
+        scalar_lanes::rabinovich_scale(g.effective_radius, liquid.surface_tension),
+        cos_contact_angle_, g.gap, overlap_term);
   }
 
  private:

@@ -8,6 +8,7 @@
 
 #include "pendular/contact/pair_geometry.hpp"
 #include "pendular/core/constants.hpp"
+#include "pendular/liquid/liquid_laws.hpp"
 #include "pendular/liquid/parts/part.hpp"
 #include "pendular/liquid/viscous.hpp"
 
@@ -50,12 +51,9 @@ struct NaseLubrication {
   /// The force at `gap`, closing at `speed` (a rebound may move both from the pair's own).
   [[nodiscard]] double force(const PairGeometry& g, bool in_contact, double gap, double speed,
                              double /*film*/) const noexcept {
-    const double h_floor = floor_gap(g);
-    if (!in_contact && gap > h_floor) {
-      return viscous_prefactor(viscosity, g.effective_radius) * speed * nase_phi(gap, h_floor);
-    }
-    // 6 pi mu r_eff^2 u / (S_min r_eff), without a division
-    return 6.0 * pi * viscosity * g.effective_radius * speed * inverse_min_separation_ratio_;
+    return scalar_lanes::nase_viscous_force(6.0 * pi * viscosity, g.effective_radius, speed, gap,
+                                            inverse_min_separation_ratio_,
+                                            !in_contact && gap > floor_gap(g));
   }
 
   /// int_a^b c(h) dh: the momentum a pair must carry to cross the gaps a..b (0 <= a <= b).

@@ -10,6 +10,7 @@
 
 #include "pendular/contact/pair_geometry.hpp"
 #include "pendular/core/constants.hpp"
+#include "pendular/liquid/liquid_laws.hpp"
 #include "pendular/liquid/parts/lubrication_nase.hpp"
 #include "pendular/liquid/parts/part.hpp"
 
@@ -39,21 +40,27 @@ struct TangentialLubrication {
   /// The shape at the floor (every contact, and any gap below S_min r_eff): a constant.
   [[nodiscard]] double floor_shape() const noexcept { return floor_shape_; }
 
-  [[nodiscard]] double damping(const PairGeometry& g, bool in_contact) const noexcept {
+  /// The shape at the pair's gap: at the floor in contact and below S_min r_eff.
+  [[nodiscard]] double shape_at(const PairGeometry& g, bool in_contact) const noexcept {
     const double h_floor = min_separation_ratio * g.effective_radius;
-    double s = floor_shape_;
-    if (!in_contact && g.gap > h_floor) s = shape(g.effective_radius, g.gap);
-    return 6.0 * pi * viscosity * g.effective_radius * s;
+    if (!in_contact && g.gap > h_floor) return shape(g.effective_radius, g.gap);
+    return floor_shape_;
+  }
+  /// The coefficient of force(): F_t = -damping v_t.
+  [[nodiscard]] double damping(const PairGeometry& g, bool in_contact) const noexcept {
+    return 6.0 * pi * viscosity * g.effective_radius * shape_at(g, in_contact);
   }
   [[nodiscard]] Vec3 force(const PairGeometry& g, bool in_contact) const noexcept {
-    return g.tangential_velocity * -damping(g, in_contact);
+    return scalar_lanes::tangential_viscous_force(6.0 * pi * viscosity, g.effective_radius,
+                                                  shape_at(g, in_contact), g.tangential_velocity);
   }
   /// With a film lubrication: the gap held at `floor_gap` (its h_min) below it and in contact.
   [[nodiscard]] Vec3 force_floored(const PairGeometry& g, bool in_contact,
                                    double floor_gap) const noexcept {
     const double h = in_contact ? floor_gap : std::max(g.gap, floor_gap);
-    const double d = 6.0 * pi * viscosity * g.effective_radius * shape(g.effective_radius, h);
-    return g.tangential_velocity * -d;
+    return scalar_lanes::tangential_viscous_force(6.0 * pi * viscosity, g.effective_radius,
+                                                  shape(g.effective_radius, h),
+                                                  g.tangential_velocity);
   }
 
  private:
