@@ -1,5 +1,13 @@
 include(GoogleTest)
 
+# The reference-data bank (CONTRIBUTING.md, "Reference data"): its cases, shared by the tests
+# and by pendular_reference_data, which writes tests/reference/
+# (scripts/regenerate-reference-data.sh).
+add_library(pendular_reference_cases STATIC reference_data_cases.cpp reference_data_format.cpp)
+target_link_libraries(pendular_reference_cases PUBLIC pendular_core PRIVATE pendular_warnings)
+add_executable(pendular_reference_data reference_data_main.cpp)
+target_link_libraries(pendular_reference_data PRIVATE pendular_reference_cases pendular_warnings)
+
 add_executable(pendular_tests
   test_dry_collision.cpp
   test_engine_symmetry.cpp
