@@ -39,8 +39,10 @@ add_executable(pendular_tests
   test_csv_reader.cpp
   test_nase_contact_simd.cpp
   test_model_parts.cpp
+  test_reference_data.cpp
 )
-target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)
+target_link_libraries(pendular_tests PRIVATE pendular_reference_cases GTest::gtest_main
+  pendular_warnings)
 target_compile_definitions(pendular_tests PRIVATE
   PENDULAR_BINARY="$<TARGET_FILE:pendular>"
   PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -136,6 +138,7 @@ pendular_test_group("unit"
   TrackRoundTrip.GaussianNumbersArePortableAndNormal
   WetWalls.TimeStepCheckIncludesTheWallPairs)
 pendular_test_group("physics"
+  ReferenceData.*
   *ModelParts.*
   ModelComposition.AnEasoBridgeFormsWhereTheFilmsTouchUnderAGapRebound
   *DryRestitution.*
