@@ -21,7 +21,7 @@ std::string real_text(double v) {
   if (!std::isfinite(v)) throw std::invalid_argument("a reference value is not finite");
   for (const int digits : {15, 16}) {
     std::string s = fmt::format("{:.{}g}", v, digits);
-    if (std::strtod(s.c_str(), nullptr) == v && !std::signbit(v) == !s.starts_with('-')) return s;
+    if (std::strtod(s.c_str(), nullptr) == v) return s;
   }
   return fmt::format("{:.17g}", v);
 }

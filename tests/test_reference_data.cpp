@@ -68,13 +68,15 @@ TEST(ReferenceDataFormat, EveryPresetHasACase) {
 // The files' text is a fixed point: parsed and written again it is the same, so every real reads
 // back bit for bit, and a comparison with no tolerance at all passes.
 TEST(ReferenceDataFormat, FilesReadBackBitForBit) {
-  const Document d = run_reference_case(reference_case("washino"));
-  const std::string text = format_document(d);
-  EXPECT_EQ(format_document(Document::parse(text)), text);
-  json exact = json::parse(text);
-  exact["tolerance"]["relative"] = 0.0;
-  for (auto& [field, floor] : exact["tolerance"]["absolute"].items()) floor = 0.0;
-  EXPECT_EQ(mismatch(exact, d), std::nullopt);
+  for (const ReferenceCase& c : reference_cases()) {
+    const Document d = run_reference_case(c);
+    const std::string text = format_document(d);
+    EXPECT_EQ(format_document(Document::parse(text)), text) << c.name;
+    json exact = json::parse(text);
+    exact["tolerance"]["relative"] = 0.0;
+    for (auto& [field, floor] : exact["tolerance"]["absolute"].items()) floor = 0.0;
+    EXPECT_EQ(mismatch(exact, d), std::nullopt) << c.name;
+  }
 }
 
 TEST(ReferenceDataFormat, TwoRunsWriteTheSameBytes) {
