@@ -1,5 +1,13 @@
 include(GoogleTest)
 
+# The reference-data bank (CONTRIBUTING.md, "Reference data"): its cases, shared by the tests
+# and by pendular_reference_data, which writes tests/reference/
+# (scripts/regenerate-reference-data.sh).
+add_library(pendular_reference_cases STATIC reference_data_cases.cpp reference_data_format.cpp)
+target_link_libraries(pendular_reference_cases PUBLIC pendular_core PRIVATE pendular_warnings)
+add_executable(pendular_reference_data reference_data_main.cpp)
+target_link_libraries(pendular_reference_data PRIVATE pendular_reference_cases pendular_warnings)
+
 add_executable(pendular_tests
   test_dry_collision.cpp
   test_engine_symmetry.cpp
@@ -31,8 +39,10 @@ add_executable(pendular_tests
   test_csv_reader.cpp
   test_nase_contact_simd.cpp
   test_model_parts.cpp
+  test_reference_data.cpp
 )
-target_link_libraries(pendular_tests PRIVATE pendular_core GTest::gtest_main pendular_warnings)
+target_link_libraries(pendular_tests PRIVATE pendular_reference_cases GTest::gtest_main
+  pendular_warnings)
 target_compile_definitions(pendular_tests PRIVATE
   PENDULAR_BINARY="$<TARGET_FILE:pendular>"
   PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -128,6 +138,7 @@ pendular_test_group("unit"
   TrackRoundTrip.GaussianNumbersArePortableAndNormal
   WetWalls.TimeStepCheckIncludesTheWallPairs)
 pendular_test_group("physics"
+  ReferenceData.*
   *ModelParts.*
   ModelComposition.AnEasoBridgeFormsWhereTheFilmsTouchUnderAGapRebound
   *DryRestitution.*
