@@ -11,12 +11,12 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/sweep.hpp"
 #include "pendular/experiments/track_analysis.hpp"
 #include "pendular/io/analysis_output.hpp"
 #include "pendular/io/analysis_plot.hpp"
-#include "pendular/io/atomic_file.hpp"
 #include "pendular/io/track_reader.hpp"
 
 namespace pendular::cli {

@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/collision.hpp"
-#include "pendular/io/atomic_file.hpp"
 #include "pendular/io/collision_output.hpp"
 #include "pendular/io/options.hpp"
 #include "pendular/io/plot.hpp"

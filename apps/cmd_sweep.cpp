@@ -14,9 +14,9 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/sweep.hpp"
-#include "pendular/io/atomic_file.hpp"
 #include "pendular/io/options.hpp"
 #include "pendular/io/plot.hpp"
 #include "pendular/io/sweep_journal.hpp"

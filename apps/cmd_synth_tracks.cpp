@@ -9,10 +9,10 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/sweep.hpp"
 #include "pendular/experiments/track_synthesis.hpp"
-#include "pendular/io/atomic_file.hpp"
 #include "pendular/io/track_writer.hpp"
 
 namespace pendular::cli {

@@ -40,7 +40,7 @@ add_library(pendular_core
   pendular/scenario/analysis_repose_angle.cpp
   pendular/io/options.cpp
   pendular/io/config.cpp
-  pendular/io/atomic_file.cpp
+  pendular/core/atomic_file.cpp
   pendular/io/collision_output.cpp
   pendular/io/sweep_output.cpp
   pendular/io/sweep_journal.cpp

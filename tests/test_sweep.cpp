@@ -8,10 +8,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/sweep.hpp"
-#include "pendular/io/atomic_file.hpp"
 #include "pendular/io/collision_output.hpp"
 #include "pendular/io/plot.hpp"
 #include "pendular/io/sweep_output.hpp"

@@ -11,9 +11,9 @@
 #include <iterator>
 #include <type_traits>
 
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/engine/flow_simulation.hpp"
-#include "pendular/io/atomic_file.hpp"
 
 namespace pendular {
 

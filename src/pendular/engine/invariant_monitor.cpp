@@ -5,9 +5,9 @@
 #include <cmath>
 #include <string>
 
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/engine/simulation.hpp"
-#include "pendular/io/atomic_file.hpp"
 
 namespace pendular {
 

@@ -20,8 +20,8 @@
 #include <system_error>
 #include <utility>
 
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
-#include "pendular/io/atomic_file.hpp"
 #include "pendular/io/plot_support.hpp"
 #include "pendular/io/sweep_output.hpp"
 #include "pendular/version.hpp"

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
-#include "pendular/io/atomic_file.hpp"
 #include "pendular/io/sweep_output.hpp"
 
 namespace pendular {

@@ -15,8 +15,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
-#include "pendular/io/atomic_file.hpp"
 
 namespace pendular {
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <string_view>
 
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
-#include "pendular/io/atomic_file.hpp"
 #include "pendular/io/csv_table.hpp"
 
 namespace pendular {

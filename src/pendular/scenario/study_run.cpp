@@ -5,7 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "pendular/io/atomic_file.hpp"
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/io/plot.hpp"
 #include "pendular/scenario/analysis_table.hpp"
 

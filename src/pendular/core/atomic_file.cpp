@@ -1,4 +1,4 @@
-#include "pendular/io/atomic_file.hpp"
+#include "pendular/core/atomic_file.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
