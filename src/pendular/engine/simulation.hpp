@@ -7,9 +7,9 @@
 
 #include "pendular/contact/contact_law.hpp"
 #include "pendular/contact/material.hpp"
+#include "pendular/contact/pair_response.hpp"
 #include "pendular/core/pair_state_store.hpp"
 #include "pendular/core/particle_store.hpp"
-#include "pendular/force/pair_response.hpp"
 #include "pendular/liquid/pair_model.hpp"
 #include "pendular/neighbor/all_pairs.hpp"
 

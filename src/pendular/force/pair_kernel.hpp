@@ -6,8 +6,8 @@
 #include "pendular/contact/contact_law.hpp"
 #include "pendular/contact/friction.hpp"
 #include "pendular/contact/material.hpp"
+#include "pendular/contact/pair_response.hpp"
 #include "pendular/core/pair_state_store.hpp"
-#include "pendular/force/pair_response.hpp"
 #include "pendular/liquid/pair_liquid.hpp"
 
 namespace pendular {

@@ -14,8 +14,8 @@
 #include <cmath>
 
 #include "pendular/contact/contact_law.hpp"
+#include "pendular/contact/pair_response.hpp"
 #include "pendular/core/pair_state_store.hpp"
-#include "pendular/force/pair_response.hpp"
 #include "pendular/liquid/bridge.hpp"
 #include "pendular/liquid/film.hpp"
 #include "pendular/liquid/liquid_properties.hpp"

@@ -9,8 +9,8 @@
 // its thickness, and the net volume it gives is counted so that films + bridges - net taken from
 // walls is conserved.
 #include "pendular/contact/pair_geometry.hpp"
+#include "pendular/contact/pair_response.hpp"
 #include "pendular/core/constants.hpp"
-#include "pendular/force/pair_response.hpp"
 #include "pendular/liquid/composed_model.hpp"
 
 namespace pendular {
