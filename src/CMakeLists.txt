@@ -12,6 +12,7 @@ configure_file(pendular/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pen
 
 add_library(pendular_core
   pendular/core/particle_store.cpp
+  pendular/core/instruction_set.cpp
   pendular/contact/material.cpp
   pendular/contact/contact_law.cpp
   pendular/liquid/pair_model.cpp

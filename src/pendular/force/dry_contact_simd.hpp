@@ -5,13 +5,13 @@
 // and without fused multiply-adds, and IEEE square roots and divisions round the same in every
 // lane, so the forces, torques and pair states equal the scalar loop's bit for bit (tested).
 // Restarts, thread-count reproducibility and checkpoints therefore do not depend on the processor.
-// Chosen at run time: the build stays generic x86-64; processors with AVX-512F take the eight
-// lanes, those with AVX2 the four, others (or PENDULAR_SIMD=0 in the environment) the scalar
-// path.
+// Chosen at run time by the one switch of the vectorised passes (core/instruction_set.hpp:
+// dry_contact_simd(), PENDULAR_SIMD, set_dry_contact_simd_limit).
 #include <cstddef>
 #include <cstdint>
 
 #include "pendular/contact/material.hpp"
+#include "pendular/core/instruction_set.hpp"
 #include "pendular/core/pair_state_store.hpp"
 #include "pendular/core/vec3.hpp"
 #include "pendular/neighbor/verlet_list.hpp"
@@ -45,22 +45,6 @@ struct DryContactArrays {
   Vec3* torque = nullptr;
   std::size_t first_slot = 0;
 };
-
-/// The instruction sets of the vectorised kernel, in order.
-enum class DryContactSimd { none, avx2, avx512 };
-
-/// The set the kernel uses: the best the processor runs, at most what PENDULAR_SIMD allows
-/// ("0": none, "avx2": AVX2 at most) and set_dry_contact_simd_limit.
-[[nodiscard]] DryContactSimd dry_contact_simd() noexcept;
-
-/// True where the vectorised kernel runs.
-[[nodiscard]] inline bool dry_contact_simd_available() noexcept {
-  return dry_contact_simd() != DryContactSimd::none;
-}
-
-/// Caps the set the kernel uses (tests compare every set with the scalar path); `none` switches
-/// it off. Not thread-safe against a running pair loop.
-void set_dry_contact_simd_limit(DryContactSimd limit) noexcept;
 
 /// The dry Hertz-Mindlin forces of list pairs [begin, end), as the scalar loop computes them.
 /// Only call where dry_contact_simd_available().

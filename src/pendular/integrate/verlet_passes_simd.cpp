@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-#include "pendular/force/dry_contact_simd.hpp"
+#include "pendular/core/instruction_set.hpp"
 
 #if defined(__x86_64__)
 #include <immintrin.h>
