@@ -12,9 +12,9 @@
 
 #include "pendular/contact/material.hpp"
 #include "pendular/core/instruction_set.hpp"
+#include "pendular/core/pair_list_layout.hpp"
 #include "pendular/core/pair_state_store.hpp"
 #include "pendular/core/vec3.hpp"
-#include "pendular/neighbor/verlet_list.hpp"
 
 namespace pendular {
 
