@@ -14,8 +14,8 @@
 
 #include "pendular/engine/flow_simulation.hpp"
 #include "pendular/force/dry_contact_simd.hpp"
-#include "pendular/force/list_pair_loop.hpp"
 #include "pendular/neighbor/domain.hpp"
+#include "pendular/neighbor/list_pair_loop.hpp"
 #include "simd_test_support.hpp"
 #include "test_support.hpp"
 

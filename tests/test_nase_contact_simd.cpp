@@ -12,9 +12,9 @@
 #include <type_traits>
 #include <vector>
 
-#include "pendular/force/list_pair_loop.hpp"
 #include "pendular/force/nase_contact_simd.hpp"
 #include "pendular/neighbor/domain.hpp"
+#include "pendular/neighbor/list_pair_loop.hpp"
 #include "simd_test_support.hpp"
 #include "test_support.hpp"
 

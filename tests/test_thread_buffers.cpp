@@ -9,10 +9,10 @@
 #include <algorithm>
 #include <random>
 
-#include "pendular/force/list_pair_loop.hpp"
 #include "pendular/liquid/film.hpp"
 #include "pendular/liquid/nase_models.hpp"
 #include "pendular/neighbor/domain.hpp"
+#include "pendular/neighbor/list_pair_loop.hpp"
 #include "test_support.hpp"
 
 namespace pendular {

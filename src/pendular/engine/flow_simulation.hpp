@@ -14,11 +14,11 @@
 #include "pendular/contact/contact_law.hpp"
 #include "pendular/contact/material.hpp"
 #include "pendular/core/particle_store.hpp"
-#include "pendular/force/list_pair_loop.hpp"
 #include "pendular/integrate/verlet_passes_simd.hpp"
 #include "pendular/liquid/pair_model.hpp"
 #include "pendular/liquid/wall_liquid.hpp"
 #include "pendular/neighbor/domain.hpp"
+#include "pendular/neighbor/list_pair_loop.hpp"
 #include "pendular/neighbor/verlet_list.hpp"
 #include "pendular/walls/wall.hpp"
 

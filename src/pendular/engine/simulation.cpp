@@ -2,8 +2,8 @@
 
 #include <utility>
 
-#include "pendular/force/pair_loop.hpp"
 #include "pendular/integrate/velocity_verlet.hpp"
+#include "pendular/neighbor/pair_loop.hpp"
 
 namespace pendular {
 
