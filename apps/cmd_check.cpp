@@ -5,9 +5,9 @@
 
 #include "commands.hpp"
 #include "pendular/experiments/collision.hpp"
-#include "pendular/experiments/time_step_safety.hpp"
 #include "pendular/io/options.hpp"
 #include "pendular/scenario/scenario_setup.hpp"
+#include "pendular/setup/time_step_safety.hpp"
 
 namespace pendular::cli {
 

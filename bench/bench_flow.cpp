@@ -5,7 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "pendular/engine/flow_simulation.hpp"
-#include "pendular/experiments/model_setup.hpp"
+#include "pendular/setup/model_setup.hpp"
 
 namespace pendular {
 namespace {

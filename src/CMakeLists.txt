@@ -46,10 +46,10 @@ add_library(pendular_core
   pendular/io/sweep_output.cpp
   pendular/io/sweep_journal.cpp
   pendular/io/plot.cpp
-  pendular/experiments/collision_spec.cpp
-  pendular/experiments/model_setup.cpp
+  pendular/setup/collision_spec.cpp
+  pendular/setup/model_setup.cpp
   pendular/experiments/collision.cpp
-  pendular/experiments/time_step_safety.cpp
+  pendular/setup/time_step_safety.cpp
   pendular/experiments/sweep.cpp
   pendular/io/csv_table.cpp
   pendular/io/track_reader.cpp

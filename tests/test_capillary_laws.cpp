@@ -11,10 +11,10 @@
 
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/collision.hpp"
-#include "pendular/experiments/model_setup.hpp"
 #include "pendular/liquid/capillary.hpp"
 #include "pendular/liquid/nase_models.hpp"
 #include "pendular/liquid/parts/capillary_mikami.hpp"
+#include "pendular/setup/model_setup.hpp"
 #include "test_support.hpp"
 
 namespace pendular {

@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "pendular/core/error.hpp"
-#include "pendular/experiments/collision_spec.hpp"
 #include "pendular/io/config.hpp"
+#include "pendular/setup/collision_spec.hpp"
 #include "test_support.hpp"
 
 namespace pendular {

@@ -14,7 +14,7 @@
 #include "pendular/core/error.hpp"
 #include "pendular/engine/flow_simulation.hpp"
 #include "pendular/engine/simulation.hpp"
-#include "pendular/experiments/model_setup.hpp"
+#include "pendular/setup/model_setup.hpp"
 #include "test_support.hpp"
 
 namespace pendular {

@@ -12,7 +12,7 @@
 
 #include "pendular/core/constants.hpp"
 #include "pendular/engine/flow_simulation.hpp"
-#include "pendular/experiments/model_setup.hpp"
+#include "pendular/setup/model_setup.hpp"
 
 namespace pendular {
 namespace {

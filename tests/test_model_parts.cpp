@@ -12,9 +12,9 @@
 #include "pendular/contact/hertz.hpp"
 #include "pendular/contact/material.hpp"
 #include "pendular/core/error.hpp"
-#include "pendular/experiments/model_setup.hpp"
 #include "pendular/force/pair_kernel.hpp"
 #include "pendular/liquid/pair_model.hpp"
+#include "pendular/setup/model_setup.hpp"
 
 namespace pendular {
 namespace {

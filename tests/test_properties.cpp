@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "pendular/experiments/collision.hpp"
-#include "pendular/experiments/time_step_safety.hpp"
+#include "pendular/setup/time_step_safety.hpp"
 
 namespace pendular {
 namespace {

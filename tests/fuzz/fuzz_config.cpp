@@ -7,9 +7,9 @@
 #include <string_view>
 
 #include "pendular/core/error.hpp"
-#include "pendular/experiments/collision_spec.hpp"
-#include "pendular/experiments/time_step_safety.hpp"
 #include "pendular/io/config.hpp"
+#include "pendular/setup/collision_spec.hpp"
+#include "pendular/setup/time_step_safety.hpp"
 
 namespace {
 void require_clear_message(const pendular::InputError& e) {

@@ -9,10 +9,10 @@
 #include "pendular/core/error.hpp"
 #include "pendular/engine/invariant_monitor.hpp"
 #include "pendular/engine/simulation.hpp"
-#include "pendular/experiments/model_setup.hpp"
-#include "pendular/experiments/time_step_safety.hpp"
 #include "pendular/integrate/adaptive_step.hpp"
 #include "pendular/liquid/film.hpp"
+#include "pendular/setup/model_setup.hpp"
+#include "pendular/setup/time_step_safety.hpp"
 
 namespace pendular {
 

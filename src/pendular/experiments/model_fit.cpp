@@ -22,9 +22,9 @@
 
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/sweep.hpp"
-#include "pendular/experiments/time_step_safety.hpp"
 #include "pendular/io/options.hpp"
 #include "pendular/liquid/pair_model.hpp"
+#include "pendular/setup/time_step_safety.hpp"
 
 namespace pendular {
 

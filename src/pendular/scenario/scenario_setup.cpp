@@ -10,8 +10,8 @@
 
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
-#include "pendular/experiments/time_step_safety.hpp"
 #include "pendular/liquid/film.hpp"
+#include "pendular/setup/time_step_safety.hpp"
 
 namespace pendular {
 

@@ -3,8 +3,8 @@
 // mix the materials, and check what the engine needs (particles inside the box, periodic lengths
 // above twice the cut-off, a stable time step).
 #include "pendular/engine/flow_simulation.hpp"
-#include "pendular/experiments/time_step_safety.hpp"
 #include "pendular/scenario/scenario_spec.hpp"
+#include "pendular/setup/time_step_safety.hpp"
 
 namespace pendular {
 

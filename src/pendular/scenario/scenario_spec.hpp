@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "pendular/contact/material.hpp"
-#include "pendular/experiments/model_setup.hpp"
 #include "pendular/neighbor/domain.hpp"
 #include "pendular/scenario/analysis.hpp"
 #include "pendular/scenario/few_body_layout.hpp"
 #include "pendular/scenario/insertion.hpp"
+#include "pendular/setup/model_setup.hpp"
 #include "pendular/walls/wall.hpp"
 
 namespace pendular {

@@ -1,12 +1,12 @@
-#include "pendular/experiments/collision_spec.hpp"
+#include "pendular/setup/collision_spec.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "pendular/experiments/model_setup.hpp"
 #include "pendular/io/config.hpp"
 #include "pendular/liquid/film.hpp"
+#include "pendular/setup/model_setup.hpp"
 
 namespace pendular {
 

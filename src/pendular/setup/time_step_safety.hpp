@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "pendular/experiments/collision_spec.hpp"
+#include "pendular/setup/collision_spec.hpp"
 
 namespace pendular {
 

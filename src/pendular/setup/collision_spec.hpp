@@ -6,10 +6,10 @@
 
 #include "pendular/contact/material.hpp"
 #include "pendular/core/vec3.hpp"
-#include "pendular/experiments/model_setup.hpp"
 #include "pendular/liquid/davis_models.hpp"
 #include "pendular/liquid/liquid_properties.hpp"
 #include "pendular/liquid/nase_models.hpp"
+#include "pendular/setup/model_setup.hpp"
 
 namespace pendular {
 

@@ -1,4 +1,4 @@
-#include "pendular/experiments/time_step_safety.hpp"
+#include "pendular/setup/time_step_safety.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "pendular/experiments/model_setup.hpp"
+#include "pendular/setup/model_setup.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
