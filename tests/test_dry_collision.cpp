@@ -9,6 +9,7 @@
 
 #include "pendular/core/constants.hpp"
 #include "pendular/experiments/collision.hpp"
+#include "pendular/setup/time_step_safety.hpp"
 
 namespace pendular {
 namespace {

@@ -79,14 +79,6 @@ double stokes_number(double effective_mass, double impact_speed, double viscosit
          (6.0 * pi * viscosity * effective_radius * effective_radius);
 }
 
-double hertz_contact_time(double effective_mass, double effective_radius, double effective_modulus,
-                          double impact_speed) noexcept {
-  return 2.868 *
-         std::pow(effective_mass * effective_mass /
-                      (effective_radius * effective_modulus * effective_modulus * impact_speed),
-                  0.2);
-}
-
 std::optional<std::string> time_step_problem(const CollisionSpec& spec) {
   return time_step_report(spec).problem(spec.time_step);
 }

@@ -60,8 +60,4 @@ CollisionResult run_collision(const CollisionSpec& spec,
 /// Why a spec's time step is too large to resolve the contact, or nullopt if it is fine.
 std::optional<std::string> time_step_problem(const CollisionSpec& spec);
 
-/// Undamped Hertz contact time 2.868 (m_eff^2 / (r_eff E*^2 u0))^(1/5) (docs/physics.md §2).
-double hertz_contact_time(double effective_mass, double effective_radius, double effective_modulus,
-                          double impact_speed) noexcept;
-
 }  // namespace pendular

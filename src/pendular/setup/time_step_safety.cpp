@@ -6,8 +6,6 @@
 #include <cmath>
 #include <limits>
 
-#include "pendular/experiments/collision.hpp"
-
 namespace pendular {
 
 namespace {
@@ -58,6 +56,14 @@ std::string TimeStepReport::describe(double dt, std::string_view key) const {
   }
   out += fmt::format("#   stable step: {:.3g} s\n", stable_step());
   return out;
+}
+
+double hertz_contact_time(double effective_mass, double effective_radius, double effective_modulus,
+                          double impact_speed) noexcept {
+  return 2.868 *
+         std::pow(effective_mass * effective_mass /
+                      (effective_radius * effective_modulus * effective_modulus * impact_speed),
+                  0.2);
 }
 
 TimeStepReport time_step_report(const CollisionSpec& spec) {

@@ -28,6 +28,10 @@ struct TimeStepReport {
   [[nodiscard]] std::string describe(double dt, std::string_view key = "run.time_step") const;
 };
 
+/// Undamped Hertz contact time 2.868 (m_eff^2 / (r_eff E*^2 u0))^(1/5) (docs/physics.md §2).
+double hertz_contact_time(double effective_mass, double effective_radius, double effective_modulus,
+                          double impact_speed) noexcept;
+
 /// The limits of the spec's model and materials at its impact speed:
 /// - solid contact (models with one): the undamped contact time t_c, dt <= t_c / 20;
 /// - Rayleigh time t_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766) of the smaller sphere,
