@@ -17,10 +17,10 @@
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/sweep.hpp"
+#include "pendular/experiments/sweep_journal.hpp"
+#include "pendular/experiments/sweep_output.hpp"
 #include "pendular/io/options.hpp"
 #include "pendular/io/plot.hpp"
-#include "pendular/io/sweep_journal.hpp"
-#include "pendular/io/sweep_output.hpp"
 #include "run_control.hpp"
 
 namespace pendular::cli {

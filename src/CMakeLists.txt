@@ -43,8 +43,8 @@ add_library(pendular_core
   pendular/io/config.cpp
   pendular/core/atomic_file.cpp
   pendular/io/collision_output.cpp
-  pendular/io/sweep_output.cpp
-  pendular/io/sweep_journal.cpp
+  pendular/experiments/sweep_output.cpp
+  pendular/experiments/sweep_journal.cpp
   pendular/io/plot.cpp
   pendular/setup/collision_spec.cpp
   pendular/setup/model_setup.cpp

@@ -12,9 +12,9 @@
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/sweep.hpp"
+#include "pendular/experiments/sweep_output.hpp"
 #include "pendular/io/collision_output.hpp"
 #include "pendular/io/plot.hpp"
-#include "pendular/io/sweep_output.hpp"
 #include "test_support.hpp"
 
 namespace pendular {

@@ -19,7 +19,7 @@
 
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
-#include "pendular/io/sweep_journal.hpp"
+#include "pendular/experiments/sweep_journal.hpp"
 #include "pendular/version.hpp"
 
 namespace pendular {

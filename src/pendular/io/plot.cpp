@@ -22,8 +22,8 @@
 
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
+#include "pendular/experiments/sweep_output.hpp"
 #include "pendular/io/plot_support.hpp"
-#include "pendular/io/sweep_output.hpp"
 #include "pendular/version.hpp"
 
 namespace pendular {

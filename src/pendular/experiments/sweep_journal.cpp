@@ -1,4 +1,4 @@
-#include "pendular/io/sweep_journal.hpp"
+#include "pendular/experiments/sweep_journal.hpp"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
-#include "pendular/io/sweep_output.hpp"
+#include "pendular/experiments/sweep_output.hpp"
 
 namespace pendular {
 

@@ -1,4 +1,4 @@
-#include "pendular/io/sweep_output.hpp"
+#include "pendular/experiments/sweep_output.hpp"
 
 #include <fmt/format.h>
 
