@@ -45,6 +45,7 @@ add_library(pendular_core
   pendular/io/collision_output.cpp
   pendular/experiments/sweep_output.cpp
   pendular/experiments/sweep_journal.cpp
+  pendular/io/plot_support.cpp
   pendular/io/plot.cpp
   pendular/setup/collision_spec.cpp
   pendular/setup/model_setup.cpp

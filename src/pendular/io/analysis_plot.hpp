@@ -10,7 +10,7 @@
 
 #include "pendular/experiments/model_fit.hpp"
 #include "pendular/experiments/track_analysis.hpp"
-#include "pendular/io/plot.hpp"
+#include "pendular/io/plot_support.hpp"
 
 namespace pendular {
 

@@ -1,28 +1,16 @@
 #pragma once
-// Figures through gnuplot: each plot writes a gnuplot script and the data it reads next to the
-// PNG (so a user can tweak and re-run it: `cd DIR && gnuplot fig4.gp`), then runs gnuplot on it.
-// The script picks the cairo PNG terminal where gnuplot has it and libgd's `png` otherwise, and
-// writes an SVG as well. Images are written atomically (temporary name, renamed on success).
+// The paper's figures through gnuplot: each plot writes a gnuplot script and the data it reads
+// next to the PNG (so a user can tweak and re-run it: `cd DIR && gnuplot fig4.gp`), then runs
+// gnuplot on it. The script picks the cairo PNG terminal where gnuplot has it and libgd's `png`
+// otherwise, and writes an SVG as well. Images are written atomically (temporary name, renamed on
+// success). The gnuplot plumbing they share with the other figures is plot_support.hpp.
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "pendular/io/plot_support.hpp"
+
 namespace pendular {
-
-struct PlotOptions {
-  std::string gnuplot = "gnuplot";  ///< program to run: a name looked up on PATH, or a path
-};
-
-/// What a plot wrote.
-struct PlotFiles {
-  std::filesystem::path script;  ///< DIR/STEM.gp
-  std::filesystem::path data;    ///< DIR/STEM.dat
-  std::filesystem::path png;
-  std::filesystem::path svg;
-};
-
-/// True if `program` is an executable on PATH (or, containing a '/', an executable path).
-bool gnuplot_available(const std::string& program = "gnuplot");
 
 /// The paper's Fig. 4 from a sweep.csv: restitution e (0 to 1) against St (log axis), one panel
 /// per case, one line with points per model. Without Stokes numbers (a dry sweep) the x axis is

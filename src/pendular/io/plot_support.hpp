@@ -1,15 +1,33 @@
 #pragma once
-// The gnuplot building blocks behind plot.hpp, for other figures that should look the same (the
-// track analysis and fit figures): the palette and line styles, the script's opening and closing
-// (PNG then SVG, cairo where available), grid style, log-axis tics, and rendering (script and
-// data written beside the image, images renamed into place on success).
+// The gnuplot building blocks of every figure (the paper's in plot.hpp, the track analysis and
+// fit figures, the scenario analyses'), so that they look the same: whether gnuplot is there, the
+// palette and line styles, the script's opening and closing (PNG then SVG, cairo where
+// available), grid style, log-axis tics, and rendering (script and data written beside the
+// image, images renamed into place on success).
 #include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "pendular/io/plot.hpp"
+namespace pendular {
+
+struct PlotOptions {
+  std::string gnuplot = "gnuplot";  ///< program to run: a name looked up on PATH, or a path
+};
+
+/// What a plot wrote.
+struct PlotFiles {
+  std::filesystem::path script;  ///< DIR/STEM.gp
+  std::filesystem::path data;    ///< DIR/STEM.dat
+  std::filesystem::path png;
+  std::filesystem::path svg;
+};
+
+/// True if `program` is an executable on PATH (or, containing a '/', an executable path).
+bool gnuplot_available(const std::string& program = "gnuplot");
+
+}  // namespace pendular
 
 namespace pendular::plot_support {
 

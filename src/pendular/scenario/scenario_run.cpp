@@ -11,7 +11,7 @@
 
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
-#include "pendular/io/plot.hpp"
+#include "pendular/io/plot_support.hpp"
 #include "pendular/io/vtk_output.hpp"
 #include "pendular/scenario/analysis_table.hpp"
 #include "pendular/scenario/scenario_setup.hpp"

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pendular/core/atomic_file.hpp"
-#include "pendular/io/plot.hpp"
+#include "pendular/io/plot_support.hpp"
 #include "pendular/scenario/analysis_table.hpp"
 
 namespace pendular {
