@@ -15,9 +15,9 @@
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/sweep.hpp"
 #include "pendular/experiments/track_analysis.hpp"
-#include "pendular/io/analysis_output.hpp"
-#include "pendular/io/analysis_plot.hpp"
-#include "pendular/io/track_reader.hpp"
+#include "pendular/reports/analysis_output.hpp"
+#include "pendular/reports/analysis_plot.hpp"
+#include "pendular/reports/track_reader.hpp"
 
 namespace pendular::cli {
 

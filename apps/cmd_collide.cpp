@@ -10,10 +10,10 @@
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/collision.hpp"
-#include "pendular/io/collision_output.hpp"
 #include "pendular/io/options.hpp"
-#include "pendular/io/plot.hpp"
 #include "pendular/liquid/pair_model.hpp"
+#include "pendular/reports/collision_output.hpp"
+#include "pendular/reports/plot.hpp"
 
 namespace pendular::cli {
 

@@ -12,9 +12,9 @@
 #include "commands.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/model_fit.hpp"
-#include "pendular/io/analysis_output.hpp"
-#include "pendular/io/analysis_plot.hpp"
-#include "pendular/io/fit_output.hpp"
+#include "pendular/reports/analysis_output.hpp"
+#include "pendular/reports/analysis_plot.hpp"
+#include "pendular/reports/fit_output.hpp"
 
 namespace pendular::cli {
 

@@ -20,7 +20,7 @@
 #include "pendular/experiments/sweep_journal.hpp"
 #include "pendular/experiments/sweep_output.hpp"
 #include "pendular/io/options.hpp"
-#include "pendular/io/plot.hpp"
+#include "pendular/reports/plot.hpp"
 #include "run_control.hpp"
 
 namespace pendular::cli {

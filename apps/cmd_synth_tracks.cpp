@@ -13,7 +13,7 @@
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/sweep.hpp"
 #include "pendular/experiments/track_synthesis.hpp"
-#include "pendular/io/track_writer.hpp"
+#include "pendular/reports/track_writer.hpp"
 
 namespace pendular::cli {
 

@@ -42,25 +42,25 @@ add_library(pendular_core
   pendular/io/options.cpp
   pendular/io/config.cpp
   pendular/core/atomic_file.cpp
-  pendular/io/collision_output.cpp
+  pendular/reports/collision_output.cpp
   pendular/experiments/sweep_output.cpp
   pendular/experiments/sweep_journal.cpp
   pendular/io/plot_support.cpp
-  pendular/io/plot.cpp
+  pendular/reports/plot.cpp
   pendular/setup/collision_spec.cpp
   pendular/setup/model_setup.cpp
   pendular/experiments/collision.cpp
   pendular/setup/time_step_safety.cpp
   pendular/experiments/sweep.cpp
   pendular/io/csv_table.cpp
-  pendular/io/track_reader.cpp
+  pendular/reports/track_reader.cpp
   pendular/experiments/track_analysis.cpp
   pendular/experiments/track_synthesis.cpp
   pendular/experiments/model_fit.cpp
-  pendular/io/analysis_output.cpp
-  pendular/io/analysis_plot.cpp
-  pendular/io/track_writer.cpp
-  pendular/io/fit_output.cpp
+  pendular/reports/analysis_output.cpp
+  pendular/reports/analysis_plot.cpp
+  pendular/reports/track_writer.cpp
+  pendular/reports/fit_output.cpp
   pendular/scenario/insertion.cpp
   pendular/io/vtk_output.cpp
 )

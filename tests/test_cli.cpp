@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "pendular/io/plot.hpp"
+#include "pendular/reports/plot.hpp"
 #include "test_support.hpp"
 
 namespace pendular {

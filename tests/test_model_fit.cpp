@@ -15,8 +15,8 @@
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/model_fit.hpp"
 #include "pendular/experiments/track_synthesis.hpp"
-#include "pendular/io/analysis_output.hpp"
-#include "pendular/io/plot.hpp"
+#include "pendular/reports/analysis_output.hpp"
+#include "pendular/reports/plot.hpp"
 #include "test_support.hpp"
 
 namespace pendular {

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "pendular/io/plot.hpp"
+#include "pendular/reports/plot.hpp"
 #include "test_support.hpp"
 
 namespace pendular {

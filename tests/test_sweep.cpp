@@ -13,8 +13,8 @@
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/sweep.hpp"
 #include "pendular/experiments/sweep_output.hpp"
-#include "pendular/io/collision_output.hpp"
-#include "pendular/io/plot.hpp"
+#include "pendular/reports/collision_output.hpp"
+#include "pendular/reports/plot.hpp"
 #include "test_support.hpp"
 
 namespace pendular {

@@ -16,10 +16,10 @@
 #include "pendular/experiments/sweep.hpp"
 #include "pendular/experiments/track_analysis.hpp"
 #include "pendular/experiments/track_synthesis.hpp"
-#include "pendular/io/analysis_output.hpp"
-#include "pendular/io/plot.hpp"
-#include "pendular/io/track_reader.hpp"
-#include "pendular/io/track_writer.hpp"
+#include "pendular/reports/analysis_output.hpp"
+#include "pendular/reports/plot.hpp"
+#include "pendular/reports/track_reader.hpp"
+#include "pendular/reports/track_writer.hpp"
 #include "test_support.hpp"
 
 namespace pendular {

@@ -7,7 +7,7 @@
 
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/track_analysis.hpp"
-#include "pendular/io/track_reader.hpp"
+#include "pendular/reports/track_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -1,4 +1,4 @@
-#include "pendular/io/analysis_output.hpp"
+#include "pendular/reports/analysis_output.hpp"
 
 #include <fmt/format.h>
 

@@ -1,11 +1,11 @@
-#include "pendular/io/fit_output.hpp"
+#include "pendular/reports/fit_output.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "pendular/io/analysis_plot.hpp"
+#include "pendular/reports/analysis_plot.hpp"
 #include "pendular/version.hpp"
 
 namespace pendular {

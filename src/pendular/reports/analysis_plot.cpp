@@ -1,4 +1,4 @@
-#include "pendular/io/analysis_plot.hpp"
+#include "pendular/reports/analysis_plot.hpp"
 
 #include <fmt/format.h>
 

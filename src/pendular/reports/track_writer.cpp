@@ -1,4 +1,4 @@
-#include "pendular/io/track_writer.hpp"
+#include "pendular/reports/track_writer.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "pendular/io/plot.hpp"
+#include "pendular/reports/plot.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "pendular/io/track_reader.hpp"
+#include "pendular/reports/track_reader.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "pendular/io/collision_output.hpp"
+#include "pendular/reports/collision_output.hpp"
 
 #include <fmt/format.h>
 
