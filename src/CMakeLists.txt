@@ -10,68 +10,133 @@ find_package(OpenMP REQUIRED)
 
 configure_file(pendular/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pendular/version.hpp @ONLY)
 
-add_library(pendular_core
-  pendular/core/particle_store.cpp
-  pendular/core/instruction_set.cpp
-  pendular/contact/material.cpp
-  pendular/contact/contact_law.cpp
-  pendular/liquid/pair_model.cpp
-  pendular/engine/simulation.cpp
-  pendular/engine/invariant_monitor.cpp
-  pendular/engine/flow_simulation.cpp
-  pendular/force/dry_contact_simd.cpp
-  pendular/force/nase_contact_simd.cpp
-  pendular/integrate/verlet_passes_simd.cpp
-  pendular/engine/flow_checkpoint.cpp
-  pendular/neighbor/verlet_list.cpp
-  pendular/walls/wall.cpp
-  pendular/io/toml_reader.cpp
-  pendular/scenario/scenario_spec.cpp
-  pendular/scenario/scenario_setup.cpp
-  pendular/scenario/scenario_run.cpp
-  pendular/scenario/analysis.cpp
-  pendular/scenario/analysis_table.cpp
-  pendular/scenario/analysis_plot.cpp
-  pendular/scenario/study_run.cpp
-  pendular/scenario/few_body_layout.cpp
-  pendular/scenario/analysis_support.cpp
-  pendular/scenario/analysis_chain_outcome.cpp
-  pendular/scenario/analysis_restitution.cpp
-  pendular/scenario/analysis_discharge.cpp
-  pendular/scenario/analysis_repose_angle.cpp
-  pendular/io/options.cpp
-  pendular/io/config.cpp
-  pendular/core/atomic_file.cpp
-  pendular/reports/collision_output.cpp
-  pendular/experiments/sweep_output.cpp
-  pendular/experiments/sweep_journal.cpp
-  pendular/io/plot_support.cpp
-  pendular/reports/plot.cpp
-  pendular/setup/collision_spec.cpp
-  pendular/setup/model_setup.cpp
-  pendular/experiments/collision.cpp
-  pendular/setup/time_step_safety.cpp
-  pendular/experiments/sweep.cpp
-  pendular/io/csv_table.cpp
-  pendular/reports/track_reader.cpp
-  pendular/experiments/track_analysis.cpp
-  pendular/experiments/track_synthesis.cpp
-  pendular/experiments/model_fit.cpp
-  pendular/reports/analysis_output.cpp
-  pendular/reports/analysis_plot.cpp
-  pendular/reports/track_writer.cpp
-  pendular/reports/fit_output.cpp
-  pendular/scenario/insertion.cpp
-  pendular/io/vtk_output.cpp
-)
+# One static library per room of src/pendular/, each linked only to rooms of lower layers
+# (ARCHITECTURE.md, "Layers"; scripts/check-layers.sh holds the includes to the same order, and a
+# call into a higher library's code is, as a rule, an undefined reference at the link). PUBLIC
+# where the room's headers include the other room's, PRIVATE where only its sources do. core/ is
+# `pendular_base`; `pendular_core`, at the end, is all of them together, what apps/, tests/,
+# bench/ and the fuzzers link.
+function(pendular_room_library name)
+  cmake_parse_arguments(PARSE_ARGV 1 room "" "" "SOURCES;PUBLIC;PRIVATE")
+  add_library(${name} STATIC ${room_SOURCES})
+  target_link_libraries(${name} PUBLIC ${room_PUBLIC} PRIVATE ${room_PRIVATE} pendular_warnings)
+endfunction()
+
+# core/
+pendular_room_library(pendular_base
+  SOURCES
+    pendular/core/particle_store.cpp
+    pendular/core/instruction_set.cpp
+    pendular/core/atomic_file.cpp
+  PUBLIC fmt::fmt)
 # Nothing reads errno after a math call; without it sqrt is one instruction and can be shared
 # between the force laws of a pair.
 # No contraction of a product and a sum into a fused multiply-add: results must not depend on
 # whether the processor (or a function's target, as the AVX-512 kernel's) has FMA.
-target_compile_options(pendular_core PUBLIC -fno-math-errno -ffp-contract=off)
-target_include_directories(pendular_core PUBLIC
+# Both PUBLIC, so every room (and whatever links pendular_core) compiles with them.
+target_compile_options(pendular_base PUBLIC -fno-math-errno -ffp-contract=off)
+target_include_directories(pendular_base PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(pendular_core
-  PUBLIC fmt::fmt nlohmann_json::nlohmann_json Threads::Threads OpenMP::OpenMP_CXX
-  PRIVATE tomlplusplus::tomlplusplus GSL::gsl pendular_warnings)
+
+pendular_room_library(pendular_contact
+  SOURCES
+    pendular/contact/material.cpp
+    pendular/contact/contact_law.cpp
+  PUBLIC pendular_base)
+
+pendular_room_library(pendular_liquid
+  SOURCES pendular/liquid/pair_model.cpp
+  PUBLIC pendular_contact)
+
+pendular_room_library(pendular_force
+  SOURCES
+    pendular/force/dry_contact_simd.cpp
+    pendular/force/nase_contact_simd.cpp
+  PUBLIC pendular_liquid)
+
+# The pair loops (neighbor/list_pair_loop.hpp) are OpenMP.
+pendular_room_library(pendular_neighbor
+  SOURCES pendular/neighbor/verlet_list.cpp
+  PUBLIC pendular_force OpenMP::OpenMP_CXX)
+
+pendular_room_library(pendular_walls
+  SOURCES pendular/walls/wall.cpp
+  PUBLIC pendular_contact)
+
+pendular_room_library(pendular_integrate
+  SOURCES pendular/integrate/verlet_passes_simd.cpp
+  PUBLIC pendular_base)
+
+pendular_room_library(pendular_engine
+  SOURCES
+    pendular/engine/simulation.cpp
+    pendular/engine/invariant_monitor.cpp
+    pendular/engine/flow_simulation.cpp
+    pendular/engine/flow_checkpoint.cpp
+  PUBLIC pendular_neighbor pendular_walls pendular_integrate)
+
+pendular_room_library(pendular_io
+  SOURCES
+    pendular/io/toml_reader.cpp
+    pendular/io/options.cpp
+    pendular/io/config.cpp
+    pendular/io/plot_support.cpp
+    pendular/io/csv_table.cpp
+    pendular/io/vtk_output.cpp
+  PUBLIC pendular_base nlohmann_json::nlohmann_json
+  PRIVATE pendular_liquid tomlplusplus::tomlplusplus)
+
+pendular_room_library(pendular_setup
+  SOURCES
+    pendular/setup/collision_spec.cpp
+    pendular/setup/model_setup.cpp
+    pendular/setup/time_step_safety.cpp
+  PUBLIC pendular_liquid
+  PRIVATE pendular_io)
+
+pendular_room_library(pendular_experiments
+  SOURCES
+    pendular/experiments/sweep_output.cpp
+    pendular/experiments/sweep_journal.cpp
+    pendular/experiments/collision.cpp
+    pendular/experiments/sweep.cpp
+    pendular/experiments/track_analysis.cpp
+    pendular/experiments/track_synthesis.cpp
+    pendular/experiments/model_fit.cpp
+  PUBLIC pendular_setup pendular_io Threads::Threads
+  PRIVATE pendular_engine GSL::gsl)
+
+pendular_room_library(pendular_scenario
+  SOURCES
+    pendular/scenario/scenario_spec.cpp
+    pendular/scenario/scenario_setup.cpp
+    pendular/scenario/scenario_run.cpp
+    pendular/scenario/analysis.cpp
+    pendular/scenario/analysis_table.cpp
+    pendular/scenario/analysis_plot.cpp
+    pendular/scenario/study_run.cpp
+    pendular/scenario/few_body_layout.cpp
+    pendular/scenario/analysis_support.cpp
+    pendular/scenario/analysis_chain_outcome.cpp
+    pendular/scenario/analysis_restitution.cpp
+    pendular/scenario/analysis_discharge.cpp
+    pendular/scenario/analysis_repose_angle.cpp
+    pendular/scenario/insertion.cpp
+  PUBLIC pendular_engine pendular_setup pendular_io
+  PRIVATE tomlplusplus::tomlplusplus)
+
+pendular_room_library(pendular_reports
+  SOURCES
+    pendular/reports/collision_output.cpp
+    pendular/reports/plot.cpp
+    pendular/reports/track_reader.cpp
+    pendular/reports/analysis_output.cpp
+    pendular/reports/analysis_plot.cpp
+    pendular/reports/track_writer.cpp
+    pendular/reports/fit_output.cpp
+  PUBLIC pendular_experiments pendular_io)
+
+# Everything above, for programs that use the whole engine.
+add_library(pendular_core INTERFACE)
+target_link_libraries(pendular_core INTERFACE pendular_reports pendular_scenario)
