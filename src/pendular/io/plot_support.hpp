@@ -1,8 +1,8 @@
 #pragma once
-// The gnuplot building blocks of every figure (the paper's in plot.hpp, the track analysis and
-// fit figures, the scenario analyses'), so that they look the same: whether gnuplot is there, the
-// palette and line styles, the script's opening and closing (PNG then SVG, cairo where
-// available), grid style, log-axis tics, and rendering (script and data written beside the
+// The gnuplot building blocks of every figure (the paper's in reports/plot.hpp, the track
+// analysis and fit figures, the scenario analyses'), so that they look the same: whether gnuplot
+// is there, the palette and line styles, the script's opening and closing (PNG then SVG, cairo
+// where available), grid style, log-axis tics, and rendering (script and data written beside the
 // image, images renamed into place on success).
 #include <cstddef>
 #include <filesystem>

@@ -227,8 +227,8 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
   // them), so only a new size clears them: no pass over n particles before the pairs.
   if (wet && scratch.liquid.size() != n) scratch.liquid.assign(n, 0.0);
   // Hertz pairs of the dry, easo and washino models take the vectorised kernels where the
-  // processor has them; they give the same bits as the loop below (dry_contact_simd.hpp,
-  // nase_contact_simd.hpp).
+  // processor has them; they give the same bits as the loop below (force/dry_contact_simd.hpp,
+  // force/nase_contact_simd.hpp).
   bool vectorised = false;
   constexpr bool nase_model =
       std::is_same_v<Model, EasoModel> || std::is_same_v<Model, WashinoModel>;
