@@ -11,10 +11,10 @@
 
 #include "pendular/core/constants.hpp"
 #include "pendular/engine/flow_simulation.hpp"
-#include "pendular/experiments/model_setup.hpp"
 #include "pendular/io/config.hpp"
 #include "pendular/scenario/insertion.hpp"
 #include "pendular/scenario/scenario_setup.hpp"
+#include "pendular/setup/model_setup.hpp"
 #include "reference_data.hpp"
 
 namespace pendular::reference {

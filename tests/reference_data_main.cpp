@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "pendular/io/atomic_file.hpp"
+#include "pendular/core/atomic_file.hpp"
 #include "reference_data.hpp"
 
 namespace {

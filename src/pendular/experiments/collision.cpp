@@ -9,10 +9,10 @@
 #include "pendular/core/error.hpp"
 #include "pendular/engine/invariant_monitor.hpp"
 #include "pendular/engine/simulation.hpp"
-#include "pendular/experiments/model_setup.hpp"
-#include "pendular/experiments/time_step_safety.hpp"
 #include "pendular/integrate/adaptive_step.hpp"
 #include "pendular/liquid/film.hpp"
+#include "pendular/setup/model_setup.hpp"
+#include "pendular/setup/time_step_safety.hpp"
 
 namespace pendular {
 
@@ -77,14 +77,6 @@ double stokes_number(double effective_mass, double impact_speed, double viscosit
                      double effective_radius) noexcept {
   return effective_mass * impact_speed /
          (6.0 * pi * viscosity * effective_radius * effective_radius);
-}
-
-double hertz_contact_time(double effective_mass, double effective_radius, double effective_modulus,
-                          double impact_speed) noexcept {
-  return 2.868 *
-         std::pow(effective_mass * effective_mass /
-                      (effective_radius * effective_modulus * effective_modulus * impact_speed),
-                  0.2);
 }
 
 std::optional<std::string> time_step_problem(const CollisionSpec& spec) {

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "pendular/io/atomic_file.hpp"
-#include "pendular/io/plot.hpp"
+#include "pendular/core/atomic_file.hpp"
+#include "pendular/io/plot_support.hpp"
 #include "pendular/scenario/analysis_table.hpp"
 
 namespace pendular {

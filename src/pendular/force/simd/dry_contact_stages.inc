@@ -6,7 +6,7 @@
 // template for both sets).
 //
 // Every operation is the scalar path's, in its order (contact/hertz.hpp, contact/friction.hpp,
-// contact/pair_geometry.hpp, force/pair_response.hpp), so the results are the same bits.
+// contact/pair_geometry.hpp, contact/pair_response.hpp), so the results are the same bits.
 
 /// Stage 3: the laws, pair states and forces of the staged pairs from `first`; `count`
 /// (1 .. lanes) of the lanes are real pairs.

@@ -1,13 +1,13 @@
-#include "pendular/io/sweep_journal.hpp"
+#include "pendular/experiments/sweep_journal.hpp"
 
 #include <fmt/format.h>
 
 #include <fstream>
 #include <sstream>
 
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
-#include "pendular/io/atomic_file.hpp"
-#include "pendular/io/sweep_output.hpp"
+#include "pendular/experiments/sweep_output.hpp"
 
 namespace pendular {
 

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "pendular/experiments/collision_spec.hpp"
+#include "pendular/setup/collision_spec.hpp"
 
 namespace pendular {
 
@@ -27,6 +27,10 @@ struct TimeStepReport {
   /// One line per limit, for `pendular check`.
   [[nodiscard]] std::string describe(double dt, std::string_view key = "run.time_step") const;
 };
+
+/// Undamped Hertz contact time 2.868 (m_eff^2 / (r_eff E*^2 u0))^(1/5) (docs/physics.md §2).
+double hertz_contact_time(double effective_mass, double effective_radius, double effective_modulus,
+                          double impact_speed) noexcept;
 
 /// The limits of the spec's model and materials at its impact speed:
 /// - solid contact (models with one): the undamped contact time t_c, dt <= t_c / 20;
