@@ -62,7 +62,8 @@ inline double rabinovich_capillary_force_apart(double gap, double effective_radi
                                                double cos_theta, double sin_theta) noexcept {
   return scalar_lanes::rabinovich_capillary_apart(
       gap, effective_radius, bridge_volume,
-      scalar_lanes::rabinovich_scale(effective_radius, surface_tension), cos_theta, sin_theta, 1);
+      scalar_lanes::rabinovich_scale(effective_radius, surface_tension),
+      scalar_lanes::ContactAngleLanes{cos_theta, sin_theta, cos_theta, sin_theta}, 1);
 }
 
 inline double rabinovich_capillary_force(double gap, double effective_radius, double bridge_volume,

@@ -27,6 +27,15 @@ PENDULAR_LANES_INLINE V rabinovich_scale(V effective_radius, V surface_tension) 
   return mul(mul(broadcast(-2.0 * pi), effective_radius), surface_tension);
 }
 
+/// cos theta and sin theta of the contact angle, as lanes and as the scalars that a lane's libm
+/// fallback and the choice of the filling term's form take.
+struct ContactAngleLanes {
+  V cos;
+  V sin;
+  double cos_value;
+  double sin_value;
+};
+
 /// Rabinovich et al. with the solids apart (gap > 0): `scale` [cos theta / (1 + h/(2 d_sp)) +
 /// sin alpha sin(alpha + theta)]. With q = sqrt(1 + 2 V_b/(pi r_eff h^2)) the half-width is
 /// d_sp = h (q - 1)/2, so 1 + h/(2 d_sp) = q/(q - 1) and alpha^2 = 2 d_sp/r_eff =
@@ -34,10 +43,12 @@ PENDULAR_LANES_INLINE V rabinovich_scale(V effective_radius, V surface_tension) 
 /// the term is sin^2 alpha, from the series in alpha^2 with no root for alpha itself. The lanes
 /// of `used` whose filling angle exceeds series_angle_limit take libm's sine and cosine.
 PENDULAR_LANES_INLINE V rabinovich_capillary_apart(V gap, V effective_radius, V bridge_volume,
-                                                   V scale, double cos_theta, double sin_theta,
+                                                   V scale, const ContactAngleLanes& angle,
                                                    int used) {
   const V one = broadcast(1.0);
-  const V cos_contact_angle = broadcast(cos_theta);
+  const V cos_contact_angle = angle.cos;
+  const double cos_theta = angle.cos_value;
+  const double sin_theta = angle.sin_value;
   const V inverse_area = div(one, mul(mul(mul(broadcast(pi), effective_radius), gap), gap));
   const V q = root(add(one, mul(mul(broadcast(2.0), bridge_volume), inverse_area)));
   const V neck = mul(cos_contact_angle, sub(one, div(one, q)));
@@ -51,7 +62,7 @@ PENDULAR_LANES_INLINE V rabinovich_capillary_apart(V gap, V effective_radius, V 
     if (sin_theta != 0.0) {
       const V sine = mul(root(alpha_squared), sine_over_angle);
       const V cosine = estrin_series(cosine_series, alpha_squared);
-      filling = mul(sine, add(mul(sine, cos_contact_angle), mul(cosine, broadcast(sin_theta))));
+      filling = mul(sine, add(mul(sine, cos_contact_angle), mul(cosine, angle.sin)));
     } else {
       filling = mul(mul(mul(alpha_squared, sine_over_angle), sine_over_angle), cos_contact_angle);
     }

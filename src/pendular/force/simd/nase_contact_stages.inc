@@ -29,8 +29,7 @@ struct NaseLaneConstants {
   V surface_tension;
   V cos_contact_angle;
   V min_active_volume;
-  double cos_theta = 1.0;  ///< the scalar values, for lanes that take libm
-  double sin_theta = 0.0;  ///< != 0: Rabinovich's filling term needs cos alpha
+  ContactAngleLanes angle;  ///< Rabinovich's filling term
   bool capillary = true;
   bool rabinovich = false;  ///< Rabinovich's overlap branch, else the cached gap-0 force
 };
@@ -50,8 +49,8 @@ PENDULAR_LANES_INLINE NaseLaneConstants nase_lane_constants(const Model& model) 
   c.surface_tension = broadcast(p.liquid.surface_tension);
   c.cos_contact_angle = broadcast(model.cos_contact_angle());
   c.min_active_volume = broadcast(min_active_bridge_volume);
-  c.cos_theta = model.cos_contact_angle();
-  c.sin_theta = model.sin_contact_angle();
+  c.angle = {broadcast(model.cos_contact_angle()), broadcast(model.sin_contact_angle()),
+             model.cos_contact_angle(), model.sin_contact_angle()};
   c.capillary = p.capillary;
   c.rabinovich = model.capillary_law() == CapillaryLaw::rabinovich;
   return c;
@@ -171,25 +170,27 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
         const V scale = rabinovich_scale(effective_radius, c.surface_tension);
         value = rabinovich_capillary_in_overlap(scale, c.cos_contact_angle, gap, value);
         if (law_lanes != 0) {
-          value = pick(mask_of(law_lanes), value,
-                       rabinovich_capillary_apart(gap, effective_radius, volume, scale, c.cos_theta,
-                                                  c.sin_theta, law_lanes));
+          value = pick(
+              mask_of(law_lanes), value,
+              rabinovich_capillary_apart(gap, effective_radius, volume, scale, c.angle, law_lanes));
           law_lanes = 0;
         }
       }
       alignas(64) double capillary_of[lanes];
       store(capillary_of, value);
       if (law_lanes != 0) {
-        for (std::size_t l = 0; l < lanes; ++l) {
-          if (((law_lanes >> l) & 1) == 0) continue;
-          PairGeometry g;
-          g.gap = gap_of[l];
-          g.effective_radius = radius_of[l];
-          g.radius_i = a.radius[s.i[first + l]];
-          g.radius_j = a.radius[s.j[first + l]];
-          capillary_of[l] =
-              model.capillary_force(g, a.state_values[s.slot[first + l]].bridge_volume);
-        }
+        // The law chosen once for the lanes, not per lane.
+        with_part(model.capillary, [&](const auto& law) {
+          for (std::size_t l = 0; l < lanes; ++l) {
+            if (((law_lanes >> l) & 1) == 0) continue;
+            PairGeometry g;
+            g.gap = gap_of[l];
+            g.effective_radius = radius_of[l];
+            g.radius_i = a.radius[s.i[first + l]];
+            g.radius_j = a.radius[s.j[first + l]];
+            capillary_of[l] = law.force(g, a.state_values[s.slot[first + l]].bridge_volume);
+          }
+        });
       }
       capillary = both(acts, load(capillary_of));
     }
