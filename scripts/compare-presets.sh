@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Compares the presets' results of two pendular builds, byte for byte: every row of the default
-# sweep, and the checkpoint and series of a 1200-sphere wet bed (wet floor) for every preset.
+# sweep, and the series and checkpoint of a 1200-sphere wet bed (wet floor) for every preset. The
+# checkpoints are compared as files where both builds write the same format, and otherwise
+# through NEW: restarted from OLD's checkpoint and from its own for 10 % longer, both runs must
+# write the same checkpoint and series (so OLD's checkpoint loads and holds the same state).
 # Usage: scripts/compare-presets.sh OLD_PENDULAR NEW_PENDULAR [WORK_DIR]
 set -euo pipefail
 old=$1
@@ -37,11 +40,27 @@ for model in dry easo washino davis-og davis-pgt; do
     [[ $b == new ]] && bin=$new
     "$bin" run "bed-$model.toml" --quiet "${force[@]}" --set "output.directory=$b-$model" > /dev/null
   done
-  if cmp -s "old-$model/checkpoint.bin" "new-$model/checkpoint.bin" &&
-    cmp -s "old-$model/series.csv" "new-$model/series.csv"; then
+  if ! cmp -s "old-$model/series.csv" "new-$model/series.csv"; then
+    echo "$model: series DIFFERENT"
+    status=1
+    continue
+  fi
+  if cmp -s "old-$model/checkpoint.bin" "new-$model/checkpoint.bin"; then
     echo "$model: checkpoint $(md5sum < "new-$model/checkpoint.bin" | cut -c1-8) and series identical"
+    continue
+  fi
+  longer=$(awk -v d="$duration" 'BEGIN { print 1.1 * d }')
+  for b in old new; do
+    cp -r "$b-$model" "again-$b-$model"
+    "$new" run "bed-$model.toml" --quiet --restart "${force[@]}" \
+      --set "simulation.duration=$longer" --set "output.directory=again-$b-$model" > /dev/null
+  done
+  if cmp -s "again-old-$model/checkpoint.bin" "again-new-$model/checkpoint.bin" &&
+    cmp -s "again-old-$model/series.csv" "again-new-$model/series.csv"; then
+    echo "$model: series identical; checkpoint formats differ, NEW restarted from either writes" \
+      "checkpoint $(md5sum < "again-new-$model/checkpoint.bin" | cut -c1-8) and the same series"
   else
-    echo "$model: DIFFERENT"
+    echo "$model: restarts DIFFERENT"
     status=1
   fi
 done

@@ -28,6 +28,7 @@ pendular_room_library(pendular_base
     pendular/core/particle_store.cpp
     pendular/core/instruction_set.cpp
     pendular/core/atomic_file.cpp
+    pendular/core/pair_history.cpp
   PUBLIC fmt::fmt)
 # Nothing reads errno after a math call; without it sqrt is one instruction and can be shared
 # between the force laws of a pair.

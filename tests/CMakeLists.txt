@@ -40,6 +40,7 @@ add_executable(pendular_tests
   test_nase_contact_simd.cpp
   test_model_parts.cpp
   test_reference_data.cpp
+  test_pair_history.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_reference_cases GTest::gtest_main
   pendular_warnings)

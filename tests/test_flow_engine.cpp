@@ -220,6 +220,32 @@ TEST(FlowCheckpoint, RestartContinuesBitIdentically) {
   }
 }
 
+// A checkpoint records the pair history of the model that wrote it (its parts' fields): another
+// model's history is refused, naming both layouts, rather than read into the wrong fields.
+TEST(FlowCheckpoint, RefusesTheHistoryOfAnotherModel) {
+  testing::TempFile file("checkpoint.bin", "");
+  const double a = 1.02 * diameter;
+  FlowSimulation dry(lattice_gas(4, a, 0.2, 9), table(0.5, 0.5, 0.05), HertzContact{}, DryModel{},
+                     {}, periodic_box(4 * a, 2e-7, 1));
+  for (int k = 0; k < 50; ++k) dry.step();
+  dry.save_checkpoint(file.path(), "tag");
+  FlowSimulation davis(lattice_gas(4, a, 0.2, 9), table(0.5, 0.5, 0.05), HertzContact{},
+                       DavisPgtModel{}, {}, periodic_box(4 * a, 2e-7, 1));
+  try {
+    (void)davis.load_checkpoint(file.path());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("checkpoint.bin"), std::string::npos) << message;
+    EXPECT_NE(message.find("[active,in_contact,ever_touched,tangential_spring]"), std::string::npos)
+        << message;
+    EXPECT_NE(message.find("previous_margin"), std::string::npos) << message;
+  }
+  FlowSimulation same(lattice_gas(4, a, 0.2, 9), table(0.5, 0.5, 0.05), HertzContact{}, DryModel{},
+                      {}, periodic_box(4 * a, 2e-7, 1));
+  EXPECT_EQ(same.load_checkpoint(file.path()), "tag");
+}
+
 TEST(FlowTwoSpheres, WetCollisionUnchangedWithFarParticles) {
   // The same easo collision through the few-body engine and through the neighbour list with
   // three far-away particles: identical trajectories (to 1e-12).

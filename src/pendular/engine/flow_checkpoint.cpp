@@ -9,10 +9,13 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <optional>
+#include <span>
 #include <type_traits>
 
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/engine/flow_simulation.hpp"
 
 namespace pendular {
@@ -20,7 +23,10 @@ namespace pendular {
 namespace {
 
 constexpr std::string_view magic = "PENDULAR-CHECKPOINT\n";
-constexpr std::uint32_t format_version = 3;  // 3: wall liquid links and reservoirs
+// 3: wall liquid links and reservoirs; 4: each pair's history packed in the layout of the model
+// that wrote it, the layout's field names in the header (format 3 still loads).
+constexpr std::uint32_t format_version = 4;
+constexpr std::uint32_t fixed_history_version = 3;
 
 }  // namespace
 
@@ -54,19 +60,12 @@ class CheckpointWriter {
     value(static_cast<std::uint64_t>(s.size()));
     sink_(s.data(), s.size());
   }
-  // Field by field: the struct's padding bytes are not part of the state.
-  void state(const PairState& s) {
-    for (const bool b : {s.active, s.in_contact, s.ever_touched, s.bridge_formed, s.rebounded,
-                         s.has_previous_margin})
-      value(static_cast<std::uint8_t>(b));
-    value(s.bridge_volume);
-    // The union's bytes, whichever member the model uses; a cached capillary term is left out
-    // (recomputed after a restart, to the same bits), so checkpoints do not depend on it.
-    double model_slot = 0.0;
-    if (!s.capillary_term_cached)
-      std::memcpy(&model_slot, &s.capillary_overlap_term, sizeof model_slot);
-    value(model_slot);
-    value(s.tangential_spring);
+  /// A pair's history: the packed fields of the model's layout (core/pair_history.hpp).
+  void state(const HistoryLayout& layout, const PairState& s) {
+    std::array<std::byte, 64> packed{};
+    const std::size_t size = layout.packed_size();
+    pack_history(layout, s, std::span<std::byte>(packed.data(), size));
+    sink_(reinterpret_cast<const char*>(packed.data()), size);
   }
 
  private:
@@ -103,7 +102,18 @@ class Reader {
     at_ += count;
     return s;
   }
-  PairState state() {
+  /// A pair's history in the file's layout; format 3 wrote every field of a fixed record.
+  PairState state(std::uint32_t version, const HistoryLayout& layout) {
+    if (version == fixed_history_version) return fixed_record_state();
+    const std::size_t size = layout.packed_size();
+    need(size);
+    const PairState s = unpack_history(
+        layout,
+        std::span<const std::byte>(reinterpret_cast<const std::byte*>(in_.data() + at_), size));
+    at_ += size;
+    return s;
+  }
+  PairState fixed_record_state() {
     PairState s;
     for (bool* b : {&s.active, &s.in_contact, &s.ever_touched, &s.bridge_formed, &s.rebounded,
                     &s.has_previous_margin})
@@ -144,8 +154,10 @@ void FlowSimulation::save_checkpoint(const std::filesystem::path& file,
 }
 
 void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& tag) const {
+  const HistoryLayout layout = history_layout();
   w.text(magic);
   w.value(format_version);
+  w.text(layout.names());
   w.text(tag);
   w.value(time_);
   w.value(step_count_);
@@ -176,7 +188,7 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
     return static_cast<std::uint8_t>(list.pair_code[k] >> pair_slot_bits);
   });
   w.value(static_cast<std::uint64_t>(list.state_flags.size()));
-  for (std::size_t k = 0; k < list.state_flags.size(); ++k) w.state(list_.state(k));
+  for (std::size_t k = 0; k < list.state_flags.size(); ++k) w.state(layout, list_.state(k));
   w.array(list.position_at_build);
   w.value(list.build_origin);
   for (const Vec3& s : list.shifts) w.value(s);
@@ -200,7 +212,7 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
       w.value(s.tangential_spring);
       w.value(s.last_step);
       w.value(static_cast<std::uint8_t>(s.in_contact));
-      w.state(s.liquid.pair);
+      w.state(layout, s.liquid.pair);
       w.value(s.liquid.particle_share);
     }
   }
@@ -217,11 +229,29 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   if (r.text() != magic) {
     throw InputError(fmt::format("{}: error: not a pendular checkpoint", name));
   }
-  if (const auto version = r.value<std::uint32_t>(); version != format_version) {
+  const auto version = r.value<std::uint32_t>();
+  if (version != format_version && version != fixed_history_version) {
     throw InputError(
         fmt::format("{}: error: checkpoint format {} is not supported (this build "
-                    "reads format {})",
-                    name, version, format_version));
+                    "reads formats {} and {})",
+                    name, version, fixed_history_version, format_version));
+  }
+  const HistoryLayout layout = history_layout();
+  if (version == format_version) {
+    const std::string written = r.text();
+    std::string unknown;
+    const std::optional<HistoryLayout> file_layout = HistoryLayout::parse(written, unknown);
+    if (!file_layout) {
+      throw InputError(fmt::format(
+          "{}: error: checkpoint's pair history has a field this build does not know: \"{}\"", name,
+          unknown));
+    }
+    if (*file_layout != layout.packed()) {
+      throw InputError(fmt::format(
+          "{}: error: checkpoint's pair history holds [{}], but the model keeps [{}]: restart with "
+          "the model (and parts) that wrote it",
+          name, written, layout.names()));
+    }
   }
   std::string tag = r.text();
   const auto time = r.value<double>();
@@ -260,7 +290,7 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   list.state_values.reserve(state_count);
   list.state_flags.reserve(state_count);
   for (std::uint64_t k = 0; k < state_count; ++k) {
-    const PairState s = r.state();
+    const PairState s = r.state(version, layout);
     list.state_values.push_back(s);
     list.state_flags.push_back(pack_flags(s));
   }
@@ -297,7 +327,7 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
       s.tangential_spring = r.value<Vec3>();
       s.last_step = r.value<std::uint64_t>();
       s.in_contact = r.value<std::uint8_t>() != 0;
-      s.liquid.pair = r.state();
+      s.liquid.pair = r.state(version, layout);
       s.liquid.particle_share = r.value<double>();
       states.emplace(id, s);
     }

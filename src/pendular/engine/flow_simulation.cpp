@@ -57,6 +57,10 @@ FlowSimulation::FlowSimulation(ParticleStore particles, MaterialPairTable materi
   compute_forces(false);  // velocity-Verlet needs F(t = 0) for the first half kick
 }
 
+HistoryLayout FlowSimulation::history_layout() const {
+  return std::visit([](const auto& m) { return m.history_layout(); }, model_);
+}
+
 double FlowSimulation::compute_reach() const {
   double max_radius = 0.0;
   double max_film = 0.0;

@@ -13,6 +13,7 @@
 
 #include "pendular/contact/contact_law.hpp"
 #include "pendular/contact/material.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/core/particle_store.hpp"
 #include "pendular/integrate/verlet_passes_simd.hpp"
 #include "pendular/liquid/pair_model.hpp"
@@ -95,6 +96,8 @@ class FlowSimulation {
   /// Restores a state written by save_checkpoint for the same set-up; returns its tag. Throws
   /// InputError if the file is not a pendular checkpoint or does not fit this set-up.
   std::string load_checkpoint(const std::filesystem::path& file);
+  /// The pair history the model keeps (its parts' declarations), as checkpoints record it.
+  [[nodiscard]] HistoryLayout history_layout() const;
 
  private:
   void write_checkpoint(CheckpointWriter&& w, const std::string& tag) const;

@@ -11,10 +11,13 @@
 // the slot's registered parts (any other combination). The laws live in the parts; this file
 // only says when each acts, so the presets and every combination share one source.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <type_traits>
 
 #include "pendular/contact/contact_law.hpp"
 #include "pendular/contact/pair_response.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/core/pair_state_store.hpp"
 #include "pendular/liquid/bridge.hpp"
 #include "pendular/liquid/film.hpp"
@@ -96,6 +99,31 @@ class ComposedModel {
     with_part(capillary, [&](auto& p) { p.configure(source); });
     with_part(tangential, [&](auto& p) { p.configure(source); });
     traits_ = derive_traits();
+  }
+
+  /// What every model keeps while the solids touch: the pair kernel's Mindlin spring and flags.
+  static constexpr std::array solid_contact_history{HistoryField::active, HistoryField::in_contact,
+                                                    HistoryField::ever_touched,
+                                                    HistoryField::tangential_spring};
+
+  /// The pair history the composition keeps: the solid contact's and each part's declaration.
+  /// Under a gap rebound the capillary overlap cache goes unused: its bytes hold the margin.
+  [[nodiscard]] HistoryLayout history_layout() const noexcept {
+    HistoryLayout layout;
+    layout.add(solid_contact_history);
+    const auto declared = [&](const auto& part) {
+      layout.add(std::remove_cvref_t<decltype(part)>::history);
+    };
+    with_part(lubrication, declared);
+    with_part(rebound, declared);
+    with_part(bridge, declared);
+    with_part(capillary, declared);
+    with_part(tangential, declared);
+    if (traits().gap_rebound) {
+      layout.remove(HistoryField::capillary_overlap_term);
+      layout.remove(HistoryField::capillary_term_cached);
+    }
+    return layout;
   }
 
   [[nodiscard]] CompositionTraits traits() const noexcept {

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "pendular/contact/pair_geometry.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/bridge.hpp"
 #include "pendular/liquid/parts/part.hpp"
 
@@ -23,6 +24,9 @@ struct EasoBridge {
   static constexpr std::string_view name = "easo";
   static constexpr std::string_view summary =
       "bridge at first solid contact from each film's Easo cap (LIGGGHTS easo)";
+  /// The pair history it keeps (core/pair_history.hpp).
+  static constexpr std::array history{HistoryField::bridge_volume, HistoryField::bridge_formed,
+                                      HistoryField::bridge_formed_now};
   static constexpr std::array parameters{max_separation_parameter};
 
   LianRupture rupture;

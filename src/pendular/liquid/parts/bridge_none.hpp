@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "pendular/contact/pair_geometry.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/bridge.hpp"
 #include "pendular/liquid/parts/part.hpp"
 
@@ -12,6 +13,7 @@ namespace pendular {
 struct NoBridge {
   static constexpr std::string_view name = "none";
   static constexpr std::string_view summary = "no liquid bridge";
+  static constexpr std::array<HistoryField, 0> history{};  ///< keeps no pair history
   static constexpr std::array<PartParameter, 0> parameters{};
 
   LianRupture rupture;  ///< unused; kept so that every bridge part answers the same calls

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "pendular/contact/pair_geometry.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/bridge.hpp"
 #include "pendular/liquid/parts/bridge_easo.hpp"
 #include "pendular/liquid/parts/part.hpp"
@@ -16,6 +17,9 @@ struct WashinoBridge {
   static constexpr std::string_view name = "washino";
   static constexpr std::string_view summary =
       "bridge within the rupture distance from a fraction f of each film (LIGGGHTS washino)";
+  /// The pair history it keeps (core/pair_history.hpp).
+  static constexpr std::array history{HistoryField::bridge_volume, HistoryField::bridge_formed,
+                                      HistoryField::bridge_formed_now};
   static constexpr std::array parameters{
       max_separation_parameter,
       PartParameter{"model.bridge_volume_fraction",

@@ -14,6 +14,7 @@
 
 #include "pendular/contact/pair_geometry.hpp"
 #include "pendular/core/constants.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/parts/part.hpp"
 
 namespace pendular {
@@ -34,6 +35,9 @@ struct MikamiCapillary {
   static constexpr std::string_view name = "mikami";
   static constexpr std::string_view summary =
       "Mikami, Kamiya & Horio 1998 regression, Derjaguin R = 2 r_eff";
+  /// The pair history it keeps (core/pair_history.hpp).
+  static constexpr std::array history{HistoryField::capillary_overlap_term,
+                                      HistoryField::capillary_term_cached};
   static constexpr std::array<PartParameter, 0> parameters{};
 
   LiquidProperties liquid;

@@ -7,6 +7,7 @@
 
 #include "pendular/contact/pair_geometry.hpp"
 #include "pendular/core/constants.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/capillary.hpp"
 #include "pendular/liquid/liquid_laws.hpp"
 #include "pendular/liquid/parts/part.hpp"
@@ -16,6 +17,9 @@ namespace pendular {
 struct RabinovichCapillary {
   static constexpr std::string_view name = "rabinovich";
   static constexpr std::string_view summary = "Rabinovich et al. 2005 (LIGGGHTS washino), r_eff";
+  /// The pair history it keeps (core/pair_history.hpp).
+  static constexpr std::array history{HistoryField::capillary_overlap_term,
+                                      HistoryField::capillary_term_cached};
   static constexpr std::array<PartParameter, 0> parameters{};
 
   LiquidProperties liquid;

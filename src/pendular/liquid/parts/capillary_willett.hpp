@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "pendular/contact/pair_geometry.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/capillary.hpp"
 #include "pendular/liquid/parts/part.hpp"
 
@@ -14,6 +15,9 @@ struct WillettCapillary {
   static constexpr std::string_view name = "willett";
   static constexpr std::string_view summary =
       "Willett et al. 2000 closed-form fit for equal spheres, Derjaguin R = 2 r_eff";
+  /// The pair history it keeps (core/pair_history.hpp).
+  static constexpr std::array history{HistoryField::capillary_overlap_term,
+                                      HistoryField::capillary_term_cached};
   static constexpr std::array<PartParameter, 0> parameters{};
 
   LiquidProperties liquid;

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "pendular/contact/pair_geometry.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/parts/part.hpp"
 #include "pendular/liquid/viscous.hpp"
 
@@ -19,6 +20,7 @@ struct DavisLubrication {
   static constexpr std::string_view name = "davis";
   static constexpr std::string_view summary =
       "Davis, Serayssol & Hinch finite-film lubrication (1 - h/H)^2 / h inside the films";
+  static constexpr std::array<HistoryField, 0> history{};  ///< keeps no pair history
   static constexpr std::array<PartParameter, 0> parameters{};
 
   double viscosity = 3.0;  ///< Pa s

@@ -8,6 +8,7 @@
 
 #include "pendular/contact/pair_geometry.hpp"
 #include "pendular/core/constants.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/liquid_laws.hpp"
 #include "pendular/liquid/parts/part.hpp"
 #include "pendular/liquid/viscous.hpp"
@@ -18,6 +19,7 @@ struct NaseLubrication {
   static constexpr std::string_view name = "nase";
   static constexpr std::string_view summary =
       "Nase 1/h lubrication floored at S_min r_eff, acting while a bridge holds (easo, washino)";
+  static constexpr std::array<HistoryField, 0> history{};  ///< keeps no pair history
   static constexpr std::array parameters{
       PartParameter{"model.min_separation_ratio",
                     1.01,

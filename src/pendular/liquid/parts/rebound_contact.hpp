@@ -4,6 +4,7 @@
 #include <array>
 #include <string_view>
 
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/liquid_properties.hpp"
 #include "pendular/liquid/parts/part.hpp"
 
@@ -12,6 +13,7 @@ namespace pendular {
 struct ContactRebound {
   static constexpr std::string_view name = "contact";
   static constexpr std::string_view summary = "the solid contact law (contact.model) rebounds";
+  static constexpr std::array<HistoryField, 0> history{};  ///< keeps no pair history
   static constexpr std::array<PartParameter, 0> parameters{};
 
   void configure(const PartSource& /*source*/) noexcept {}

@@ -4,6 +4,7 @@
 #include <array>
 #include <string_view>
 
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/liquid_properties.hpp"
 #include "pendular/liquid/parts/part.hpp"
 
@@ -13,6 +14,9 @@ struct FixedGapRebound {
   static constexpr std::string_view name = "fixed-gap";
   static constexpr std::string_view summary =
       "hard-sphere rebound at h_min = min_gap_ratio x H or an absolute min_gap (davis-og)";
+  /// The pair history it keeps (core/pair_history.hpp).
+  static constexpr std::array history{HistoryField::rebounded, HistoryField::has_previous_margin,
+                                      HistoryField::previous_margin};
   static constexpr std::array parameters{
       PartParameter{"model.min_gap_ratio",
                     0.2,

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/liquid_properties.hpp"
 #include "pendular/liquid/parts/part.hpp"
 
@@ -16,6 +17,9 @@ struct GlassTransitionRebound {
   static constexpr std::string_view name = "glass-transition";
   static constexpr std::string_view summary =
       "hard-sphere rebound at the glass-transition gap h_g = sqrt(3 mu r_eff u / P_GT) (davis-pgt)";
+  /// The pair history it keeps (core/pair_history.hpp).
+  static constexpr std::array history{HistoryField::rebounded, HistoryField::has_previous_margin,
+                                      HistoryField::previous_margin};
   static constexpr std::array parameters{
       PartParameter{"model.glass_transition_pressure",
                     5e6,

@@ -10,6 +10,7 @@
 
 #include "pendular/contact/pair_geometry.hpp"
 #include "pendular/core/constants.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/liquid_laws.hpp"
 #include "pendular/liquid/parts/lubrication_nase.hpp"
 #include "pendular/liquid/parts/part.hpp"
@@ -20,6 +21,7 @@ struct TangentialLubrication {
   static constexpr std::string_view name = "lubrication";
   static constexpr std::string_view summary =
       "tangential lubrication 6 pi mu r_eff (8/15 ln(r_eff/h) + 0.9588) while a bridge holds";
+  static constexpr std::array<HistoryField, 0> history{};  ///< keeps no pair history
   static constexpr std::array parameters{NaseLubrication::parameters[0]};
 
   double min_separation_ratio = 1.01;

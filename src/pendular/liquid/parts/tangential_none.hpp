@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "pendular/contact/pair_geometry.hpp"
+#include "pendular/core/pair_history.hpp"
 #include "pendular/liquid/parts/part.hpp"
 
 namespace pendular {
@@ -12,6 +13,7 @@ namespace pendular {
 struct NoTangential {
   static constexpr std::string_view name = "none";
   static constexpr std::string_view summary = "no tangential viscous force";
+  static constexpr std::array<HistoryField, 0> history{};  ///< keeps no pair history
   static constexpr std::array<PartParameter, 0> parameters{};
 
   void configure(const PartSource& /*source*/) noexcept {}
