@@ -220,30 +220,34 @@ TEST(FlowCheckpoint, RestartContinuesBitIdentically) {
   }
 }
 
-// A checkpoint records the pair history of the model that wrote it (its parts' fields): another
-// model's history is refused, naming both layouts, rather than read into the wrong fields.
-TEST(FlowCheckpoint, RefusesTheHistoryOfAnotherModel) {
-  testing::TempFile file("checkpoint.bin", "");
+// A checkpoint records the pair history of the model that wrote it (its parts' fields). A model
+// that keeps every field of the file loads it (fields the file lacks start empty: liquid added to
+// a dry bed); one that would drop a field is refused, naming both layouts.
+TEST(FlowCheckpoint, RefusesAHistoryTheModelWouldDrop) {
+  testing::TempFile dry_file("dry-checkpoint.bin", "");
+  testing::TempFile davis_file("davis-checkpoint.bin", "");
   const double a = 1.02 * diameter;
-  FlowSimulation dry(lattice_gas(4, a, 0.2, 9), table(0.5, 0.5, 0.05), HertzContact{}, DryModel{},
-                     {}, periodic_box(4 * a, 2e-7, 1));
+  const auto make = [&](AnyPairModel model) {
+    return FlowSimulation(lattice_gas(4, a, 0.2, 9), table(0.5, 0.5, 0.05), HertzContact{},
+                          std::move(model), {}, periodic_box(4 * a, 2e-7, 1));
+  };
+  FlowSimulation dry = make(DryModel{});
   for (int k = 0; k < 50; ++k) dry.step();
-  dry.save_checkpoint(file.path(), "tag");
-  FlowSimulation davis(lattice_gas(4, a, 0.2, 9), table(0.5, 0.5, 0.05), HertzContact{},
-                       DavisPgtModel{}, {}, periodic_box(4 * a, 2e-7, 1));
+  dry.save_checkpoint(dry_file.path(), "dry");
+  FlowSimulation davis = make(DavisPgtModel{});
+  EXPECT_EQ(davis.load_checkpoint(dry_file.path()), "dry");
+  davis.save_checkpoint(davis_file.path(), "davis");
+  FlowSimulation back = make(DryModel{});
   try {
-    (void)davis.load_checkpoint(file.path());
+    (void)back.load_checkpoint(davis_file.path());
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     const std::string message = e.what();
-    EXPECT_NE(message.find("checkpoint.bin"), std::string::npos) << message;
+    EXPECT_NE(message.find("davis-checkpoint.bin"), std::string::npos) << message;
+    EXPECT_NE(message.find("previous_margin"), std::string::npos) << message;
     EXPECT_NE(message.find("[active,in_contact,ever_touched,tangential_spring]"), std::string::npos)
         << message;
-    EXPECT_NE(message.find("previous_margin"), std::string::npos) << message;
   }
-  FlowSimulation same(lattice_gas(4, a, 0.2, 9), table(0.5, 0.5, 0.05), HertzContact{}, DryModel{},
-                      {}, periodic_box(4 * a, 2e-7, 1));
-  EXPECT_EQ(same.load_checkpoint(file.path()), "tag");
 }
 
 TEST(FlowTwoSpheres, WetCollisionUnchangedWithFarParticles) {

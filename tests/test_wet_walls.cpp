@@ -561,5 +561,17 @@ TEST(WetWalls, NonWettableWallIsTheDryContact) {
   }
 }
 
+// The time-step check of a non-wettable wall takes the dry preset's limits, whatever parts the
+// wet model names: a composition valid for the particles is valid at such a wall.
+TEST(WetWalls, NonWettableWallChecksAnyCompositionAsDry) {
+  testing::TempFile sphere("one.csv", "x,y,z,radius,vx,vy,vz\n0,0,0.0012,0.001,0,0,-0.2\n");
+  const std::string path = (sphere.dir() / "drop.toml").string();
+  std::ofstream(path) << drop_on_floor("davis-og\"\ntangential = \"lubrication",
+                                       "wettable = false");
+  const ScenarioSpec spec = load_scenario(path);
+  const FlowSimulation sim = make_flow_simulation(spec, true);
+  EXPECT_NO_THROW((void)scenario_time_step(spec, sim.particles()));
+}
+
 }  // namespace
 }  // namespace pendular

@@ -110,6 +110,10 @@ class HistoryLayout {
     }
     return size + (flags ? 1 : 0);
   }
+  /// Whether every field of `other` is one of this layout's.
+  [[nodiscard]] constexpr bool contains(const HistoryLayout& other) const noexcept {
+    return (other.bits_ & ~bits_) == 0;
+  }
   /// Two fields of the layout that share storage (the capillary cache and the rebound margin):
   /// a composition of parts must never keep both.
   [[nodiscard]] constexpr bool shares_storage() const noexcept {

@@ -236,7 +236,7 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
                     "reads formats {} and {})",
                     name, version, fixed_history_version, format_version));
   }
-  const HistoryLayout layout = history_layout();
+  HistoryLayout layout = history_layout();  // then the file's: how its pairs are packed
   if (version == format_version) {
     const std::string written = r.text();
     std::string unknown;
@@ -246,12 +246,15 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
           "{}: error: checkpoint's pair history has a field this build does not know: \"{}\"", name,
           unknown));
     }
-    if (*file_layout != layout.packed()) {
+    // A field the model does not keep would be dropped (a bridge's liquid lost, a rebound
+    // forgotten); one it keeps that the file lacks starts empty (liquid added to a dry bed).
+    if (!layout.packed().contains(*file_layout)) {
       throw InputError(fmt::format(
-          "{}: error: checkpoint's pair history holds [{}], but the model keeps [{}]: restart with "
-          "the model (and parts) that wrote it",
+          "{}: error: checkpoint's pair history holds [{}], but the model keeps only [{}]: "
+          "restart with the model (and parts) that wrote it",
           name, written, layout.names()));
     }
+    layout = *file_layout;
   }
   std::string tag = r.text();
   const auto time = r.value<double>();

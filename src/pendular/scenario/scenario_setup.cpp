@@ -133,6 +133,9 @@ ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStor
     if (!w.wettable) {  // the liquid never acts there: only the solid contact's limits
       ModelSelection dry = spec.models;
       dry.pair_model = "dry";
+      // The dry preset's own parts: a slot chosen for the wet model would make another
+      // composition (and tangential lubrication without a normal one is refused).
+      dry.lubrication = dry.rebound = dry.bridge_volume = dry.capillary = dry.tangential = "";
       wall_pair.set_models(dry);
     }
     for (TimeStepLimit& limit : time_step_report(wall_pair).limits) {
