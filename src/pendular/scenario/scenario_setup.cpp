@@ -136,6 +136,7 @@ ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStor
       // The dry preset's own parts: a slot chosen for the wet model would make another
       // composition (and tangential lubrication without a normal one is refused).
       dry.lubrication = dry.rebound = dry.bridge_volume = dry.capillary = dry.tangential = "";
+      dry.nase.capillary_law = CapillaryLaw::model_default;
       wall_pair.set_models(dry);
     }
     for (TimeStepLimit& limit : time_step_report(wall_pair).limits) {
