@@ -84,7 +84,7 @@ std::optional<HistoryLayout> HistoryLayout::parse(std::string_view text, std::st
 
 void pack_history(const HistoryLayout& layout, const PairState& s,
                   std::span<std::byte> out) noexcept {
-  PairState& state = const_cast<PairState&>(s);  // read through the same accessors as unpack
+  auto& state = const_cast<PairState&>(s);  // read through the same accessors as unpack
   std::uint8_t flags = 0;
   unsigned flag_bit = 0;
   bool any_flag = false;
