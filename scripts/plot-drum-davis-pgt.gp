@@ -12,4 +12,4 @@ set xrange [-0.001:0.022]
 set yrange [0:45]
 set title 'Rotating drum R = 15 mm, 194 beads d = 2 mm, 3 rad/s: mean over 0.24-0.4 s, bars +- std over time'
 plot washino using ($1-0.00015):2:3 skip 1 with yerrorbars pt 7 ps 1.3 lw 1.5 lc rgb '#0072B2' title 'washino (dt 8e-6 s)', \
-     davis using ($1+0.00015):2:3 skip 1 with yerrorbars pt 5 ps 1.3 lw 1.5 lc rgb '#D55E00' title 'davis-pgt + rabinovich, washino bridge (dt 4e-7 s)'
+     davis using ($1+0.00015):2:3 skip 1 with yerrorbars pt 5 ps 1.3 lw 1.5 lc rgb '#D55E00' title 'davis-pgt + rabinovich, washino bridge (dt 1.7e-7 s)'
