@@ -129,6 +129,24 @@ TEST(CliRun, RestartReproducesTheUninterruptedRunByteForByte) {
   EXPECT_NE(changed.output.find("different physics"), std::string::npos) << changed.output;
 }
 
+// A checkpoint of format 3 (every pair in a fixed record, written by the build before the pair
+// histories were declared by the parts; tests/data/format3-checkpoint, after 200 of 400 steps)
+// still loads: the restart writes what the uninterrupted run of this build writes, byte for byte.
+TEST(CliRun, RestartFromAFormat3CheckpointReproducesTheRun) {
+  const std::filesystem::path data = PENDULAR_SOURCE_DIR "/tests/data/format3-checkpoint";
+  TempFile scenario("bed.toml", slurp(data / "bed.toml"));
+  const auto straight = scenario.dir() / "straight";
+  const auto resumed = scenario.dir() / "resumed";
+  std::filesystem::copy(data / "output", resumed);
+  ASSERT_EQ(run_pendular(fmt_args(scenario.path(), straight)).exit_code, 0);
+  const auto restart = run_pendular(fmt_args(scenario.path(), resumed) + " --restart");
+  ASSERT_EQ(restart.exit_code, 0) << restart.output;
+  EXPECT_EQ(slurp(straight / "checkpoint.bin"), slurp(resumed / "checkpoint.bin"));
+  EXPECT_EQ(slurp(straight / "series.csv"), slurp(resumed / "series.csv"));
+  EXPECT_EQ(slurp(straight / "particles_0000000400.vtp"),
+            slurp(resumed / "particles_0000000400.vtp"));
+}
+
 TEST(CliRun, ShippedScenariosPassCheckAndRunBriefly) {
   std::size_t found = 0;
   for (const auto& entry :

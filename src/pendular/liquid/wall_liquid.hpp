@@ -10,7 +10,6 @@
 // walls is conserved.
 #include "pendular/contact/pair_geometry.hpp"
 #include "pendular/contact/pair_response.hpp"
-#include "pendular/core/constants.hpp"
 #include "pendular/liquid/composed_model.hpp"
 
 namespace pendular {
@@ -21,22 +20,6 @@ inline void set_wall_pair_radii(PairGeometry& g, double radius, double mass) noe
   g.radius_j = 2.0 * radius;
   g.effective_radius = radius;
   g.effective_mass = mass;
-}
-
-/// The wall film's cap pi r^2 delta_w: the limit r_j -> infinity of the Easo cap
-/// 1/2 V_L,j [1 - sqrt(1 - r_i^2/(r_i + r_j)^2)] with V_L,j = 4 pi r_j^2 delta_w.
-inline double wall_cap_volume(double radius, double wall_film_thickness) noexcept {
-  return pi * radius * radius * wall_film_thickness;
-}
-
-/// Gives a wall bridge back: each side gets what it gave (the proportional pair rule would give
-/// everything to the infinite wall).
-inline void return_wall_bridge(WallLiquidState& s, WallLiquid& l) noexcept {
-  l.film += s.particle_share;
-  l.taken_from_wall -= s.pair.bridge_volume - s.particle_share;
-  s.pair.bridge_formed = false;
-  set_bridge_volume(s.pair, 0.0);
-  s.particle_share = 0.0;
 }
 
 /// Largest gap (m) at which a wall link of this model can exist; beyond it the caller skips the
