@@ -43,7 +43,7 @@ TEST(PairHistory, PackedPairUnpacksToTheSameFields) {
       std::vector<std::byte> bytes(layout.packed_size());
       pack_history(layout, s, bytes);
       const PairState back = unpack_history(layout, bytes);
-      const PairState empty;
+      const PairState empty{};
       const auto same = [&](HistoryField f, auto member) {
         EXPECT_EQ(back.*member, layout.has(f) ? s.*member : empty.*member)
             << name << " " << info(f).name;
