@@ -14,8 +14,7 @@
 
 #include "pendular/contact/pair_geometry.hpp"
 #include "pendular/core/constants.hpp"
-#include "pendular/core/pair_history.hpp"
-#include "pendular/liquid/parts/part.hpp"
+#include "pendular/liquid/parts/capillary_held_in_overlap.hpp"
 
 namespace pendular {
 
@@ -31,31 +30,14 @@ inline double mikami_capillary_force(double gap, double effective_radius, double
   return -pi * r * surface_tension * (std::exp(a * h / r + b) + c);
 }
 
-struct MikamiCapillary {
+struct MikamiCapillary : CapillaryHeldInOverlap<MikamiCapillary> {
   static constexpr std::string_view name = "mikami";
   static constexpr std::string_view summary =
       "Mikami, Kamiya & Horio 1998 regression, Derjaguin R = 2 r_eff";
-  /// The pair history it keeps (core/pair_history.hpp).
-  static constexpr std::array history{HistoryField::capillary_overlap_term,
-                                      HistoryField::capillary_term_cached};
-  static constexpr std::array<PartParameter, 0> parameters{};
 
-  LiquidProperties liquid;
-
-  void configure(const PartSource& s) noexcept { liquid = s.liquid; }
-  [[nodiscard]] static constexpr bool present() noexcept { return true; }
   [[nodiscard]] double force(const PairGeometry& g, double bridge_volume) const noexcept {
     return mikami_capillary_force(g.gap, g.effective_radius, bridge_volume, liquid.surface_tension,
                                   liquid.contact_angle);
-  }
-  [[nodiscard]] double overlap_term(const PairGeometry& g, double bridge_volume) const noexcept {
-    PairGeometry at_contact = g;
-    at_contact.gap = 0.0;
-    return force(at_contact, bridge_volume);
-  }
-  [[nodiscard]] double force_in_overlap(const PairGeometry& /*g*/,
-                                        double overlap_term) const noexcept {
-    return overlap_term;
   }
 };
 
