@@ -27,7 +27,6 @@ struct NaseLaneConstants {
   V inverse_min_separation_ratio;  ///< 1 / S_min
   V floor_shape;                   ///< the tangential damping's shape at the floor
   V surface_tension;
-  V cos_contact_angle;
   V min_active_volume;
   ContactAngleLanes angle;  ///< Rabinovich's filling term
   bool capillary = true;
@@ -47,7 +46,6 @@ PENDULAR_LANES_INLINE NaseLaneConstants nase_lane_constants(const Model& model) 
   c.inverse_min_separation_ratio = broadcast(model.inverse_min_separation_ratio());
   c.floor_shape = broadcast(model.floor_tangential_shape());
   c.surface_tension = broadcast(p.liquid.surface_tension);
-  c.cos_contact_angle = broadcast(model.cos_contact_angle());
   c.min_active_volume = broadcast(min_active_bridge_volume);
   c.angle = {broadcast(model.cos_contact_angle()), broadcast(model.sin_contact_angle()),
              model.cos_contact_angle(), model.sin_contact_angle()};
@@ -168,7 +166,7 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
       V value = gather(a.state_values, s.slot + first, &PairStateValues::capillary_overlap_term);
       if (c.rabinovich) {
         const V scale = rabinovich_scale(effective_radius, c.surface_tension);
-        value = rabinovich_capillary_in_overlap(scale, c.cos_contact_angle, gap, value);
+        value = rabinovich_capillary_in_overlap(scale, c.angle.cos, gap, value);
         if (law_lanes != 0) {
           value = pick(
               mask_of(law_lanes), value,
