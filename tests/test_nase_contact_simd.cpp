@@ -1,11 +1,13 @@
 // The vectorised easo/washino kernel against the scalar pair loop it replaces: forces, torques,
 // films and every pair state equal bit for bit over several evaluations of a wet random packing
 // in which bridges form, rupture, stay in contact and apart, carry too little liquid to act and
-// run particles short of liquid, for each capillary law, with the capillary force off, on one and
-// two threads and for both instruction sets where the processor has them; and a whole
+// run particles short of liquid, for each capillary law, with the capillary force off, for
+// compositions of the presets' parts (tangential lubrication off, another bridge or law), on one
+// and two threads and for both instruction sets where the processor has them; and a whole
 // `pendular run` of the wet bed example gives the same files with the kernel and without.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 #include <sstream>
 #include <string>
@@ -15,6 +17,7 @@
 #include "pendular/force/nase_contact_simd.hpp"
 #include "pendular/neighbor/domain.hpp"
 #include "pendular/neighbor/list_pair_loop.hpp"
+#include "pendular/setup/model_setup.hpp"
 #include "simd_test_support.hpp"
 #include "test_support.hpp"
 
@@ -157,6 +160,9 @@ NaseParameters parameters(CapillaryLaw law, bool capillary = true, double contac
   p.capillary = capillary;
   p.capillary_law = law;
   p.bridge_volume_fraction = 0.4;  // washino: three new bridges take more than a film holds
+  // The viscous floor S_min r_eff at ~10 um: most bridges apart lie beyond it (the Nase force's
+  // division, the tangential damping's logarithm), the closer ones and every contact at it.
+  p.min_separation_ratio = 0.04;
   return p;
 }
 
@@ -211,6 +217,37 @@ TEST(NaseContactSimd, EveryCapillaryLawEqualsTheScalarLoop) {
     expect_kernels_match_scalar_loop(EasoModel{parameters(law)}, 1);
     expect_kernels_match_scalar_loop(WashinoModel{parameters(law)}, 1);
   }
+}
+
+/// The composition of `parts` (lubrication, rebound, bridge, capillary, tangential) with the
+/// packing's liquid, as a config builds it.
+CustomModel custom_model(const std::array<const char*, 5>& parts) {
+  ModelSelection s;
+  s.pair_model = "washino";
+  s.nase = parameters(CapillaryLaw::model_default);
+  s.lubrication = parts[0];
+  s.rebound = parts[1];
+  s.bridge_volume = parts[2];
+  s.capillary = parts[3];
+  s.tangential = parts[4];
+  return std::get<CustomModel>(make_pair_model(s));
+}
+
+TEST(NaseContactSimd, CompositionsOfThePresetsPartsEqualTheScalarLoop) {
+  for (const auto& parts : {std::array{"nase", "contact", "washino", "rabinovich", "none"},
+                            std::array{"nase", "contact", "easo", "mikami", "none"},
+                            std::array{"nase", "contact", "washino", "none", "none"}}) {
+    SCOPED_TRACE(std::string{parts[2]} + "+" + parts[3] + "+" + parts[4]);
+    const CustomModel model = custom_model(parts);
+    ASSERT_TRUE(nase_kernel_takes(model));  // else both runs would take the scalar loop
+    expect_kernels_match_scalar_loop(model, 1);
+  }
+  expect_kernels_match_scalar_loop(custom_model({"nase", "contact", "washino", "soulie", "none"}),
+                                   2);
+  // The kernel knows only the presets' lubrication and rebound.
+  EXPECT_FALSE(nase_kernel_takes(custom_model({"davis", "contact", "washino", "soulie", "none"})));
+  EXPECT_FALSE(
+      nase_kernel_takes(custom_model({"nase", "glass-transition", "washino", "soulie", "none"})));
 }
 
 TEST(NaseContactSimd, WithoutCapillaryForceEqualsTheScalarLoop) {

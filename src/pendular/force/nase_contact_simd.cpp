@@ -2,22 +2,84 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <type_traits>
+#include <variant>
 
 #include "pendular/contact/contact_laws.hpp"
 #include "pendular/contact/hertz.hpp"
 #include "pendular/force/list_pair_evaluation.hpp"
 #include "pendular/liquid/liquid_laws.hpp"
+#include "pendular/liquid/parts/registry.hpp"
 
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
 
 namespace pendular {
+
+namespace {
+
+/// The part a slot holds: the slot itself (a preset) or its choice (a CustomModel, which
+/// nase_kernel_takes has checked).
+template <class Part, class Slot>
+const Part& part_in(const Slot& slot) noexcept {
+  if constexpr (std::is_same_v<Slot, Part>) {
+    return slot;
+  } else {
+    return *std::get_if<Part>(&slot);
+  }
+}
+
+template <class Part, class Slot>
+bool holds(const Slot& slot) noexcept {
+  if constexpr (std::is_same_v<Slot, Part>) {
+    return true;
+  } else if constexpr (is_choice<Slot>) {
+    return std::holds_alternative<Part>(slot);
+  } else {
+    return false;
+  }
+}
+
+template <class Model>
+NaseKernelParameters kernel_parameters(const Model& model) noexcept {
+  NaseKernelParameters p;
+  const auto& lubrication = part_in<NaseLubrication>(model.lubrication);
+  p.liquid = model.liquid;
+  p.min_separation_ratio = lubrication.min_separation_ratio;
+  p.inverse_min_separation_ratio = lubrication.inverse_min_separation_ratio();
+  with_part(model.bridge, [&p](const auto& bridge) {
+    if constexpr (requires { bridge.rupture; }) {
+      p.max_separation_ratio = bridge.rupture.max_separation_ratio;
+    }
+    if constexpr (requires { bridge.bridge_volume_fraction; }) {
+      p.bridge_volume_fraction = bridge.bridge_volume_fraction;
+    }
+    p.forms_on_approach = !bridge.forms_at_contact();
+  });
+  p.tangential = holds<TangentialLubrication>(model.tangential);
+  if (p.tangential) {
+    p.floor_tangential_shape = part_in<TangentialLubrication>(model.tangential).floor_shape();
+  }
+  // The presets' and the capillary parts' own expressions (NaseBridgeModel).
+  p.cos_contact_angle = std::cos(model.liquid.contact_angle);
+  p.sin_contact_angle = std::sin(model.liquid.contact_angle);
+  p.capillary = !holds<NoCapillary>(model.capillary);
+  p.rabinovich = holds<RabinovichCapillary>(model.capillary);
+  return p;
+}
+
+}  // namespace
+
+bool nase_kernel_takes(const CustomModel& model) noexcept {
+  return holds<NaseLubrication>(model.lubrication) && holds<ContactRebound>(model.rebound) &&
+         (holds<EasoBridge>(model.bridge) || holds<WashinoBridge>(model.bridge));
+}
 
 #if defined(__x86_64__)
 
@@ -31,10 +93,11 @@ namespace {
 template <class Model>
 void accumulate(const Model& model, const WetContactArrays& a, std::size_t begin,
                 std::size_t end) noexcept {
+  const NaseKernelParameters parameters = kernel_parameters(model);
   if (dry_contact_simd() == DryContactSimd::avx512) {
-    avx512_lanes::accumulate_nase_pairs(model, a, begin, end);
+    avx512_lanes::accumulate_nase_pairs(model, parameters, a, begin, end);
   } else {
-    avx2_lanes::accumulate_nase_pairs(model, a, begin, end);
+    avx2_lanes::accumulate_nase_pairs(model, parameters, a, begin, end);
   }
 }
 
@@ -48,6 +111,10 @@ void accumulate_nase_hertz_pairs_simd(const WashinoModel& model, const WetContac
                                       std::size_t begin, std::size_t end) noexcept {
   accumulate(model, a, begin, end);
 }
+void accumulate_nase_hertz_pairs_simd(const CustomModel& model, const WetContactArrays& a,
+                                      std::size_t begin, std::size_t end) noexcept {
+  accumulate(model, a, begin, end);
+}
 
 #else
 
@@ -57,6 +124,10 @@ void accumulate_nase_hertz_pairs_simd(const EasoModel&, const WetContactArrays&,
   std::abort();
 }
 void accumulate_nase_hertz_pairs_simd(const WashinoModel&, const WetContactArrays&, std::size_t,
+                                      std::size_t) noexcept {
+  std::abort();
+}
+void accumulate_nase_hertz_pairs_simd(const CustomModel&, const WetContactArrays&, std::size_t,
                                       std::size_t) noexcept {
   std::abort();
 }

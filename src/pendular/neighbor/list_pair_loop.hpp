@@ -230,11 +230,14 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
   // processor has them; they give the same bits as the loop below (force/dry_contact_simd.hpp,
   // force/nase_contact_simd.hpp).
   bool vectorised = false;
-  constexpr bool nase_model =
-      std::is_same_v<Model, EasoModel> || std::is_same_v<Model, WashinoModel>;
+  constexpr bool nase_model = std::is_same_v<Model, EasoModel> ||
+                              std::is_same_v<Model, WashinoModel> ||
+                              std::is_same_v<Model, CustomModel>;
   if constexpr ((std::is_same_v<Model, DryModel> || nase_model) &&
                 std::is_same_v<Law, HertzContact>) {
     vectorised = dry_contact_simd_available();
+    if constexpr (std::is_same_v<Model, CustomModel>)
+      vectorised = vectorised && nase_kernel_takes(model);
   }
 
 #pragma omp parallel num_threads(team)

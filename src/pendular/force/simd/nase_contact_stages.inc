@@ -1,8 +1,8 @@
-// The easo/washino kernel's stages (NaseBridgeModel with the Hertz law, Mindlin friction and
-// rolling resistance), written in the lane operations of lane_ops_avx2.inc or lane_ops_avx512.inc
-// and on the staged geometry of pair_stages.inc, which the includer has included just before,
-// inside the same namespace. PENDULAR_LANES_INLINE and PENDULAR_LANES_TARGET carry that
-// instruction set's target attribute.
+// The easo/washino kernel's stages (their parts, with tangential lubrication or none, with the
+// Hertz law, Mindlin friction and rolling resistance), written in the lane operations of
+// lane_ops_avx2.inc or lane_ops_avx512.inc and on the staged geometry of pair_stages.inc, which the
+// includer has included just before, inside the same namespace. PENDULAR_LANES_INLINE and
+// PENDULAR_LANES_TARGET carry that instruction set's target attribute.
 //
 // The lanes take the common path of a wet bed: a pair without history out of range (skipped),
 // and a bridge that neither forms nor ruptures in this step (add_bridge_forces, the Hertz
@@ -30,12 +30,12 @@ struct NaseLaneConstants {
   V min_active_volume;
   ContactAngleLanes angle;  ///< Rabinovich's filling term
   bool capillary = true;
-  bool rabinovich = false;  ///< Rabinovich's overlap branch, else the cached gap-0 force
+  bool rabinovich = false;         ///< Rabinovich's overlap branch, else the cached gap-0 force
+  bool forms_on_approach = false;  ///< washino's bridge: within the rupture distance
+  bool tangential = true;          ///< tangential lubrication, else none
 };
 
-template <class Model>
-PENDULAR_LANES_INLINE NaseLaneConstants nase_lane_constants(const Model& model) {
-  const NaseParameters& p = model.params();
+PENDULAR_LANES_INLINE NaseLaneConstants nase_lane_constants(const NaseKernelParameters& p) {
   const double s = 1.0 + 0.5 * p.liquid.contact_angle;
   NaseLaneConstants c;
   c.min_separation_ratio = broadcast(p.min_separation_ratio);
@@ -43,14 +43,16 @@ PENDULAR_LANES_INLINE NaseLaneConstants nase_lane_constants(const Model& model) 
   c.rupture_cube_scale = broadcast(s * s * s);
   c.bridge_volume_fraction = broadcast(p.bridge_volume_fraction);
   c.six_pi_viscosity = broadcast(6.0 * pi * p.liquid.viscosity);
-  c.inverse_min_separation_ratio = broadcast(model.inverse_min_separation_ratio());
-  c.floor_shape = broadcast(model.floor_tangential_shape());
+  c.inverse_min_separation_ratio = broadcast(p.inverse_min_separation_ratio);
+  c.floor_shape = broadcast(p.floor_tangential_shape);
   c.surface_tension = broadcast(p.liquid.surface_tension);
   c.min_active_volume = broadcast(min_active_bridge_volume);
-  c.angle = {broadcast(model.cos_contact_angle()), broadcast(model.sin_contact_angle()),
-             model.cos_contact_angle(), model.sin_contact_angle()};
+  c.angle = {broadcast(p.cos_contact_angle), broadcast(p.sin_contact_angle), p.cos_contact_angle,
+             p.sin_contact_angle};
   c.capillary = p.capillary;
-  c.rabinovich = model.capillary_law() == CapillaryLaw::rabinovich;
+  c.rabinovich = p.rabinovich;
+  c.forms_on_approach = p.forms_on_approach;
+  c.tangential = p.tangential;
   return c;
 }
 
@@ -122,7 +124,7 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
   // bed hold a bridge), so washino gathers the films only then.
   const int real = (1 << count) - 1;
   int in_range = touching;
-  if constexpr (std::is_same_v<Model, WashinoModel>) {
+  if (c.forms_on_approach) {
     if ((real & ~active) != 0) {
       const V share_i = mul(c.bridge_volume_fraction, gather(w.film, s.i + first));
       const V share_j = mul(c.bridge_volume_fraction, gather(w.film, s.j + first));
@@ -200,11 +202,12 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
     if (shape_lanes != 0) {  // none in a bed whose every bridge is below the floor
       for (std::size_t l = 0; l < lanes; ++l) {
         if (((shape_lanes >> l) & 1) != 0)
-          shape_of[l] = Model::tangential_shape(radius_of[l], gap_of[l]);
+          shape_of[l] = TangentialLubrication::shape(radius_of[l], gap_of[l]);
       }
     }
+    // Without tangential lubrication the response's tangential force is +0.
     const V3 viscous_tangential = both(
-        acts,
+        c.tangential ? acts : mask_of(0),
         tangential_viscous_force(c.six_pi_viscosity, effective_radius, load(shape_of), sliding));
 
     // The solid contact adds the Mindlin force to the response's (viscous) tangential force;
@@ -259,10 +262,12 @@ PENDULAR_LANES_INLINE void nase_force_lanes(const Model& model, const NaseLaneCo
 
 /// The forces of list pairs [begin, end), in blocks: filter, geometry, model.
 template <class Model>
-PENDULAR_LANES_TARGET void accumulate_nase_pairs(const Model& model, const WetContactArrays& w,
-                                                 std::size_t begin, std::size_t end) noexcept {
+PENDULAR_LANES_TARGET void accumulate_nase_pairs(const Model& model,
+                                                 const NaseKernelParameters& parameters,
+                                                 const WetContactArrays& w, std::size_t begin,
+                                                 std::size_t end) noexcept {
   const DryContactArrays& a = w.contact;
-  const NaseLaneConstants constants = nase_lane_constants(model);
+  const NaseLaneConstants constants = nase_lane_constants(parameters);
   LaneMaterial uniform_material;
   const bool uniform = a.material_count == 1;
   if (uniform) uniform_material = lane_material(a.materials);
