@@ -112,6 +112,7 @@ pendular_room_library(pendular_scenario
   SOURCES
     pendular/scenario/scenario_spec.cpp
     pendular/scenario/scenario_setup.cpp
+    pendular/scenario/run_guard.cpp
     pendular/scenario/scenario_run.cpp
     pendular/scenario/analysis.cpp
     pendular/scenario/analysis_table.cpp

@@ -147,6 +147,57 @@ TEST(CliRun, RestartFromAFormat3CheckpointReproducesTheRun) {
             slurp(resumed / "particles_0000000400.vtp"));
 }
 
+TEST(CliRun, ARunThatBlowsUpStopsWithExitOneEvenWithForce) {
+  // A step 500x the limit: without the guard the run wrote NaN-free but absurd states (speeds of
+  // 1e9 m/s) and exited 0.
+  TempFile scenario("bed.toml", small_bed("dry"));
+  const auto out = scenario.dir() / "out";
+  const auto r = run_pendular(fmt_args(scenario.path(), out) +
+                              " --force --set simulation.time_step=1e-3 --set simulation.steps=50");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the run blew up at step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("m/s, faster than the"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
+  // The series holds only rows of states that passed: every speed below the bound.
+  std::istringstream series(slurp(out / "series.csv"));
+  std::string line;
+  std::getline(series, line);
+  std::size_t rows = 0;
+  while (std::getline(series, line)) {
+    ++rows;
+    EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+  }
+  EXPECT_GT(rows, 0u);
+}
+
+TEST(CliRun, AParticleFallingOutOfAClosedFaceStopsTheRun) {
+  TempFile scenario("fall.toml", R"(name = "fall"
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [0.01, 0.01, 0.01]
+periodic = [true, true, false]
+[model]
+name = "dry"
+[simulation]
+time_step = 5e-6
+duration = 1.0
+[output]
+progress = false
+vtk_interval = 0.0
+[[insert]]
+method = "lattice"
+lo = [0.0, 0.0, 0.005]
+hi = [0.01, 0.01, 0.01]
+radius = 0.0005
+count = 10
+)");
+  const auto r = run_pendular(fmt_args(scenario.path(), scenario.dir() / "out"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("outside the domain along z: it left through a closed face"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(CliRun, ShippedScenariosPassCheckAndRunBriefly) {
   std::size_t found = 0;
   for (const auto& entry :

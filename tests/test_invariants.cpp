@@ -117,5 +117,16 @@ TEST(Invariants, CollideCheckFlagRunsClean) {
   }
 }
 
+TEST(Invariants, CollideCheckFailsACollisionThatGainsEnergy) {
+  // A fixed step 35x the limit makes the dry contact give e = 3.7: with --check the point fails
+  // (exit 1) instead of reporting a rebound.
+  const auto r = testing::run_pendular(
+      "collide --check --force --set run.time_step=1e-4 --set run.adaptive_time_step=false");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("gained energy: e = 3.69"), std::string::npos) << r.output;
+  // The same collision at the checked step passes.
+  EXPECT_EQ(testing::run_pendular("collide --check").exit_code, 0);
+}
+
 }  // namespace
 }  // namespace pendular

@@ -21,6 +21,9 @@ namespace {
 // The start gap lies this far outside the model's force range, so that the striker arrives with
 // its nominal speed and the film-touch instant is resolved.
 constexpr double start_margin = 1e-5;  // m
+/// e above 1 by more than this fails `--check`: an elastic (e_dry = 1) collision's integration
+/// error stays below 1e-8 at the time steps the check accepts.
+constexpr double passive_restitution_slack = 1e-6;
 
 struct Setup {
   MaterialPairTable materials;
@@ -281,6 +284,18 @@ CollisionResult run_collision(const CollisionSpec& spec,
     result.v2_final = cm;
   }
   result.restitution = (result.v2_final - result.v1_final) / result.v1_initial;
+  // No model here gives a passive collision energy: a rebound faster than the impact is the
+  // integration's error (a time step too long for the contact), never physics.
+  if (monitor && result.restitution > 1.0 + passive_restitution_slack) {
+    throw RuntimeFailure(fmt::format(
+        "the collision gained energy: e = {:.6g} > 1 at St = {:.4g}, which no passive pair model "
+        "gives; the time step ({:.3g} s) is too long for the contact (run.adaptive_time_step = "
+        "true, or without --force to get the time-step check's limit)",
+        result.restitution,
+        stokes_number(s.effective_mass, spec.impact_speed, spec.nase.liquid.viscosity,
+                      s.effective_radius),
+        spec.time_step));
+  }
   if (std::visit([](const auto& m) { return m.traits() != CompositionTraits{}; }, s.model)) {
     const LiquidProperties& liquid = spec.nase.liquid;
     result.stokes =

@@ -14,6 +14,7 @@
 #include "pendular/io/plot_support.hpp"
 #include "pendular/io/vtk_output.hpp"
 #include "pendular/scenario/analysis_table.hpp"
+#include "pendular/scenario/run_guard.hpp"
 #include "pendular/scenario/scenario_setup.hpp"
 
 namespace pendular {
@@ -180,6 +181,18 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   summary.first_step = sim.step_count();
   const std::uint64_t total = spec.steps;
 
+  // Always on: a blow-up stops the run before it writes a NaN frame or a wrong summary; the
+  // tables keep every row written so far (all from states that passed).
+  const RunGuard guard(spec, sim);
+  const auto check_state = [&] {
+    try {
+      guard.check(sim);
+    } catch (const RuntimeFailure&) {
+      if (series_every > 0) write_file_atomically(series_file, std::string{series_header} + series);
+      if (analysis_every > 0) write_file_atomically(analysis_file, analysis_csv(analysis_rows));
+      throw;
+    }
+  };
   auto output_seconds = Clock::duration::zero();
   // An interrupted run writes what an uninterrupted one would have written at this step plus
   // the checkpoint, so that its restart reproduces the uninterrupted outputs exactly.
@@ -190,20 +203,22 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     const bool end = point == OutputPoint::end_of_run;
     const bool stop = point != OutputPoint::regular;
     const bool on_series = series_every > 0 && (step % series_every == 0 || end);
+    const bool on_frame = vtk_every > 0 && (step % vtk_every == 0 || end);
+    const bool on_checkpoint =
+        stop || (checkpoint_every > 0 && step % checkpoint_every == 0 && step > 0);
+    const bool on_analysis = analysis_every > 0 && (step % analysis_every == 0 || end);
+    if (on_series || on_frame || on_checkpoint || on_analysis) check_state();
     if (on_series) series += series_row(sim.time(), sim.statistics());
-    if (vtk_every > 0 && (step % vtk_every == 0 || end)) {
+    if (on_frame) {
       const std::string name = fmt::format("particles_{:010}.vtp", step);
       write_frame(sim, dir / name);
       pvd.add(sim.time(), name);
     }
-    const bool on_checkpoint =
-        stop || (checkpoint_every > 0 && step % checkpoint_every == 0 && step > 0);
     // The tables are rewritten with each checkpoint (and at the end), not with every row: a
     // restart re-reads them up to its checkpoint, so no row is lost, and writing them per row
     // would make a long run's output cost quadratic in its length.
     if (on_checkpoint && series_every > 0)
       write_file_atomically(series_file, std::string{series_header} + series);
-    const bool on_analysis = analysis_every > 0 && (step % analysis_every == 0 || end);
     if (on_analysis) append_sample(analysis_rows, sim.time(), analysis->sample(sim));
     if (on_checkpoint && analysis_every > 0)
       write_file_atomically(analysis_file, analysis_csv(analysis_rows));
@@ -218,6 +233,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     const auto start = Clock::now();
     sim.step();
     loop_time += Clock::now() - start;
+    if (sim.step_count() % RunGuard::every == 0) check_state();
     const bool interrupted = options.interrupt != nullptr && options.interrupt->load();
     const bool end = sim.step_count() == total;
     write_outputs(end           ? OutputPoint::end_of_run
