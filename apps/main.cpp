@@ -26,6 +26,14 @@ int run(int argc, char** argv) {
       {"synth-tracks", pendular::cli::add_synth_tracks(app)},
       {"run", pendular::cli::add_run(app)},
   };
+  // CLI11 reports an unknown first word as a missing subcommand; name it and the valid ones.
+  if (argc > 1 && argv[1][0] != '-' && commands.count(argv[1]) == 0) {
+    std::string valid;
+    for (const auto& entry : commands) valid += (valid.empty() ? "" : ", ") + entry.first;
+    std::cerr << fmt::format("error: unknown command '{}'; the commands are {} (pendular --help)\n",
+                             pendular::printable(argv[1], 80), valid);
+    return static_cast<int>(ExitCode::input_error);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

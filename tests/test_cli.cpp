@@ -83,6 +83,14 @@ TEST(Cli, TooLargeTimeStepIsRefusedWithTheLimit) {
   EXPECT_NE(r.output.find("use run.time_step <="), std::string::npos) << r.output;
 }
 
+TEST(Cli, AnUnknownCommandIsNamedWithTheValidOnes) {
+  const auto r = run_pendular("nosuch");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("error: unknown command 'nosuch'; the commands are analyze, check"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(Cli, CheckPrintsTheEffectiveConfig) {
   const auto r = run_pendular("check --set sphere1.speed=0.3");
   EXPECT_EQ(r.exit_code, 0) << r.output;
