@@ -24,32 +24,10 @@ namespace pendular {
 
 namespace {
 
-/// The part a slot holds: the slot itself (a preset) or its choice (a CustomModel, which
-/// nase_kernel_takes has checked).
-template <class Part, class Slot>
-const Part& part_in(const Slot& slot) noexcept {
-  if constexpr (std::is_same_v<Slot, Part>) {
-    return slot;
-  } else {
-    return *std::get_if<Part>(&slot);
-  }
-}
-
-template <class Part, class Slot>
-bool holds(const Slot& slot) noexcept {
-  if constexpr (std::is_same_v<Slot, Part>) {
-    return true;
-  } else if constexpr (is_choice<Slot>) {
-    return std::holds_alternative<Part>(slot);
-  } else {
-    return false;
-  }
-}
-
 template <class Model>
 NaseKernelParameters kernel_parameters(const Model& model) noexcept {
   NaseKernelParameters p;
-  const auto& lubrication = part_in<NaseLubrication>(model.lubrication);
+  const auto& lubrication = part_held<NaseLubrication>(model.lubrication);
   p.liquid = model.liquid;
   p.min_separation_ratio = lubrication.min_separation_ratio;
   p.inverse_min_separation_ratio = lubrication.inverse_min_separation_ratio();
@@ -62,23 +40,24 @@ NaseKernelParameters kernel_parameters(const Model& model) noexcept {
     }
     p.forms_on_approach = !bridge.forms_at_contact();
   });
-  p.tangential = holds<TangentialLubrication>(model.tangential);
+  p.tangential = slot_holds<TangentialLubrication>(model.tangential);
   if (p.tangential) {
-    p.floor_tangential_shape = part_in<TangentialLubrication>(model.tangential).floor_shape();
+    p.floor_tangential_shape = part_held<TangentialLubrication>(model.tangential).floor_shape();
   }
-  // The presets' and the capillary parts' own expressions (NaseBridgeModel).
+  // The capillary parts' own expressions.
   p.cos_contact_angle = std::cos(model.liquid.contact_angle);
   p.sin_contact_angle = std::sin(model.liquid.contact_angle);
-  p.capillary = !holds<NoCapillary>(model.capillary);
-  p.rabinovich = holds<RabinovichCapillary>(model.capillary);
+  p.capillary = !slot_holds<NoCapillary>(model.capillary);
+  p.rabinovich = slot_holds<RabinovichCapillary>(model.capillary);
   return p;
 }
 
 }  // namespace
 
 bool nase_kernel_takes(const CustomModel& model) noexcept {
-  return holds<NaseLubrication>(model.lubrication) && holds<ContactRebound>(model.rebound) &&
-         (holds<EasoBridge>(model.bridge) || holds<WashinoBridge>(model.bridge));
+  return slot_holds<NaseLubrication>(model.lubrication) &&
+         slot_holds<ContactRebound>(model.rebound) &&
+         (slot_holds<EasoBridge>(model.bridge) || slot_holds<WashinoBridge>(model.bridge));
 }
 
 #if defined(__x86_64__)

@@ -5,7 +5,6 @@
 //   washino - the same with the washino bridge (within the rupture distance, on approach too,
 //             a fraction f of each film) and Rabinovich capillary.
 // `model.capillary` / `model.capillary_law` choose another law (docs/capillary-laws.md).
-#include <cmath>
 #include <cstddef>
 #include <string_view>
 #include <utility>
@@ -57,32 +56,12 @@ class NaseBridgeModel : public ComposedModel<NaseLubrication, ContactRebound, Br
   /// The law in force: the configured one, or the model's own.
   [[nodiscard]] CapillaryLaw capillary_law() const noexcept { return params_.capillary_law; }
 
-  // The constants the vectorised kernel (nase_contact_simd.hpp) broadcasts.
-  [[nodiscard]] double floor_tangential_shape() const noexcept {
-    return this->tangential.floor_shape();
-  }
-  [[nodiscard]] double inverse_min_separation_ratio() const noexcept {
-    return this->lubrication.inverse_min_separation_ratio();
-  }
-  [[nodiscard]] double cos_contact_angle() const noexcept { return cos_contact_angle_; }
-  [[nodiscard]] double sin_contact_angle() const noexcept { return sin_contact_angle_; }
-  [[nodiscard]] double floor_gap(const PairGeometry& g) const noexcept {
-    return this->lubrication.floor_gap(g);
-  }
+  /// The tangential lubrication's damping coefficient (tests compare it with the closed form).
   [[nodiscard]] double tangential_damping(const PairGeometry& g, bool in_contact) const noexcept {
     return this->tangential.damping(g, in_contact);
   }
-  [[nodiscard]] static double tangential_shape(double effective_radius, double gap) noexcept {
-    return TangentialLubrication::shape(effective_radius, gap);
-  }
   using ComposedModel<NaseLubrication, ContactRebound, Bridge, AnyCapillary,
                       TangentialLubrication>::capillary_force;
-  /// The capillary law's volume term of the overlap branch (kept per bridge in the state).
-  [[nodiscard]] double capillary_overlap_term(const PairGeometry& g,
-                                              double bridge_volume) const noexcept {
-    return with_part(this->capillary,
-                     [&](const auto& c) { return c.overlap_term(g, bridge_volume); });
-  }
 
  private:
   static constexpr CapillaryLaw law_in_force(CapillaryLaw configured) noexcept {
@@ -97,17 +76,12 @@ class NaseBridgeModel : public ComposedModel<NaseLubrication, ContactRebound, Br
   void emplace_index(std::size_t index, std::index_sequence<I...> /*all*/) {
     (void)((I == index ? (this->capillary.template emplace<I>(), true) : false) || ...);
   }
-  void derive_constants() noexcept {
-    cos_contact_angle_ = std::cos(this->liquid.contact_angle);
-    sin_contact_angle_ = std::sin(this->liquid.contact_angle);
-  }
 
  public:
   /// Reads the parts' parameters (the capillary slot keeps its law) and mirrors them in params().
   void configure(const PartSource& source) {
     ComposedModel<NaseLubrication, ContactRebound, Bridge, AnyCapillary,
                   TangentialLubrication>::configure(source);
-    derive_constants();
     params_.liquid = source.liquid;
     params_.min_separation_ratio = this->lubrication.min_separation_ratio;
     params_.max_separation_ratio = this->bridge.rupture.max_separation_ratio;
@@ -120,8 +94,6 @@ class NaseBridgeModel : public ComposedModel<NaseLubrication, ContactRebound, Br
 
  private:
   NaseParameters params_;
-  double cos_contact_angle_ = 1.0;
-  double sin_contact_angle_ = 0.0;
 };
 
 struct EasoModel : NaseBridgeModel<EasoBridge, CapillaryLaw::soulie> {

@@ -15,13 +15,13 @@ namespace pendular {
 
 namespace {
 
-double surface_speed(const Wall& wall, double reach) {
+double surface_speed(const Wall& wall, double lever) {
   return std::visit(
-      [reach](const auto& w) {
+      [lever](const auto& w) {
         if constexpr (std::is_same_v<std::decay_t<decltype(w)>, CylinderWall>) {
-          return norm(w.velocity) + std::abs(w.angular_velocity) * std::max(w.radius, reach);
+          return norm(w.velocity) + std::abs(w.angular_velocity) * std::max(w.radius, lever);
         } else {
-          return norm(w.velocity) + norm(w.angular_velocity) * reach;
+          return norm(w.velocity) + norm(w.angular_velocity) * lever;
         }
       },
       wall.shape);

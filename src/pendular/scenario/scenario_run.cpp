@@ -183,13 +183,16 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
 
   // Always on: a blow-up stops the run before it writes a NaN frame or a wrong summary; the
   // tables keep every row written so far (all from states that passed).
+  const auto write_tables = [&] {
+    if (series_every > 0) write_file_atomically(series_file, std::string{series_header} + series);
+    if (analysis_every > 0) write_file_atomically(analysis_file, analysis_csv(analysis_rows));
+  };
   const RunGuard guard(spec, sim);
   const auto check_state = [&] {
     try {
       guard.check(sim);
     } catch (const RuntimeFailure&) {
-      if (series_every > 0) write_file_atomically(series_file, std::string{series_header} + series);
-      if (analysis_every > 0) write_file_atomically(analysis_file, analysis_csv(analysis_rows));
+      write_tables();
       throw;
     }
   };
@@ -217,11 +220,8 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     // The tables are rewritten with each checkpoint (and at the end), not with every row: a
     // restart re-reads them up to its checkpoint, so no row is lost, and writing them per row
     // would make a long run's output cost quadratic in its length.
-    if (on_checkpoint && series_every > 0)
-      write_file_atomically(series_file, std::string{series_header} + series);
     if (on_analysis) append_sample(analysis_rows, sim.time(), analysis->sample(sim));
-    if (on_checkpoint && analysis_every > 0)
-      write_file_atomically(analysis_file, analysis_csv(analysis_rows));
+    if (on_checkpoint) write_tables();
     if (on_checkpoint) sim.save_checkpoint(checkpoint, spec.fingerprint);
     output_seconds += Clock::now() - start;
   };

@@ -51,6 +51,28 @@ template <class... Parts, class F>
   return visit_part(choice, f);
 }
 
+/// Whether the slot holds `Part`: a slot that is `Part`, or a choice holding it.
+template <class Part, class Slot>
+[[nodiscard]] constexpr bool slot_holds(const Slot& slot) noexcept {
+  if constexpr (std::is_same_v<Slot, Part>) {
+    return true;
+  } else if constexpr (is_choice<Slot>) {
+    return std::holds_alternative<Part>(slot);
+  } else {
+    return false;
+  }
+}
+
+/// The `Part` a slot holds; only where slot_holds<Part>(slot).
+template <class Part, class Slot>
+[[nodiscard]] const Part& part_held(const Slot& slot) noexcept {
+  if constexpr (std::is_same_v<Slot, Part>) {
+    return slot;
+  } else {
+    return *std::get_if<Part>(&slot);
+  }
+}
+
 /// The part's name, whichever the slot holds.
 template <class Slot>
 [[nodiscard]] std::string_view part_name(const Slot& slot) {
