@@ -134,12 +134,13 @@ class ModelParts : public ::testing::TestWithParam<Case> {
     double film_j = 0.0;
   };
   /// One evaluation of a pair with `state`, through the engine's pair kernel.
-  Evaluated evaluate(const PairGeometry& g, PairState state, bool swapped = false,
-                     double dt = 1e-8) const {
+  Evaluated evaluate(const PairGeometry& g, PairState state, bool swapped = false, double dt = 1e-8,
+                     const KnownFilmThickness& known_i = {},
+                     const KnownFilmThickness& known_j = {}) const {
     Evaluated e;
     e.film_i = swapped ? film_j : film_i;
     e.film_j = swapped ? film_i : film_j;
-    PairLiquid liquid{e.film_i, e.film_j};
+    PairLiquid liquid{e.film_i, e.film_j, known_i, known_j};
     Vec3 rolling;
     e.response = std::visit(
         [&](const auto& m) {
@@ -242,6 +243,43 @@ TEST_P(ModelParts, NoForceBeyondTheDeclaredRange) {
       },
       model);
   EXPECT_GE(reach, range);
+}
+
+// The pair loop skips pairs without history beyond the onset reach of the largest film and
+// thickness, before it computes their geometry.
+TEST_P(ModelParts, TheOnsetReachBoundsTheInteractionRangeOfANewPair) {
+  const double reach = std::visit(
+      [&](const auto& m) {
+        return m.onset_reach(std::max(film_i, film_j), std::max(film_thickness_of(r_i, film_i),
+                                                                film_thickness_of(r_j, film_j)));
+      },
+      model);
+  EXPECT_GE(reach, interaction_range(geometry(0.0, 0.05)));
+}
+
+// The engine hands the laws each particle's film thickness from its table; a thickness known
+// for the films gives the bits of the cube root, and one known for other films (a table not
+// yet refreshed, a film changed by a bridge formed in the evaluation) is not used.
+TEST_P(ModelParts, AKnownFilmThicknessGivesTheBitsOfTheCubeRoot) {
+  const KnownFilmThickness known_i{r_i, film_i, film_thickness_of(r_i, film_i)};
+  const KnownFilmThickness known_j{r_j, film_j, film_thickness_of(r_j, film_j)};
+  const KnownFilmThickness stale_i{r_i, 0.5 * film_i, 123.0};
+  const KnownFilmThickness other_radius_j{2.0 * r_j, film_j, 456.0};
+  for (const double gap : {-1e-7, 0.0, 1e-6, 1.5e-5, 4e-5, 2e-4}) {
+    for (const double speed : {0.05, -0.05}) {
+      const PairGeometry g = geometry(gap, speed);
+      const Evaluated plain = evaluate(g, {});
+      for (const auto& [a, b] : {std::pair{known_i, known_j}, std::pair{stale_i, other_radius_j}}) {
+        const Evaluated e = evaluate(g, {}, false, 1e-8, a, b);
+        EXPECT_EQ(e.response.normal_total(), plain.response.normal_total()) << "gap " << gap;
+        EXPECT_EQ(e.response.impulse, plain.response.impulse) << "gap " << gap;
+        EXPECT_EQ(e.forces.on_i.x, plain.forces.on_i.x) << "gap " << gap;
+        EXPECT_EQ(e.film_i, plain.film_i);
+        EXPECT_EQ(e.film_j, plain.film_j);
+        EXPECT_EQ(e.state.bridge_volume, plain.state.bridge_volume);
+      }
+    }
+  }
 }
 
 TEST_P(ModelParts, PartsThatOutliveEventsAreContinuousAcrossThem) {

@@ -196,8 +196,8 @@ TEST(NaseModels, OnsetReachBoundsWhereEveryNewBridgeStarts) {
   const WashinoModel washino{params};
   const EasoModel easo{params};
   const double largest = 1e-11;  // m^3
-  const double reach = washino.onset_reach(largest);
-  EXPECT_EQ(easo.onset_reach(largest), 0.0);
+  const double reach = washino.onset_reach(largest, 0.0);
+  EXPECT_EQ(easo.onset_reach(largest, 0.0), 0.0);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int k = 0; k < 100000; ++k) {

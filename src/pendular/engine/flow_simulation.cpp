@@ -165,6 +165,7 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
     WallLiquid liquid{p.liquid_volume[k], walls_[w].film_thickness, taken[w]};
     // A non-wettable wall meets every particle through the dry contact alone.
     const bool wet_link = walls_[w].wettable;
+    if (wet_link && k < scratch_.films.size()) liquid.known = scratch_.films[k];  // the loop's
     // Beyond the reach no link can exist (one that did ends in end_wall_links): no lookup, and
     // for most particles not even the full contact geometry.
     const double reach = wet_link ? wall_reach(model, p.radius[k], liquid) : 0.0;

@@ -12,6 +12,7 @@
 #include "pendular/contact/material.hpp"
 #include "pendular/core/pair_state_store.hpp"
 #include "pendular/force/pair_kernel.hpp"
+#include "pendular/liquid/film_thickness_table.hpp"
 
 namespace pendular {
 
@@ -55,15 +56,21 @@ struct ListPairSinks {
 };
 
 /// The pair at list slot k, (i, j), with geometry g; `film` holds the films at the start of the
-/// evaluation (no pair sees another's transfers of the same step).
+/// evaluation (no pair sees another's transfers of the same step), `thickness` their thickness
+/// where the model's parts need it (else null).
 template <class Model, ContactLaw Law>
 [[gnu::always_inline]] inline void evaluate_list_pair(
     const Model& model, const Law& law, const PairGeometry& g, std::size_t k, std::uint32_t i,
     std::uint32_t j, PairState& state, const double* film, const PairMaterial& m,
-    const Vec3& relative_spin, double dt, const ListPairSinks& out) noexcept {
+    const Vec3& relative_spin, double dt, const ListPairSinks& out,
+    const FilmThicknessTable* thickness = nullptr) noexcept {
   double film_i = film[i];
   double film_j = film[j];
   PairLiquid liquid{film_i, film_j};
+  if (thickness != nullptr) {
+    liquid.known_i = (*thickness)[i];
+    liquid.known_j = (*thickness)[j];
+  }
   if (!state.active && !within_interaction_range(model, g, liquid)) return;
   state.active = true;
   const bool had_bridge = state.bridge_formed;

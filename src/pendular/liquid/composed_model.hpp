@@ -30,11 +30,6 @@
 
 namespace pendular {
 
-/// Film thickness of a sphere of radius r holding `film_volume` of liquid.
-inline double film_thickness_of(double radius, double film_volume) noexcept {
-  return film_thickness_from_liquid_content(radius, film_volume / sphere_volume(radius));
-}
-
 /// Liquid history of one particle's link with one wall.
 struct WallLiquidState {
   PairState pair;               ///< bridge and rebound margin, as a pair's
@@ -46,6 +41,7 @@ struct WallLiquid {
   double& film;                      ///< m^3 in the particle's film
   double wall_film_thickness = 0.0;  ///< delta_w, m
   double& taken_from_wall;           ///< m^3 net given by the wall's film (an accumulator)
+  KnownFilmThickness known{};        ///< the particle film's thickness, where the engine has it
 };
 
 /// What the composition's parts do, as flags: the engine's branches read these.
@@ -199,13 +195,18 @@ class ComposedModel {
   }
 
   /// A bound on the gap below which a pair without history starts to interact while no film
-  /// holds more than `largest_film` (m^3), or a negative value where none is known (the films'
-  /// thickness sets it). The pair loop skips pairs without history beyond it.
-  [[nodiscard]] double onset_reach(double largest_film) const noexcept {
+  /// holds more than `largest_film` (m^3) nor is thicker than `largest_film_thickness` (m). The
+  /// pair loop skips pairs without history beyond it.
+  [[nodiscard]] double onset_reach(double largest_film,
+                                   double largest_film_thickness) const noexcept {
     const CompositionTraits t = traits();
-    if (t.films()) return -1.0;
-    if (!t.bridge) return 0.0;
-    return with_part(bridge, [&](const auto& b) { return b.onset_reach(largest_film); });
+    double reach = 0.0;
+    if (t.bridge)
+      reach = with_part(bridge, [&](const auto& b) { return b.onset_reach(largest_film); });
+    // The films touch at h_i + h_j; the margin covers the rounding of that sum and of the
+    // loop's distance test.
+    if (t.films()) reach = std::max(reach, 2.0 * largest_film_thickness * (1.0 + 1e-9));
+    return reach;
   }
 
   /// Bridge volume a new bridge would take from each film.
@@ -350,7 +351,7 @@ class ComposedModel {
 
   /// H: the two films' thickness.
   [[nodiscard]] static double film_gap(const PairGeometry& g, const PairLiquid& l) noexcept {
-    return film_thickness_of(g.radius_i, l.film_i) + film_thickness_of(g.radius_j, l.film_j);
+    return l.known_i.of(g.radius_i, l.film_i) + l.known_j.of(g.radius_j, l.film_j);
   }
 
   /// h_min of a gap rebound at film gap H and approach speed u.
@@ -398,7 +399,7 @@ class ComposedModel {
 
   /// H = delta_f,i + delta_w at a wall; 0 makes the link dry.
   [[nodiscard]] static double wall_film_gap(double radius, const WallLiquid& l) noexcept {
-    return film_thickness_of(radius, l.film) + l.wall_film_thickness;
+    return l.known.of(radius, l.film) + l.wall_film_thickness;
   }
 
  protected:

@@ -105,6 +105,7 @@ struct ListLoopScratch {
   std::vector<std::tuple<std::uint32_t, std::size_t, int>> requests;
   std::vector<bool> short_of_liquid;  ///< per particle, for the shortage check
   std::uint64_t shortages = 0;  ///< particles whose bridges were scaled down, all steps so far
+  FilmThicknessTable films;     ///< for the models with a part acting in the films
 };
 
 /// Caps every particle's bridge formations of this evaluation at what it holds (see the file
@@ -211,10 +212,15 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
   // bridge that this evaluation's films could give, mostly shorter than the list's reach (the
   // S_max cap, which holds for any films). The filter then skips the pairs beyond it before
   // their geometry; bridges, which persist past the onset reach, have history and pass.
-  if (const CompositionTraits traits = model.traits(); traits.bridge && !traits.films()) {
+  // Where a part acts in the films, a pair without history interacts within the films'
+  // overlap too, and the films' thickness comes from a table refreshed where films changed.
+  const CompositionTraits traits = model.traits();
+  const bool films = wet && traits.films();
+  if (films) scratch.films.refresh(p.radius, p.liquid_volume);
+  if (traits.bridge || films) {
     double largest_film = 0.0;
     if (traits.bridge_onset_needs_films) largest_film = largest_non_negative(p.liquid_volume);
-    reach = std::min(reach, model.onset_reach(largest_film));
+    reach = std::min(reach, model.onset_reach(largest_film, films ? scratch.films.largest() : 0.0));
   }
   // Below a few thousand pairs or particles a thread team costs more than it saves.
   const int team = pairs >= parallel_pair_threshold || n >= parallel_particle_threshold
@@ -355,7 +361,8 @@ void accumulate_list_pair_forces(const Model& model, const Law& law, ParticleSto
           PairState state = list.state(k);
           evaluate_list_pair(model, law, geometry[a], k, i, j, state, p.liquid_volume.data(),
                              materials.of(p.material[i], p.material[j]),
-                             angular_velocity[i] - angular_velocity[j], dt, out);
+                             angular_velocity[i] - angular_velocity[j], dt, out,
+                             films ? &scratch.films : nullptr);
           list.set_state(k, state);
         }
       }
