@@ -21,6 +21,9 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+# xxHash (libxxhash-dev) ships no CMake package, only pkg-config's.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(xxhash REQUIRED IMPORTED_TARGET libxxhash)
 
 add_library(pendular_warnings INTERFACE)
 target_compile_options(pendular_warnings INTERFACE

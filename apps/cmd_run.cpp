@@ -20,6 +20,14 @@ struct RunArgs {
   bool quiet = false;
 };
 
+/// The command that continues this run: its scenario and overrides, with --restart.
+std::string restart_command(const RunArgs& a) {
+  std::string command = "pendular run " + shell_quoted(a.scenario);
+  for (const std::string& o : a.overrides) command += " --set " + shell_quoted(o);
+  if (a.force) command += " --force";
+  return command + " --restart";
+}
+
 std::string result_line(const AnalysisResult& r) {
   if (!r.text.empty()) return fmt::format("  {} = {}", r.name, r.text);
   return fmt::format("  {} = {:.6g} {}", r.name, r.value, r.unit == "-" ? "" : r.unit);
@@ -37,10 +45,9 @@ int run_study_command(const RunArgs& a, const ScenarioSpec& spec, const RunOptio
   const StudySummary s = run_study(spec, options, announce);
   for (const std::string& w : s.warnings) std::cerr << "warning: " << w << "\n";
   if (s.interrupted) {
-    std::cerr << fmt::format(
-        "interrupted; the checkpoint is written: continue with `pendular run {} --restart`\n",
-        a.scenario);
-    return 130;
+    std::cerr << fmt::format("interrupted; the checkpoint is written: continue with `{}`\n",
+                             restart_command(a));
+    return interrupted_exit_status();
   }
   if (!a.quiet) {
     for (const StudyPoint& p : s.points) {
@@ -83,10 +90,9 @@ int run_run(const RunArgs& a) {
   }
   if (s.interrupted) {
     std::cerr << fmt::format(
-        "interrupted at step {}; the checkpoint is written: continue with "
-        "`pendular run {} --restart`\n",
-        s.first_step + s.steps, a.scenario);
-    return 130;  // the shell's code for SIGINT
+        "interrupted at step {}; the checkpoint is written: continue with `{}`\n",
+        s.first_step + s.steps, restart_command(a));
+    return interrupted_exit_status();
   }
   return 0;
 }

@@ -190,12 +190,16 @@ int run_sweep_command(const SweepArgs& a) {
     std::cout << fmt::format("  resumed         {} of {} points from {}\n", run.resumed,
                              jobs.size(), points_dir.string());
   }
+  if (run.repeated > 0) {
+    std::cout << fmt::format("  repeated        {} of {} points asked for twice, computed once\n",
+                             run.repeated, jobs.size());
+  }
   if (run.interrupted) {
     std::cerr << fmt::format(
         "interrupted: {} of {} points done and kept ({} written with them); run the same command "
         "again to resume\n",
         results.size(), jobs.size(), csv.string());
-    return 130;  // the shell's code for SIGINT
+    return interrupted_exit_status();
   }
 
   const std::size_t passes = std::max<std::size_t>(1, models.size());

@@ -52,14 +52,35 @@ class ProgressBar {
   Clock::time_point last_{};
 };
 
-/// Set by SIGINT while a guarded command runs.
+/// Set by SIGINT or SIGTERM while a guarded command runs.
 inline std::atomic<bool> interrupt_requested{false};
+/// The signal that set it, for the exit status 128 + signal the shell expects.
+inline std::atomic<int> interrupt_signal{SIGINT};
 
-extern "C" inline void on_interrupt(int /*signal*/) {
+extern "C" inline void on_interrupt(int signal) {
+  interrupt_signal.store(signal);
   interrupt_requested.store(true);
 }
 
-/// Installs the SIGINT handler for its lifetime; a second Ctrl-C kills as usual.
+/// The exit status of a command stopped by the guarded signal: 130 for SIGINT, 143 for SIGTERM.
+inline int interrupted_exit_status() noexcept {
+  return 128 + interrupt_signal.load();
+}
+
+/// `text` quoted for a POSIX shell where it needs it, so that a printed command runs as shown.
+inline std::string shell_quoted(const std::string& text) {
+  if (!text.empty() && text.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                              "0123456789_-+=.,/:@%") == std::string::npos) {
+    return text;
+  }
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string{"'\\''"} : std::string(1, c);
+  return out + "'";
+}
+
+/// Installs the handler of SIGINT (Ctrl-C) and SIGTERM (what Slurm, systemd and `kill` send
+/// first) for its lifetime: both stop at the next safe point with everything finished kept. A
+/// second signal of the same kind kills as usual.
 class InterruptGuard {
  public:
   InterruptGuard() {
@@ -67,14 +88,19 @@ class InterruptGuard {
     action.sa_handler = on_interrupt;
     action.sa_flags = static_cast<int>(SA_RESETHAND);
     sigemptyset(&action.sa_mask);
-    ::sigaction(SIGINT, &action, &previous_);
+    ::sigaction(SIGINT, &action, &previous_interrupt_);
+    ::sigaction(SIGTERM, &action, &previous_terminate_);
   }
-  ~InterruptGuard() { ::sigaction(SIGINT, &previous_, nullptr); }
+  ~InterruptGuard() {
+    ::sigaction(SIGINT, &previous_interrupt_, nullptr);
+    ::sigaction(SIGTERM, &previous_terminate_, nullptr);
+  }
   InterruptGuard(const InterruptGuard&) = delete;
   InterruptGuard& operator=(const InterruptGuard&) = delete;
 
  private:
-  struct sigaction previous_ {};
+  struct sigaction previous_interrupt_ {};
+  struct sigaction previous_terminate_ {};
 };
 
 }  // namespace pendular::cli

@@ -28,8 +28,11 @@ pendular_room_library(pendular_base
     pendular/core/particle_store.cpp
     pendular/core/instruction_set.cpp
     pendular/core/atomic_file.cpp
+    pendular/core/input_file.cpp
+    pendular/core/checksum.cpp
     pendular/core/pair_history.cpp
-  PUBLIC fmt::fmt)
+  PUBLIC fmt::fmt
+  PRIVATE PkgConfig::xxhash)
 # Nothing reads errno after a math call; without it sqrt is one instruction and can be shared
 # between the force laws of a pair.
 # No contraction of a product and a sum into a fused multiply-add: results must not depend on

@@ -41,6 +41,7 @@ add_executable(pendular_tests
   test_model_parts.cpp
   test_reference_data.cpp
   test_pair_history.cpp
+  test_hostile_input.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_reference_cases GTest::gtest_main
   pendular_warnings)
@@ -114,6 +115,7 @@ pendular_test_group("physics"
   AnalyzeCommand.ShippedExampleTracksAnalyseToTheirTruth)
 pendular_test_group("cli"
   Cli.*
+  Hostile*
   CliTimeStep.*
   CliRun.*
   *CliRunBadInput.*

@@ -243,6 +243,23 @@ TEST(CliRun, InterruptedRunKeepsACheckpointAndItsRestartMatchesAStraightRun) {
   EXPECT_EQ(slurp(straight / "particles.pvd"), slurp(split / "particles.pvd"));
 }
 
+TEST(CliRun, SigtermStopsARunAsSigintDoesAndTheHintRepeatsTheOverrides) {
+  // SIGTERM is what Slurm, systemd and `kill` send first: the run stops at a step with its
+  // checkpoint (exit 143, the shell's code for it), and the hint is the whole command.
+  TempFile scenario("bed.toml", small_bed());
+  const auto out = scenario.dir() / "terminated";
+  const std::string checkpoint = (out / "checkpoint.bin").string();
+  const auto terminated = testing::run_command(
+      std::string{PENDULAR_BINARY} + " " + fmt_args(scenario.path(), out) +
+      " --set simulation.steps=10000000 2>&1 & pid=$!; i=0; while [ ! -e '" + checkpoint +
+      "' ] && [ $i -lt 2400 ]; do sleep 0.05; i=$((i+1)); done; kill -TERM $pid; wait $pid");
+  ASSERT_EQ(terminated.exit_code, 143) << terminated.output;
+  EXPECT_NE(terminated.output.find("--set simulation.steps=10000000 --restart`"), std::string::npos)
+      << terminated.output;
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_TRUE(summary["interrupted"].get<bool>());
+}
+
 struct BadScenario {
   std::string name;
   std::string from;  ///< text to replace in the small bed

@@ -63,6 +63,25 @@ TEST(SweepResume, InterruptedSweepResumesToTheSameTable) {
   EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 21);  // header + 20 points
 }
 
+TEST(SweepResume, SigtermKeepsTheFinishedPointsAsSigintDoes) {
+  TempFile dir("unused", "");
+  const auto out = dir.dir() / "terminated";
+  const std::string script =
+      "sh -c '" + std::string{PENDULAR_BINARY} + " " + slow_sweep + out.string() +
+      " > /dev/null 2>" + (dir.dir() / "err.txt").string() +
+      " & pid=$!; for i in $(seq 1 3000); do ls " + (out / "points").string() +
+      "/*.csv >/dev/null 2>&1 && break; sleep 0.02; done; kill -TERM $pid; wait $pid; "
+      "echo rc=$?'";
+  FILE* pipe = ::popen(script.c_str(), "r");
+  std::string rc;
+  char buf[256];
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) rc += buf;
+  ::pclose(pipe);
+  ASSERT_NE(rc.find("rc=143"), std::string::npos) << rc;
+  const std::string rows = data_rows(out / "sweep.csv");
+  EXPECT_GE(std::count(rows.begin(), rows.end(), '\n'), 2);  // the header and a point at least
+}
+
 TEST(SweepResume, ChangedParametersAreNotReused) {
   TempFile dir("unused", "");
   const std::string out = (dir.dir() / "s").string();

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 
@@ -27,8 +29,12 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(const ByteSink&)>& produce) {
+  // Unique per writer: the process id, and a serial number for the threads of one process
+  // (two sweep workers may write the same point file).
+  static std::atomic<std::uint64_t> serial{0};
   const std::filesystem::path tmp =
-      path.parent_path() / fmt::format(".{}.tmp.{}", path.filename().string(), ::getpid());
+      path.parent_path() / fmt::format(".{}.tmp.{}.{}", path.filename().string(), ::getpid(),
+                                       serial.fetch_add(1, std::memory_order_relaxed));
   const auto fail = [&](const char* what) {
     const std::string reason = std::strerror(errno);
     std::error_code ignored;

@@ -14,7 +14,9 @@
 #include <type_traits>
 
 #include "pendular/core/atomic_file.hpp"
+#include "pendular/core/checksum.hpp"
 #include "pendular/core/error.hpp"
+#include "pendular/core/input_file.hpp"
 #include "pendular/core/pair_history.hpp"
 #include "pendular/engine/flow_simulation.hpp"
 
@@ -24,9 +26,37 @@ namespace {
 
 constexpr std::string_view magic = "PENDULAR-CHECKPOINT\n";
 // 3: wall liquid links and reservoirs; 4: each pair's history packed in the layout of the model
-// that wrote it, the layout's field names in the header (format 3 still loads).
-constexpr std::uint32_t format_version = 4;
+// that wrote it, the layout's field names in the header; 5: format 4 followed by the XXH3-64 of
+// every byte before it (formats 3 and 4 still load, unchecked).
+constexpr std::uint32_t format_version = 5;
+constexpr std::uint32_t packed_history_version = 4;
 constexpr std::uint32_t fixed_history_version = 3;
+constexpr std::size_t checksum_size = sizeof(std::uint64_t);
+
+/// The file's format: the version after the magic text, or 0 where there is none.
+std::uint32_t format_of(std::string_view bytes) {
+  const std::size_t at = sizeof(std::uint64_t) + magic.size();
+  std::uint32_t version = 0;
+  if (bytes.size() >= at + sizeof version) std::memcpy(&version, bytes.data() + at, sizeof version);
+  return version;
+}
+
+/// The checkpoint's bytes without its checksum, once the checksum matches them.
+std::string verified(std::string bytes, const std::string& name) {
+  if (format_of(bytes) < format_version) return bytes;
+  std::uint64_t stored = 0;
+  if (bytes.size() >= checksum_size) {
+    std::memcpy(&stored, bytes.data() + bytes.size() - checksum_size, checksum_size);
+    bytes.resize(bytes.size() - checksum_size);
+  }
+  if (bytes.empty() || xxh3_of(bytes) != stored) {
+    throw InputError(fmt::format(
+        "{}: error: checkpoint is damaged: its checksum does not match its contents (a changed "
+        "or lost byte), so the run cannot continue from it; run again without --restart",
+        name));
+  }
+  return bytes;
+}
 
 }  // namespace
 
@@ -104,7 +134,7 @@ class Reader {
   }
   /// A pair's history in the file's layout; format 3 wrote every field of a fixed record.
   PairState state(std::uint32_t version, const HistoryLayout& layout) {
-    if (version == fixed_history_version) return fixed_record_state();
+    if (version == fixed_history_version) return fixed_record_state();  // else 4 and 5
     const std::size_t size = layout.packed_size();
     need(size);
     const PairState s = unpack_history(
@@ -149,8 +179,16 @@ class Reader {
 
 void FlowSimulation::save_checkpoint(const std::filesystem::path& file,
                                      const std::string& tag) const {
-  write_file_atomically(
-      file, [&](const ByteSink& sink) { write_checkpoint(CheckpointWriter(sink), tag); });
+  write_file_atomically(file, [&](const ByteSink& sink) {
+    StreamingChecksum checksum;
+    const ByteSink summed = [&](const char* data, std::size_t size) {
+      checksum.add(data, size);
+      sink(data, size);
+    };
+    write_checkpoint(CheckpointWriter(summed), tag);
+    const std::uint64_t value = checksum.value();
+    sink(reinterpret_cast<const char*>(&value), sizeof value);
+  });
 }
 
 void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& tag) const {
@@ -222,22 +260,19 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
 
 std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   const std::string name = file.string();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: error: cannot read checkpoint", name));
-  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  Reader r(std::move(bytes), name);
+  Reader r(verified(read_input_file(file, "the checkpoint", half_physical_memory()), name), name);
   if (r.text() != magic) {
     throw InputError(fmt::format("{}: error: not a pendular checkpoint", name));
   }
   const auto version = r.value<std::uint32_t>();
-  if (version != format_version && version != fixed_history_version) {
+  if (version < fixed_history_version || version > format_version) {
     throw InputError(
         fmt::format("{}: error: checkpoint format {} is not supported (this build "
-                    "reads formats {} and {})",
+                    "reads formats {} to {})",
                     name, version, fixed_history_version, format_version));
   }
   HistoryLayout layout = history_layout();  // then the file's: how its pairs are packed
-  if (version == format_version) {
+  if (version >= packed_history_version) {
     const std::string written = r.text();
     std::string unknown;
     const std::optional<HistoryLayout> file_layout = HistoryLayout::parse(written, unknown);

@@ -15,6 +15,7 @@
 #include <optional>
 #include <thread>
 #include <tuple>
+#include <unordered_map>
 #include <utility>
 
 #include "pendular/core/constants.hpp"
@@ -276,9 +277,17 @@ SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
   unsigned threads = options.threads;
   if (threads == 0) threads = std::max(1U, std::thread::hardware_concurrency());
 
-  // Points finished by an earlier run of the same sweep are taken as they are.
+  // Points finished by an earlier run of the same sweep are taken as they are, and a point
+  // asked for twice (a speed or model given twice) is computed once: equal fingerprints are
+  // equal configurations.
   std::vector<std::size_t> order;
+  std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (job, the earlier equal job)
+  std::unordered_map<std::string, std::size_t> first_with;
   for (std::size_t i = 0; i < total; ++i) {
+    if (const auto [at, fresh] = first_with.emplace(jobs[i].fingerprint, i); !fresh) {
+      repeats.emplace_back(i, at->second);
+      continue;
+    }
     if (options.journal != nullptr) {
       if (auto p = options.journal->find(jobs[i])) {
         run.points[i] = std::move(*p);
@@ -300,7 +309,7 @@ SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::mutex mutex;  // guards `done`, `error` and the progress callback
-  std::size_t done = run.resumed;
+  std::size_t done = run.resumed + repeats.size();
   std::exception_ptr error;
   const auto cancelled = [&] {
     return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
@@ -346,6 +355,10 @@ SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
   work();  // the calling thread is a worker too
   for (std::thread& th : pool) th.join();
   if (error) std::rethrow_exception(error);
+  for (const auto& [job, earlier] : repeats) {
+    run.points[job] = run.points[earlier];
+    ++run.repeated;
+  }
   run.interrupted = std::any_of(run.points.begin(), run.points.end(),
                                 [](const std::optional<SweepPoint>& p) { return !p; });
   return run;

@@ -124,6 +124,7 @@ struct SweepRunOptions {
 struct SweepRunResult {
   std::vector<std::optional<SweepPoint>> points;
   std::size_t resumed = 0;   ///< jobs taken from the journal
+  std::size_t repeated = 0;  ///< jobs equal to an earlier job of the list, computed once
   bool interrupted = false;  ///< `cancel` stopped it before every job ran
 };
 

@@ -3,7 +3,8 @@
 // small file DIR/points/<fingerprint>.csv (a one-row sweep table). Re-running the same sweep
 // finds the points whose fingerprint (the job's effective configuration, pendular's version and
 // the build of the executable) matches and skips them; a changed key or a rebuilt program gives a
-// new fingerprint, so stale points are never reused.
+// new fingerprint, so stale points are never reused. Each file ends in the XXH3-64 of its
+// contents: a damaged point is computed again, never read.
 #include <filesystem>
 #include <optional>
 #include <string>

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "pendular/core/error.hpp"
+#include "pendular/core/input_file.hpp"
 #include "pendular/io/csv_table.hpp"
 #include "pendular/version.hpp"
 
@@ -73,8 +74,13 @@ std::string sweep_csv(const std::vector<SweepPoint>& points, const std::vector<S
 }
 
 std::vector<SweepPoint> read_sweep_csv(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(fmt::format("{}: error: cannot read the sweep table", file.string()));
+  // A table of 10^6 points is about 150 MB.
+  return parse_sweep_csv(read_input_file(file, "the sweep table", std::uintmax_t{1} << 30), file);
+}
+
+std::vector<SweepPoint> parse_sweep_csv(const std::string& text,
+                                        const std::filesystem::path& file) {
+  std::istringstream in(text);
   std::vector<SweepPoint> points;
   bool header = false;
   std::size_t line_no = 0;

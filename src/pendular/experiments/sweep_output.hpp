@@ -29,5 +29,7 @@ std::string sweep_csv(const std::vector<SweepPoint>& points, const std::vector<S
 /// Reads a sweep.csv (comment lines skipped, header checked); throws InputError naming
 /// file:line on malformed input.
 std::vector<SweepPoint> read_sweep_csv(const std::filesystem::path& file);
+/// The same for a table already read from `file`.
+std::vector<SweepPoint> parse_sweep_csv(const std::string& text, const std::filesystem::path& file);
 
 }  // namespace pendular

@@ -31,12 +31,17 @@ double PortableRandom::gaussian() {
 }
 
 SyntheticTracks synthesize_tracks(const CollisionSpec& spec, const TrackSynthesisOptions& o) {
-  if (!(o.fps > 0.0) || !std::isfinite(o.fps))
-    throw InputError(fmt::format("--fps: error: {} is not a positive frame rate", o.fps));
+  // The fastest high-speed cameras record about 1e7 frames per second.
+  constexpr double max_fps = 1e7;
+  if (!(o.fps > 0.0) || !(o.fps <= max_fps)) {
+    throw InputError(fmt::format("--fps: error: {} is not a frame rate in (0, {:g}] per second",
+                                 o.fps, max_fps));
+  }
   if (!(o.noise >= 0.0) || !std::isfinite(o.noise))
     throw InputError(fmt::format("--noise: error: {} is not a noise level >= 0", o.noise));
-  if (!(o.before >= 0.0) || !(o.after >= 0.0))
-    throw InputError("error: the recorded durations before and after must be >= 0");
+  if (!(o.before >= 0.0) || !(o.after >= 0.0) || !std::isfinite(o.before) ||
+      !std::isfinite(o.after))
+    throw InputError("error: the recorded durations before and after must be finite and >= 0");
 
   SyntheticTracks out;
   std::vector<TrajectorySample> samples;
@@ -77,7 +82,16 @@ SyntheticTracks synthesize_tracks(const CollisionSpec& spec, const TrackSynthesi
   // range (for washino the bridge reaches millimetres beyond the films).
   out.film_touch_time = o.before + r.film_touch_time + random.uniform() * frame;
   const double end = out.film_touch_time + std::max(0.0, last.time) + o.after;
-  const auto frames = static_cast<std::size_t>(std::ceil(end * o.fps)) + 1;
+  // A frame is about 60 bytes of text and 24 in memory: 1e7 frames, 0.6 GB per record file.
+  constexpr double max_frames = 1e7;
+  const double frame_count = std::ceil(end * o.fps) + 1.0;
+  if (!(frame_count <= max_frames)) {
+    throw InputError(fmt::format(
+        "--fps {:g}: error: a record of {:.3g} s would hold {:.3g} frames (about {:.2g} GB of "
+        "text); at most {:g} frames per record: lower --fps, --before or --after",
+        o.fps, end, frame_count, frame_count * 60e-9, max_frames));
+  }
+  const auto frames = static_cast<std::size_t>(frame_count);
   Tracks& tr = out.tracks;
   tr.source = "<synthetic>";
   tr.t.reserve(frames);

@@ -58,8 +58,9 @@ toml::table* descend(toml::table& table, const std::string& part, const std::str
     const std::string name = part.substr(0, open);
     const std::string digits = part.substr(open + 1, part.size() - open - 2);
     toml::array* array = table.get_as<toml::array>(name);
-    const bool numeric =
-        !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos;
+    // More than 9 digits cannot index a table of the file (and would overflow the index).
+    const bool numeric = !digits.empty() && digits.size() <= 9 &&
+                         digits.find_first_not_of("0123456789") == std::string::npos;
     const std::size_t index = numeric ? std::stoul(digits) : 0;
     if (!numeric || array == nullptr || !array->is_array_of_tables() || index >= array->size()) {
       throw InputError(fmt::format(

@@ -1,0 +1,157 @@
+// Inputs that once crashed, hung or misled (docs/hardening.md): each now ends in a clear message
+// naming the file or option and exit 2, or in the right result, never in an "internal error",
+// a hang or a silent difference.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "test_support.hpp"
+
+namespace pendular {
+namespace {
+
+using testing::run_command;
+using testing::run_pendular;
+using testing::slurp;
+using testing::TempFile;
+
+namespace fs = std::filesystem;
+
+const std::string settling_bed = PENDULAR_SOURCE_DIR "/examples/scenarios/settling-bed.toml";
+
+/// A short run of the settling bed into `out`: 40 steps, a checkpoint at the end.
+std::string short_run(const fs::path& out) {
+  return "run " + settling_bed + " --quiet --set simulation.steps=40 --set 'output.directory=\"" +
+         out.string() + "\"'";
+}
+
+void expect_clear_refusal(const testing::CommandResult& r, const std::string& expected) {
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+}
+
+TEST(HostileInput, ATableIndexBeyondAnyIntegerIsNamed) {
+  expect_clear_refusal(
+      run_pendular("check " + settling_bed + " --set 'insert[99999999999999999999].radius=0.001'"),
+      "names no table; there are 1 [[insert]] tables");
+}
+
+TEST(HostileInput, AFrameRateBeyondAnyCameraIsRefusedBeforeAllocating) {
+  TempFile dir("unused", "");
+  expect_clear_refusal(
+      run_pendular("synth-tracks --fps 1e12 --out " + (dir.dir() / "tracks").string()),
+      "--fps: error: 1000000000000 is not a frame rate in (0, 1e+07]");
+  // Within the rate, a record too long for memory is refused with its size.
+  expect_clear_refusal(
+      run_pendular("synth-tracks --fps 1e7 --after 1e4 --out " + (dir.dir() / "tracks").string()),
+      "at most 1e+07 frames per record");
+}
+
+class HostileCheckpoint : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto r = run_pendular(short_run(out));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    ASSERT_TRUE(fs::is_regular_file(checkpoint));
+  }
+  [[nodiscard]] testing::CommandResult restart() const {
+    return run_pendular(short_run(out) + " --set simulation.steps=60 --restart");
+  }
+  TempFile dir{"unused", ""};
+  fs::path out = dir.dir() / "out";
+  fs::path checkpoint = out / "checkpoint.bin";
+};
+
+TEST_F(HostileCheckpoint, ADirectoryInItsPlaceIsRefused) {
+  fs::remove(checkpoint);
+  fs::create_directory(checkpoint);
+  expect_clear_refusal(restart(),
+                       "checkpoint.bin: error: cannot read the checkpoint: it is a "
+                       "directory");
+}
+
+TEST_F(HostileCheckpoint, AFifoInItsPlaceIsRefusedWithoutBlocking) {
+  fs::remove(checkpoint);
+  ASSERT_EQ(::mkfifo(checkpoint.c_str(), 0600), 0);
+  // `timeout` turns a blocked read into exit 124 instead of a hung test.
+  const auto r = run_command("timeout 60 " + std::string{PENDULAR_BINARY} + " " + short_run(out) +
+                             " --restart");
+  expect_clear_refusal(r, "cannot read the checkpoint: not a regular file");
+}
+
+TEST_F(HostileCheckpoint, ALinkToADeviceIsRefused) {
+  fs::remove(checkpoint);
+  fs::create_symlink("/dev/zero", checkpoint);
+  expect_clear_refusal(restart(), "cannot read the checkpoint: not a regular file");
+}
+
+TEST_F(HostileCheckpoint, AnyChangedByteIsFoundByTheChecksum) {
+  std::string bytes = slurp(checkpoint);
+  ASSERT_GT(bytes.size(), 1000u);
+  // A byte of the header, one in the particle arrays and one of the checksum itself.
+  for (const std::size_t at : {std::size_t{40}, bytes.size() / 2, bytes.size() - 3}) {
+    std::string damaged = bytes;
+    damaged[at] = static_cast<char>(damaged[at] ^ 0x10);
+    std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << damaged;
+    expect_clear_refusal(restart(), "checkpoint is damaged: its checksum does not match");
+  }
+  // Truncated.
+  std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << bytes.substr(0, 500);
+  expect_clear_refusal(restart(), "checkpoint is damaged");
+  // Intact again, it continues.
+  std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << bytes;
+  const auto r = restart();
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+// A small sweep: 2 cases x 3 points of one model.
+std::string small_sweep(const fs::path& out) {
+  return "sweep --models davis-og --stokes 1:4:3 --no-plot --out " + out.string();
+}
+
+std::string table_rows(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#') out += line + "\n";
+  return out;
+}
+
+TEST(HostileSweepPoint, ADamagedPointIsComputedAgainNotRead) {
+  TempFile dir("unused", "");
+  const fs::path out = dir.dir() / "sweep";
+  ASSERT_EQ(run_pendular(small_sweep(out)).exit_code, 0);
+  const std::string fresh = table_rows(out / "sweep.csv");
+  // Change one digit of one point's restitution, keeping its fingerprint line.
+  const fs::path point = fs::directory_iterator(out / "points")->path();
+  std::string text = slurp(point);
+  const std::size_t digit = text.find("0.", text.find("\ncase,") + 10);
+  ASSERT_NE(digit, std::string::npos) << text;
+  text[digit + 2] = text[digit + 2] == '5' ? '6' : '5';
+  std::ofstream(point, std::ios::binary | std::ios::trunc) << text;
+  const auto again = run_pendular(small_sweep(out));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("resumed         5 of 6 points"), std::string::npos) << again.output;
+  EXPECT_EQ(table_rows(out / "sweep.csv"), fresh);
+}
+
+TEST(HostileSweepPoint, APointAskedForTwiceIsComputedOnce) {
+  TempFile dir("unused", "");
+  const fs::path out = dir.dir() / "sweep";
+  const auto r =
+      run_pendular("sweep --models easo,easo --speeds 0.2,0.2 --no-plot --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("repeated        6 of 8 points asked for twice, computed once"),
+            std::string::npos)
+      << r.output;
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(out / "points")) ++files;
+  EXPECT_EQ(files, 2u);  // one per case
+}
+
+}  // namespace
+}  // namespace pendular
