@@ -115,6 +115,7 @@ pendular_room_library(pendular_scenario
   SOURCES
     pendular/scenario/scenario_spec.cpp
     pendular/scenario/scenario_setup.cpp
+    pendular/scenario/initial_state.cpp
     pendular/scenario/run_guard.cpp
     pendular/scenario/scenario_run.cpp
     pendular/scenario/analysis.cpp

@@ -181,6 +181,7 @@ name = "dry"
 [simulation]
 time_step = 5e-6
 duration = 1.0
+allow_unconfined_fall = true
 [output]
 progress = false
 vtk_interval = 0.0

@@ -51,6 +51,114 @@ TEST(HostileInput, AFrameRateBeyondAnyCameraIsRefusedBeforeAllocating) {
       "at most 1e+07 frames per record");
 }
 
+/// A dry box of particles from a sphere file, with a floor, `extra` appended to [simulation].
+std::string sphere_file_scenario(const std::string& file, const std::string& extra = "") {
+  return R"(name = "from-file"
+[domain]
+lo = [0.0, 0.0, -0.002]
+hi = [0.01, 0.01, 0.01]
+periodic = [true, true, false]
+[model]
+name = "dry"
+[simulation]
+time_step = 1e-6
+steps = 10
+)" + extra +
+         R"(
+[output]
+progress = false
+[[wall]]
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+[[insert]]
+method = "file"
+file = ")" +
+         file + R"("
+)";
+}
+
+/// `check` of a scenario reading `spheres` (CSV text) as its sphere file.
+testing::CommandResult check_with_spheres(const std::string& spheres,
+                                          const std::string& extra = "") {
+  TempFile file("spheres.csv", spheres);
+  TempFile scenario("scenario.toml", sphere_file_scenario(file.path().string(), extra));
+  return run_pendular("check " + scenario.path().string());
+}
+
+TEST(HostileScenario, CoincidentParticlesAreRefusedWithTheirRows) {
+  const auto r = check_with_spheres(
+      "x,y,z,radius\n0.002,0.002,0.002,0.0005\n0.005,0.005,0.002,0.0005\n"
+      "0.002,0.002,0.002,0.0005\n");
+  expect_clear_refusal(r, "particles sit on top of each other");
+  EXPECT_NE(r.output.find("data row 1 of"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("data row 3 of"), std::string::npos) << r.output;
+  // Not even the overlap key runs them: their contact has no direction.
+  expect_clear_refusal(check_with_spheres("x,y,z,radius\n0.002,0.002,0.002,0.0005\n"
+                                          "0.002,0.002,0.002,0.0005\n",
+                                          "allow_initial_overlap = true"),
+                       "sit on top of each other");
+}
+
+TEST(HostileScenario, OverlapsBeyondOnePercentNeedTheKey) {
+  // 20 % of the radius across the periodic face x = 0 / 0.01: found by the minimum image.
+  const std::string deep = "x,y,z,radius\n0.0004,0.005,0.002,0.0005\n0.0097,0.005,0.002,0.0005\n";
+  const auto r = check_with_spheres(deep);
+  expect_clear_refusal(r, "1 pair(s) of particles overlap by more than 1 % of the smaller radius");
+  EXPECT_NE(r.output.find("data row 2 of"), std::string::npos) << r.output;
+  EXPECT_EQ(check_with_spheres(deep, "allow_initial_overlap = true").exit_code, 0);
+  // A settled packing's overlap (0.1 % of the radius) passes.
+  EXPECT_EQ(check_with_spheres("x,y,z,radius\n0.002,0.005,0.002,0.0005\n"
+                               "0.002999,0.005,0.002,0.0005\n")
+                .exit_code,
+            0);
+}
+
+TEST(HostileScenario, AnOverlappingPackingRunsWithoutAFalseBlowUp) {
+  // Two spheres overlapping by 0.9 % of their radius fly apart at about 0.05 m/s, far faster
+  // than the 200 steps' fall: the run guard counts the overlaps' elastic energy.
+  TempFile file("spheres.csv",
+                "x,y,z,radius\n0.004,0.005,0.002,0.0005\n"
+                "0.0049955,0.005,0.002,0.0005\n");
+  TempFile scenario("scenario.toml", sphere_file_scenario(file.path().string()));
+  const auto r = run_pendular("run " + scenario.path().string() +
+                              " --quiet --set simulation.steps=200 --set 'output.directory=\"" +
+                              (scenario.dir() / "out").string() + "\"'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST(HostileScenario, AParticleBehindAWallIsRefused) {
+  expect_clear_refusal(
+      check_with_spheres("x,y,z,radius\n0.002,0.005,0.003,0.0005\n0.005,0.005,-0.0001,0.0001\n"),
+      "lies behind wall 'wall[0]'");
+}
+
+TEST(HostileScenario, GravityAtAnUncoveredClosedFaceIsRefused) {
+  TempFile spheres("spheres.csv", "x,y,z,radius\n0.002,0.005,0.003,0.0005\n");
+  std::string text = sphere_file_scenario(spheres.path().string());
+  text = text.substr(0, text.find("[[wall]]")) + text.substr(text.find("[[insert]]"));
+  TempFile scenario("scenario.toml", text);
+  expect_clear_refusal(run_pendular("check " + scenario.path().string()),
+                       "key 'simulation.gravity': gravity (0, 0, -9.81) m/s^2 points at a closed "
+                       "face of the domain that no wall covers");
+  EXPECT_EQ(run_pendular("check " + scenario.path().string() +
+                         " --set simulation.allow_unconfined_fall=true")
+                .exit_code,
+            0);
+}
+
+TEST(HostileScenario, ARadiusWithoutMassIsRefusedBeforeAnyTimeScale) {
+  const auto r = run_pendular("check " + settling_bed + " --set 'insert[0].radius=5e-324'");
+  expect_clear_refusal(r, "has a mass of 0 kg");
+  EXPECT_EQ(r.output.find("nan"), std::string::npos) << r.output;
+}
+
+TEST(HostileScenario, ADurationBeyondAnyStepCountIsRefused) {
+  expect_clear_refusal(run_pendular("check " + settling_bed + " --set simulation.duration=1e30"),
+                       "key 'simulation.duration': 1e+30 s at a time step of 4e-06 s is 2.5e+35 "
+                       "steps; at most 1e15 steps");
+}
+
 class HostileCheckpoint : public ::testing::Test {
  protected:
   void SetUp() override {

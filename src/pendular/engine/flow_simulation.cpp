@@ -409,6 +409,34 @@ double FlowSimulation::elastic_contact_force(std::size_t k) const {
   return std::visit([&](const auto& law) { return law.normal_force(g, m); }, law_);
 }
 
+double FlowSimulation::stored_elastic_energy_bound() const {
+  const ParticleStore& p = particles_;
+  double energy = 0.0;
+  for (std::size_t k = 0; k < list_.pair_count(); ++k) {
+    const std::uint32_t i = list_.first(k);
+    const std::uint32_t j = list_.second(k);
+    const Vec3 d = p.position[j] + list_.shift(k) - p.position[i];
+    const double depth = p.radius[i] + p.radius[j] - norm(d);
+    if (depth > 0.0) energy += elastic_contact_force(k) * depth;
+  }
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const auto contact = wall_contact(walls_[w].shape, p.position[k], p.radius[k], time_);
+      if (!contact || contact->gap >= 0.0) continue;
+      PairGeometry g;
+      g.normal = contact->normal;
+      g.gap = contact->gap;
+      g.distance = p.radius[k] + contact->gap;
+      set_wall_pair_radii(g, p.radius[k], p.mass[k]);
+      set_contact_roots(g);
+      const PairMaterial& m = wall_materials_[w][p.material[k]];
+      energy +=
+          std::visit([&](const auto& law) { return law.normal_force(g, m); }, law_) * -contact->gap;
+    }
+  }
+  return energy;
+}
+
 std::vector<std::uint32_t> FlowSimulation::coordination() const {
   std::vector<std::uint32_t> z(particles_.size(), 0);
   for (std::size_t i = 0; i < particles_.size(); ++i) {

@@ -90,6 +90,9 @@ class FlowSimulation {
   }
   /// Elastic (spring) part of the solid normal force of list pair k now, N; 0 without overlap.
   [[nodiscard]] double elastic_contact_force(std::size_t k) const;
+  /// A bound on the elastic energy stored in the overlaps now (J): the sum of each overlap's
+  /// spring force times its depth (the force grows with the depth), pairs and walls.
+  [[nodiscard]] double stored_elastic_energy_bound() const;
 
   /// Writes the complete state atomically; `tag` is stored with it (the scenario fingerprint).
   void save_checkpoint(const std::filesystem::path& file, const std::string& tag) const;

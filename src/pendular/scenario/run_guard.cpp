@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <variant>
 
@@ -35,6 +36,7 @@ double speed_bound(const ScenarioSpec& spec, const FlowSimulation& sim) {
   const double diagonal = norm(extent);
   double initial = 0.0;
   double capillary = 0.0;
+  double lightest = std::numeric_limits<double>::infinity();
   const double gamma =
       traits_of(spec.models).capillary ? spec.models.nase.liquid.surface_tension : 0.0;
   for (std::size_t k = 0; k < p.size(); ++k) {
@@ -42,7 +44,12 @@ double speed_bound(const ScenarioSpec& spec, const FlowSimulation& sim) {
     // A dozen bridges each releasing at most 2 pi gamma r over a distance r.
     const double r = p.radius[k];
     capillary = std::max(capillary, 12.0 * 2.0 * pi * gamma * r * r / p.mass[k]);
+    lightest = std::min(lightest, p.mass[k]);
   }
+  // A packing read from a file (a bed settled elsewhere) starts with its overlaps' elastic
+  // energy: all of it given to the lightest particle bounds the speed it can give.
+  const double elastic =
+      p.empty() ? 0.0 : std::sqrt(2.0 * sim.stored_elastic_energy_bound() / lightest);
   double walls = 0.0;
   for (const Wall& w : spec.walls) walls = std::max(walls, surface_speed(w, diagonal));
   const double g = norm(spec.gravity);
@@ -62,7 +69,7 @@ double speed_bound(const ScenarioSpec& spec, const FlowSimulation& sim) {
     }
     if (!wraps) fall = std::min(fall, std::sqrt(2.0 * g * height));
   }
-  return 4.0 * (initial + walls + fall + std::sqrt(2.0 * capillary));
+  return 4.0 * (initial + walls + fall + std::sqrt(2.0 * capillary) + elastic);
 }
 
 RunGuard::RunGuard(const ScenarioSpec& spec, const FlowSimulation& sim)

@@ -13,8 +13,9 @@ namespace pendular {
 
 /// A bound on every particle's speed (m/s) over the run: 4x the sum of the fastest initial
 /// particle, the fastest wall surface, the speed of a fall through the domain along gravity (or of
-/// falling for the whole run where the domain wraps along gravity) and the speed that the
-/// capillary energy of a dozen bridges could give the lightest particle. The factor covers the
+/// falling for the whole run where the domain wraps along gravity), the speed that the
+/// capillary energy of a dozen bridges could give the lightest particle, and the speed that the
+/// elastic energy stored in the initial overlaps could give it. The factor covers the
 /// transfers of energy between particles (a stack of spheres dropped together sends the top one
 /// off at 3x its fall speed).
 [[nodiscard]] double speed_bound(const ScenarioSpec& spec, const FlowSimulation& sim);

@@ -11,6 +11,7 @@
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/liquid/film.hpp"
+#include "pendular/scenario/initial_state.hpp"
 #include "pendular/setup/time_step_safety.hpp"
 
 namespace pendular {
@@ -171,8 +172,9 @@ namespace {
 
 /// The particles of every [[insert]] group. The insertion's own arrays end here, before the
 /// engine is built: they are a set-up's largest transient (its peak memory).
-ParticleStore insert_particles(const ScenarioSpec& spec) {
+ParticleStore insert_particles(const ScenarioSpec& spec, std::vector<ParticleOrigin>& origins) {
   ParticleStore particles;
+  origins.clear();
   std::vector<InsertedSphere> placed;
   std::vector<Vec3> velocities;
   std::vector<std::optional<double>> own_liquid;
@@ -188,6 +190,7 @@ ParticleStore insert_particles(const ScenarioSpec& spec) {
       init.liquid_volume = own_liquid[k] ? *own_liquid[k] * sphere_volume(spheres[k].radius)
                                          : film_volume_of(g, spheres[k].radius);
       particles.add(init);
+      origins.push_back({static_cast<std::size_t>(&g - spec.groups.data()), k});
     }
     placed.insert(placed.end(), spheres.begin(), spheres.end());
   }
@@ -197,27 +200,16 @@ ParticleStore insert_particles(const ScenarioSpec& spec) {
 }  // namespace
 
 FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force) {
-  ParticleStore particles = insert_particles(spec);
+  std::vector<ParticleOrigin> origins;
+  ParticleStore particles = insert_particles(spec, origins);
   if (particles.empty()) {
     throw InputError(
         fmt::format("{}: error: the [[insert]] groups placed no particle", spec.source.string()));
   }
 
+  check_particles_as_inserted(spec, particles, origins);
   double max_radius = 0.0;
-  for (std::size_t k = 0; k < particles.size(); ++k) {
-    max_radius = std::max(max_radius, particles.radius[k]);
-    for (int a = 0; a < 3; ++a) {
-      if (spec.domain.periodic[static_cast<std::size_t>(a)]) continue;
-      const double x = component(particles.position[k], a);
-      if (x < component(spec.domain.lo, a) || x > component(spec.domain.hi, a)) {
-        throw InputError(fmt::format(
-            "{}: error: particle {} at ({}, {}, {}) m lies outside the domain [domain.lo, "
-            "domain.hi] along {}",
-            spec.source.string(), k, particles.position[k].x, particles.position[k].y,
-            particles.position[k].z, "xyz"[a]));
-      }
-    }
-  }
+  for (const double r : particles.radius) max_radius = std::max(max_radius, r);
   if (traits_of(spec.models).gap_rebound) {
     for (std::size_t k = 0; k < particles.size(); ++k) {
       if (particles.liquid_volume[k] <= 0.0) {
@@ -253,6 +245,7 @@ FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force) {
           spec.source.string(), "xyz"[a], component(spec.domain.length(), a), cutoff));
     }
   }
+  check_initial_state(spec, sim.particles(), origins);
   return sim;
 }
 

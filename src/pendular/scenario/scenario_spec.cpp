@@ -116,7 +116,8 @@ std::string fingerprint_of(toml::table root) {
   // The run length, threads and outputs may change between a checkpoint and its restart.
   root.erase("output");
   if (auto* sim = root.get_as<toml::table>("simulation")) {
-    for (const char* key : {"steps", "duration", "threads", "allow_unsafe_time_step"})
+    for (const char* key : {"steps", "duration", "threads", "allow_unsafe_time_step",
+                            "allow_initial_overlap", "allow_unconfined_fall"})
       sim->erase(key);
   }
   std::ostringstream text;
@@ -375,12 +376,20 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
     s.steps = static_cast<std::uint64_t>(sim.integer("steps", std::nullopt, {1.0, 1e15}));
   } else {
     const double duration = sim.real("duration", std::nullopt, positive, "s");
-    s.steps = static_cast<std::uint64_t>(std::llround(std::ceil(duration / s.time_step - 1e-9)));
+    const double steps = std::ceil(duration / s.time_step - 1e-9);
+    if (!(steps <= 1e15)) {
+      sim.fail("duration", fmt::format("{:g} s at a time step of {:g} s is {:.3g} steps; at most "
+                                       "1e15 steps (as for simulation.steps)",
+                                       duration, s.time_step, steps));
+    }
+    s.steps = static_cast<std::uint64_t>(std::max(1.0, steps));
   }
   s.gravity = sim.vec3("gravity", Vec3{0.0, 0.0, -9.81}, "m/s^2");
   if (sim.has("skin")) s.skin = sim.real("skin", std::nullopt, positive, "m");
   s.threads = static_cast<int>(sim.integer("threads", 0, {0.0, 1024.0}));
   s.allow_unsafe_time_step = sim.boolean("allow_unsafe_time_step", false);
+  s.allow_initial_overlap = sim.boolean("allow_initial_overlap", false);
+  s.allow_unconfined_fall = sim.boolean("allow_unconfined_fall", false);
   sim.finish();
 
   const double duration = static_cast<double>(s.steps) * s.time_step;

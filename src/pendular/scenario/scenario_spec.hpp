@@ -76,6 +76,8 @@ struct ScenarioSpec {
   std::optional<double> skin;  ///< m; default 0.1 of the largest particle diameter
   int threads = 0;             ///< 0: all cores
   bool allow_unsafe_time_step = false;
+  bool allow_initial_overlap = false;  ///< run particles that start overlapping (not coincident)
+  bool allow_unconfined_fall = false;  ///< run with gravity at a closed face no wall covers
   std::vector<Wall> walls;
   std::vector<InsertionGroup> groups;
   OutputSpec output;
