@@ -16,6 +16,7 @@ struct RunArgs {
   std::string scenario;
   std::vector<std::string> overrides;
   bool restart = false;
+  bool overwrite = false;
   bool force = false;
   bool quiet = false;
 };
@@ -64,6 +65,7 @@ int run_run(const RunArgs& a) {
   const ScenarioSpec spec = load_scenario(a.scenario, a.overrides);
   RunOptions options;
   options.restart = a.restart;
+  options.overwrite = a.overwrite;
   options.force = a.force;
   std::optional<ProgressBar> bar;
   if (spec.output.progress && !a.quiet && ::isatty(STDERR_FILENO) != 0) {
@@ -107,8 +109,13 @@ Command add_run(CLI::App& app) {
   sub->add_option("scenario", args->scenario, "scenario file (see docs/scenarios.md)")->required();
   sub->add_option("--set", args->overrides,
                   "override a key: --set simulation.steps=1000 (repeatable)");
-  sub->add_flag("--restart", args->restart,
-                "continue from OUTPUT/checkpoint.bin (bit-identical to an uninterrupted run)");
+  auto* restart =
+      sub->add_flag("--restart", args->restart,
+                    "continue from OUTPUT/checkpoint.bin (bit-identical to an uninterrupted run)");
+  sub->add_flag("--overwrite", args->overwrite,
+                "replace the run already in the output directory (its frames, tables and "
+                "checkpoint are removed first); without it a directory holding a run is refused")
+      ->excludes(restart);
   sub->add_flag("--force", args->force, "accept a time step above the stable limit");
   sub->add_flag("--quiet", args->quiet, "no progress bar or summary line");
   return [args] { return run_run(*args); };

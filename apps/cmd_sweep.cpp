@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
+#include "pendular/core/output_lock.hpp"
 #include "pendular/experiments/sweep.hpp"
 #include "pendular/experiments/sweep_journal.hpp"
 #include "pendular/experiments/sweep_output.hpp"
@@ -161,7 +162,8 @@ int run_sweep_command(const SweepArgs& a) {
       std::min<std::size_t>(a.threads == 0 ? hardware : a.threads, jobs.size()));
 
   const fs::path dir{a.out};
-  create_output_directory(dir);
+  const OutputDirectoryLock lock(dir);  // one sweep at a time in a directory
+  remove_stale_temporaries(dir);
 
   // Every finished point is kept in DIR/points, so an interrupted sweep resumes where it
   // stopped; --fresh discards what an earlier run left.
@@ -171,6 +173,7 @@ int run_sweep_command(const SweepArgs& a) {
     fs::remove_all(points_dir, ignored);
   }
   const SweepJournal journal(points_dir);
+  remove_stale_temporaries(points_dir);  // of a killed sweep's points
 
   const auto start = Clock::now();
   SweepProgress progress;

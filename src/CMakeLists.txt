@@ -30,6 +30,7 @@ pendular_room_library(pendular_base
     pendular/core/atomic_file.cpp
     pendular/core/input_file.cpp
     pendular/core/checksum.cpp
+    pendular/core/output_lock.cpp
     pendular/core/pair_history.cpp
   PUBLIC fmt::fmt
   PRIVATE PkgConfig::xxhash)

@@ -216,6 +216,59 @@ TEST_F(HostileCheckpoint, AnyChangedByteIsFoundByTheChecksum) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
+TEST(HostileOutput, ADirectoryHoldingARunIsNeitherDestroyedNorMixed) {
+  TempFile dir("unused", "");
+  const fs::path out = dir.dir() / "out";
+  // vtk_interval 4e-5 s = 10 steps: frames at steps 0, 10, 20, 30, 40.
+  const std::string frames = " --set output.vtk_interval=4e-5";
+  ASSERT_EQ(run_pendular(short_run(out) + frames).exit_code, 0);
+  const std::string checkpoint = slurp(out / "checkpoint.bin");
+  const auto again = run_pendular(short_run(out) + frames + " --set simulation.steps=20");
+  expect_clear_refusal(again,
+                       "holds a finished run; continue it with --restart, replace it "
+                       "with --overwrite");
+  EXPECT_EQ(slurp(out / "checkpoint.bin"), checkpoint);
+  // --overwrite replaces it whole: no frame of the old run stays beside the new .pvd.
+  const auto replaced =
+      run_pendular(short_run(out) + frames + " --set simulation.steps=20 --overwrite");
+  ASSERT_EQ(replaced.exit_code, 0) << replaced.output;
+  EXPECT_TRUE(fs::exists(out / "particles_0000000020.vtp"));
+  EXPECT_FALSE(fs::exists(out / "particles_0000000040.vtp"));
+  EXPECT_EQ(slurp(out / "particles.pvd").find("0000000040"), std::string::npos);
+}
+
+TEST(HostileOutput, ASecondWriterIsRefusedWithTheFirstOnesProcess) {
+  TempFile dir("unused", "");
+  const fs::path out = dir.dir() / "busy";
+  const std::string checkpoint = (out / "checkpoint.bin").string();
+  // The first run goes on (10^7 steps) until killed; the second starts once the first has
+  // written its first checkpoint (at most 120 s).
+  const auto r = run_command(
+      std::string{PENDULAR_BINARY} + " " + short_run(out) +
+      " --set simulation.steps=10000000 --set output.checkpoint_interval=4e-4 > /dev/null 2>&1 "
+      "& pid=$!; i=0; while [ ! -e '" +
+      checkpoint + "' ] && [ $i -lt 2400 ]; do sleep 0.05; i=$((i+1)); done; " + PENDULAR_BINARY +
+      " " + short_run(out) +
+      " --overwrite 2>&1; rc=$?; echo holder=$pid; kill -KILL $pid; exit $rc");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  const std::size_t at = r.output.find("holder=") + 7;
+  const std::string holder = r.output.substr(at, r.output.find_first_not_of("0123456789", at) - at);
+  EXPECT_NE(r.output.find("another pendular (process " + holder +
+                          ") is writing into this output directory"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(HostileOutput, AKilledRunsTemporaryFilesAreRemovedByTheNextStart) {
+  TempFile dir("unused", "");
+  const fs::path out = dir.dir() / "out";
+  ASSERT_EQ(run_pendular(short_run(out)).exit_code, 0);
+  const fs::path stale = out / ".series.csv.tmp.999999.0";
+  std::ofstream(stale) << "half a table";
+  ASSERT_EQ(run_pendular(short_run(out) + " --set simulation.steps=60 --restart").exit_code, 0);
+  EXPECT_FALSE(fs::exists(stale));
+}
+
 // A small sweep: 2 cases x 3 points of one model.
 std::string small_sweep(const fs::path& out) {
   return "sweep --models davis-og --stokes 1:4:3 --no-plot --out " + out.string();

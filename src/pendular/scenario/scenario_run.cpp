@@ -11,6 +11,8 @@
 
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
+#include "pendular/core/input_file.hpp"
+#include "pendular/core/output_lock.hpp"
 #include "pendular/io/plot_support.hpp"
 #include "pendular/io/vtk_output.hpp"
 #include "pendular/scenario/analysis_table.hpp"
@@ -126,6 +128,51 @@ std::uint64_t steps_per(double interval, double dt) {
   return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
 }
 
+/// Whether `dir` holds the outputs of a run, and which: "finished" or "interrupted at ...".
+std::optional<std::string> run_in(const fs::path& dir) {
+  std::error_code ec;
+  const bool outputs = fs::exists(dir / checkpoint_file_name, ec) ||
+                       fs::exists(dir / series_file_name, ec) ||
+                       fs::exists(dir / pvd_file_name, ec) || fs::exists(dir / "summary.json", ec);
+  if (!outputs) return std::nullopt;
+  if (!fs::exists(dir / "summary.json", ec)) return "an interrupted or killed run";
+  try {
+    const auto summary =
+        nlohmann::json::parse(read_input_file(dir / "summary.json", "the summary", 1U << 24));
+    if (summary.value("interrupted", false)) return "an interrupted run";
+    return "a finished run";
+  } catch (const std::exception&) {
+    return "a run with a damaged summary.json";
+  }
+}
+
+/// A run that does not continue the directory's own: refused where the directory holds a run
+/// (its checkpoint and frames would be destroyed, or mixed with the new ones), else cleared of
+/// that run's outputs with `overwrite`.
+void claim_for_a_new_run(const ScenarioSpec& spec, bool overwrite) {
+  const fs::path& dir = spec.output.directory;
+  const std::optional<std::string> held = run_in(dir);
+  if (!held) return;
+  if (!overwrite) {
+    throw InputError(fmt::format(
+        "{}: error: the output directory {} holds {}; continue it with --restart, replace it "
+        "with --overwrite, or set another output.directory",
+        spec.source.string(), dir.string(), *held));
+  }
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    const bool frame = name.rfind("particles_", 0) == 0 && entry.path().extension() == ".vtp";
+    const bool table = entry.path().extension() == ".csv" || entry.path().extension() == ".png" ||
+                       entry.path().extension() == ".svg" || entry.path().extension() == ".gp" ||
+                       entry.path().extension() == ".dat";
+    if (frame || table || name == checkpoint_file_name || name == pvd_file_name ||
+        name == "summary.json" || name == "scenario.toml") {
+      fs::remove(entry.path(), ec);
+    }
+  }
+}
+
 }  // namespace
 
 RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
@@ -133,7 +180,9 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   summary.rss_before_setup_bytes = resident_bytes();
   const fs::path dir = spec.output.directory;
   summary.directory = dir;
-  create_output_directory(dir);
+  const OutputDirectoryLock lock(dir);
+  remove_stale_temporaries(dir);
+  if (!options.restart) claim_for_a_new_run(spec, options.overwrite);
   const fs::path checkpoint = dir / checkpoint_file_name;
   const fs::path series_file = dir / series_file_name;
 

@@ -15,7 +15,10 @@ namespace pendular {
 
 struct RunOptions {
   bool restart = false;  ///< continue from OUTPUT/checkpoint.bin
-  bool force = false;    ///< run with an unsafe time step
+  /// Replace a run already in OUTPUT (its frames, tables and checkpoint are removed first);
+  /// without it or `restart`, a directory holding a run is refused.
+  bool overwrite = false;
+  bool force = false;  ///< run with an unsafe time step
   std::function<void(std::uint64_t done, std::uint64_t total, std::uint64_t first)> progress;
   const std::atomic<bool>* interrupt = nullptr;  ///< once set, stop after a checkpoint
   bool plot = true;                              ///< plot the analysis at the end (gnuplot)

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pendular/core/atomic_file.hpp"
+#include "pendular/core/output_lock.hpp"
 #include "pendular/io/plot_support.hpp"
 #include "pendular/scenario/analysis_table.hpp"
 
@@ -74,7 +75,8 @@ StudySummary run_study(
     const std::function<void(std::size_t, std::size_t, const ScenarioSpec&)>& announce) {
   const StudySpec& st = study.study.value();
   StudySummary summary;
-  create_output_directory(study.output.directory);
+  const OutputDirectoryLock lock(study.output.directory);
+  remove_stale_temporaries(study.output.directory);
   write_file_atomically(study.output.directory / "scenario.toml", study.effective_toml);
   const std::size_t count = st.values.size();
   for (std::size_t k = 0; k < count; ++k) {
@@ -85,6 +87,8 @@ StudySummary run_study(
       done = completed_results(run);
       std::error_code ec;
       run_options.restart = !done && fs::exists(run.output.directory / checkpoint_file_name, ec);
+      // A run killed before its first checkpoint left nothing to continue: it starts again.
+      run_options.overwrite = !done && !run_options.restart;
     }
     if (!done) {
       if (announce) announce(k, count, run);
