@@ -269,6 +269,22 @@ TEST(HostileOutput, AKilledRunsTemporaryFilesAreRemovedByTheNextStart) {
   EXPECT_FALSE(fs::exists(stale));
 }
 
+TEST_F(HostileCheckpoint, AMissingOrTruncatedSeriesIsRefused) {
+  const std::string series = slurp(out / "series.csv");
+  fs::remove(out / "series.csv");
+  expect_clear_refusal(restart(), "series.csv does not hold the rows written up to the checkpoint");
+  std::ofstream(out / "series.csv", std::ios::binary)
+      << series.substr(0, series.rfind('\n', series.size() - 2) + 1);
+  expect_clear_refusal(restart(), "series.csv does not hold the rows written up to the checkpoint");
+  std::ofstream(out / "series.csv", std::ios::binary | std::ios::trunc) << series;
+  EXPECT_EQ(restart().exit_code, 0);
+}
+
+TEST_F(HostileCheckpoint, AMissingFrameIsRefused) {
+  fs::remove(out / "particles_0000000000.vtp");
+  expect_clear_refusal(restart(), "particles_0000000000.vtp that");
+}
+
 // A small sweep: 2 cases x 3 points of one model.
 std::string small_sweep(const fs::path& out) {
   return "sweep --models davis-og --stokes 1:4:3 --no-plot --out " + out.string();

@@ -4,12 +4,14 @@
 #include <malloc.h>
 
 #include <unistd.h>
+#include <charconv>
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "pendular/core/atomic_file.hpp"
+#include "pendular/core/checksum.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/core/input_file.hpp"
 #include "pendular/core/output_lock.hpp"
@@ -84,8 +86,13 @@ std::string series_up_to(const fs::path& file, double t) {
       continue;
     }
     if (line.empty()) continue;
-    // Rows are written with 9 digits; compare with the same rounding.
-    const double row_time = std::stod(line.substr(0, line.find(',')));
+    // Rows are written with 9 digits; compare with the same rounding. A row that does not
+    // start with a time ends the rows (the restart's check of the table then refuses it).
+    double row_time = 0.0;
+    const std::size_t comma = line.find(',');
+    const auto [end, ec] =
+        std::from_chars(line.data(), line.data() + std::min(comma, line.size()), row_time);
+    if (ec != std::errc{} || end != line.data() + std::min(comma, line.size())) break;
     if (row_time > std::stod(fmt::format("{:.9g}", t))) break;
     rows += line + '\n';
   }
@@ -126,6 +133,35 @@ void write_frame(const FlowSimulation& sim, const fs::path& file) {
 std::uint64_t steps_per(double interval, double dt) {
   if (interval <= 0.0) return 0;
   return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
+}
+
+/// What a checkpoint records besides the scenario's fingerprint: the outputs written with it
+/// (the XXH3-64 of the series and analysis tables, the number of frames), so that a restart
+/// continues only the outputs it was written with.
+struct OutputsAtCheckpoint {
+  std::string series;    ///< hash of series.csv's text; empty without a series
+  std::string analysis;  ///< hash of the analysis table's text; empty without one
+  std::size_t frames = 0;
+};
+
+std::string checkpoint_tag(const std::string& fingerprint, const OutputsAtCheckpoint& o) {
+  return fmt::format("{}\nseries {}\nanalysis {}\nframes {}", fingerprint,
+                     o.series.empty() ? "-" : o.series, o.analysis.empty() ? "-" : o.analysis,
+                     o.frames);
+}
+
+/// The fingerprint and, for a checkpoint that records them, the outputs.
+std::pair<std::string, std::optional<OutputsAtCheckpoint>> parse_checkpoint_tag(
+    const std::string& tag) {
+  const std::size_t line = tag.find('\n');
+  if (line == std::string::npos) return {tag, std::nullopt};  // written before outputs were
+  std::istringstream in(tag.substr(line + 1));
+  OutputsAtCheckpoint o;
+  std::string word;
+  in >> word >> o.series >> word >> o.analysis >> word >> o.frames;
+  if (o.series == "-") o.series.clear();
+  if (o.analysis == "-") o.analysis.clear();
+  return {tag.substr(0, line), in ? std::optional{o} : std::nullopt};
 }
 
 /// Whether `dir` holds the outputs of a run, and which: "finished" or "interrupted at ...".
@@ -173,6 +209,56 @@ void claim_for_a_new_run(const ScenarioSpec& spec, bool overwrite) {
   }
 }
 
+OutputsAtCheckpoint outputs_now(const std::string& series, const AnalysisTable& analysis_rows,
+                                const PvdIndex& pvd, std::uint64_t series_every,
+                                std::uint64_t analysis_every) {
+  OutputsAtCheckpoint o;
+  if (series_every > 0) o.series = xxh3_hex(std::string{series_header} + series);
+  if (analysis_every > 0) o.analysis = xxh3_hex(analysis_csv(analysis_rows));
+  o.frames = pvd.size();
+  return o;
+}
+
+/// A restart continues the outputs its checkpoint was written with, or refuses: a table
+/// missing, truncated or changed since, or a frame the .pvd lists gone, would leave a gap or a
+/// foreign piece in what looks like one run.
+void verify_outputs(const ScenarioSpec& spec, const OutputsAtCheckpoint& at_checkpoint,
+                    const std::string& series, const AnalysisTable& analysis_rows,
+                    const PvdIndex& pvd, double t) {
+  const fs::path& dir = spec.output.directory;
+  const auto refuse = [&](const std::string& what) {
+    return InputError(fmt::format(
+        "{}: error: --restart: {}; the checkpoint at t = {:.9g} s cannot continue it. Restore "
+        "the file, or run again from t = 0 with --overwrite",
+        spec.source.string(), what, t));
+  };
+  if (!at_checkpoint.series.empty() &&
+      xxh3_hex(std::string{series_header} + series) != at_checkpoint.series) {
+    throw refuse(
+        fmt::format("{} does not hold the rows written up to the checkpoint (it is "
+                    "missing, truncated or changed)",
+                    (dir / series_file_name).string()));
+  }
+  if (!at_checkpoint.analysis.empty() &&
+      xxh3_hex(analysis_csv(analysis_rows)) != at_checkpoint.analysis) {
+    throw refuse(
+        fmt::format("the analysis table in {} does not hold the rows written up to the "
+                    "checkpoint (it is missing, truncated or changed)",
+                    dir.string()));
+  }
+  if (pvd.size() != at_checkpoint.frames) {
+    throw refuse(fmt::format("{} lists {} frames up to the checkpoint where {} were written",
+                             pvd.path().string(), pvd.size(), at_checkpoint.frames));
+  }
+  for (const PvdEntry& e : pvd.entries()) {
+    std::error_code ec;
+    if (!fs::is_regular_file(dir / e.file, ec)) {
+      throw refuse(fmt::format("the frame {} that {} lists is missing", (dir / e.file).string(),
+                               pvd.path().string()));
+    }
+  }
+}
+
 }  // namespace
 
 RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
@@ -202,18 +288,19 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
                       "--restart to start from t = 0)",
                       spec.source.string(), dir.string()));
     }
-    const std::string tag = sim.load_checkpoint(checkpoint);
-    if (tag != spec.fingerprint) {
+    const auto [fingerprint, outputs] = parse_checkpoint_tag(sim.load_checkpoint(checkpoint));
+    if (fingerprint != spec.fingerprint) {
       throw InputError(fmt::format(
           "{}: error: --restart: the checkpoint in {} was written by a scenario with different "
           "physics (fingerprint {} against {}); only simulation.steps/duration/threads and "
           "[output] may change between a run and its restart",
-          spec.source.string(), dir.string(), tag, spec.fingerprint));
+          spec.source.string(), dir.string(), fingerprint, spec.fingerprint));
     }
     series = series_up_to(series_file, sim.time());
     pvd.load_existing(sim.time());
-    if (analysis != nullptr)
+    if (analysis != nullptr && (outputs == std::nullopt || !outputs->analysis.empty()))
       analysis_rows = read_analysis_rows(analysis_file, analysis->columns(), sim.time());
+    if (outputs) verify_outputs(spec, *outputs, series, analysis_rows, pvd, sim.time());
   }
   write_file_atomically(dir / "scenario.toml", spec.effective_toml);
   summary.setup_peak_rss_bytes = start_run_peak();
@@ -270,8 +357,12 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     // restart re-reads them up to its checkpoint, so no row is lost, and writing them per row
     // would make a long run's output cost quadratic in its length.
     if (on_analysis) append_sample(analysis_rows, sim.time(), analysis->sample(sim));
-    if (on_checkpoint) write_tables();
-    if (on_checkpoint) sim.save_checkpoint(checkpoint, spec.fingerprint);
+    if (on_checkpoint) {
+      write_tables();
+      sim.save_checkpoint(
+          checkpoint, checkpoint_tag(spec.fingerprint, outputs_now(series, analysis_rows, pvd,
+                                                                   series_every, analysis_every)));
+    }
     output_seconds += Clock::now() - start;
   };
 
@@ -349,8 +440,9 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     summary.results = analysis->results(analysis_rows, sim);
     j["analysis"] = {{"kind", analysis->kind()}, {"results", results_json(summary.results)}};
   }
-  write_file_atomically(dir / summary_file_name, j.dump(2) + "\n");
-  // The plot last: a missing gnuplot leaves every data file written.
+  // The plot before the summary: summary.json marks a run complete (a study's restart skips
+  // the runs that have one), so a run killed while plotting is finished again, figure and all.
+  // A missing gnuplot leaves every data file written.
   if (analysis != nullptr && !summary.interrupted && options.plot) {
     if (gnuplot_available()) {
       analysis->plot(analysis_rows, summary.results, dir);
@@ -360,6 +452,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
                       analysis_file.string()));
     }
   }
+  write_file_atomically(dir / summary_file_name, j.dump(2) + "\n");
   return summary;
 }
 
