@@ -21,7 +21,9 @@ struct CheckArgs {
 /// A many-particle scenario: read it, insert its particles and check the engine's conditions.
 int check_scenario(const CheckArgs& a) {
   const ScenarioSpec spec = load_scenario(*a.config, a.overrides);
-  const FlowSimulation sim = make_flow_simulation(spec, a.force);
+  std::vector<std::string> notes;
+  const FlowSimulation sim = make_flow_simulation(spec, a.force, &notes);
+  for (const std::string& n : notes) std::cerr << "note: " << n << '\n';
   const std::string limits = scenario_time_step(spec, sim.particles())
                                  .report.describe(spec.time_step, "simulation.time_step");
   std::cout << spec.effective_toml << '\n'

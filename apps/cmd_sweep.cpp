@@ -162,6 +162,9 @@ int run_sweep_command(const SweepArgs& a) {
       std::min<std::size_t>(a.threads == 0 ? hardware : a.threads, jobs.size()));
 
   const fs::path dir{a.out};
+  if (const std::string problem = output_directory_problem(dir); !problem.empty())
+    throw InputError(
+        fmt::format("--out {}: error: the output directory cannot be made: {}", a.out, problem));
   const OutputDirectoryLock lock(dir);  // one sweep at a time in a directory
   remove_stale_temporaries(dir);
 

@@ -19,7 +19,7 @@ void CheckOptions::add_to(CLI::App& sub) {
                "verify finiteness, momentum, liquid volume and energy every --check-every steps "
                "(always on in debug builds)");
   sub.add_option("--check-every", every, "steps between invariant checks")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000000}));
   sub.add_option("--check-dump", dump, "where a failed check writes the last good state");
 }
 

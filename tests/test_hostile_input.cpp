@@ -159,6 +159,32 @@ TEST(HostileScenario, ADurationBeyondAnyStepCountIsRefused) {
                        "steps; at most 1e15 steps");
 }
 
+TEST(HostileScenario, ALatticeThatHoldsFewerThanAskedSaysSo) {
+  const auto r = run_pendular("check " + settling_bed + " --set 'insert[0].count=100000'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("note: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("insert[0]: the lattice region holds "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" of the 100000 spheres asked for"), std::string::npos) << r.output;
+}
+
+TEST(HostileInput, AnUnusableOutputDirectoryIsRefusedByCheck) {
+  TempFile file("a-file", "not a directory");
+  const std::string below = (file.path() / "out").string();
+  expect_clear_refusal(
+      run_pendular("check " + settling_bed + " --set 'output.directory=\"" + below + "\"'"),
+      "key 'output.directory': the output directory cannot be made: " + file.path().string() +
+          " is not a directory");
+  expect_clear_refusal(run_pendular("sweep --no-plot --out " + file.path().string()),
+                       "exists and is not a directory");
+}
+
+TEST(HostileInput, ACheckIntervalOfZeroNamesItsRange) {
+  const auto r = run_pendular("collide --check --check-every 0");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--check-every: Value 0 not in range 1 to 1000000000"), std::string::npos)
+      << r.output;
+}
+
 class HostileCheckpoint : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -205,6 +205,23 @@ values = [0.3, 0.6]
   EXPECT_LT(slow, fast);
 }
 
+TEST(Study, AResultNameThatIsNoneOfTheAnalysisIsRefusedAfterTheFirstRun) {
+  TempFile scenario("oblique.toml", oblique_davis(0.3) + R"(
+[study]
+key = "insert[0].impact_speed"
+values = [0.3, 0.6]
+plot = ["nope"]
+)");
+  const fs::path out = scenario.dir() / "out";
+  const auto r = run_pendular(run_args(scenario.path(), out, ""));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("key 'study.plot': 'nope' is not a result of the restitution analysis; "
+                          "its results are normal_restitution"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out / "study-01"));  // stopped after the first run
+}
+
 TEST(Study, BadKeysAndValuesAreRefusedBeforeTheFirstRun) {
   TempFile scenario("oblique.toml", oblique_davis(0.3) + R"(
 [study]

@@ -22,6 +22,26 @@ void create_output_directory(const std::filesystem::path& directory) {
   }
 }
 
+std::string output_directory_problem(const std::filesystem::path& directory) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(directory, ec);
+  fs::path at = ec ? directory : absolute;
+  // The directory itself, or the nearest existing folder above it, which would hold it.
+  while (!fs::exists(at, ec)) {
+    if (!at.has_parent_path() || at.parent_path() == at) break;
+    at = at.parent_path();
+  }
+  if (!fs::is_directory(at, ec)) {
+    return at == absolute ? fmt::format("{} exists and is not a directory", directory.string())
+                          : fmt::format("{} is not a directory", at.string());
+  }
+  if (::access(at.c_str(), W_OK | X_OK) != 0) {
+    return fmt::format("{} is not writable ({})", at.string(), std::strerror(errno));
+  }
+  return {};
+}
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
   write_file_atomically(path,
                         [&](const ByteSink& sink) { sink(contents.data(), contents.size()); });

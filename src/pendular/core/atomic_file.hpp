@@ -4,12 +4,18 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <string>
 #include <string_view>
 
 namespace pendular {
 
 /// Creates `directory` (and its parents) if missing; throws RuntimeFailure naming it otherwise.
 void create_output_directory(const std::filesystem::path& directory);
+
+/// Why `directory` could not serve as an output directory (it is a file, or the nearest
+/// existing folder above it is not a writable directory); empty if it can. Creates nothing: a
+/// check before the run.
+std::string output_directory_problem(const std::filesystem::path& directory);
 
 /// Writes `contents` to `path` atomically; throws RuntimeFailure naming the path on failure.
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents);

@@ -272,7 +272,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   const fs::path checkpoint = dir / checkpoint_file_name;
   const fs::path series_file = dir / series_file_name;
 
-  FlowSimulation sim = make_flow_simulation(spec, options.force);
+  FlowSimulation sim = make_flow_simulation(spec, options.force, &summary.warnings);
   const ScenarioAnalysis* analysis = spec.analysis.get();
   const fs::path analysis_file =
       analysis != nullptr ? dir / fmt::format("{}.csv", analysis->kind()) : fs::path{};

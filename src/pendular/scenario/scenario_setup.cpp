@@ -199,9 +199,22 @@ ParticleStore insert_particles(const ScenarioSpec& spec, std::vector<ParticleOri
 
 }  // namespace
 
-FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force) {
+FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force,
+                                    std::vector<std::string>* notes) {
   std::vector<ParticleOrigin> origins;
   ParticleStore particles = insert_particles(spec, origins);
+  if (notes != nullptr) {
+    std::vector<std::size_t> placed(spec.groups.size(), 0);
+    for (const ParticleOrigin& o : origins) ++placed[o.group];
+    for (std::size_t k = 0; k < spec.groups.size(); ++k) {
+      const InsertionGroup& g = spec.groups[k];
+      if (g.method == InsertionGroup::Method::lattice && g.count > placed[k]) {
+        notes->push_back(fmt::format(
+            "{}: insert[{}]: the lattice region holds {} of the {} spheres asked for; {} placed",
+            g.where, k, placed[k], g.count, placed[k]));
+      }
+    }
+  }
   if (particles.empty()) {
     throw InputError(
         fmt::format("{}: error: the [[insert]] groups placed no particle", spec.source.string()));

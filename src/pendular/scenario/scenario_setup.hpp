@@ -2,6 +2,9 @@
 // From a scenario spec to a running engine: insert the particle groups, give them their liquid,
 // mix the materials, and check what the engine needs (particles inside the box, periodic lengths
 // above twice the cut-off, a stable time step).
+#include <string>
+#include <vector>
+
 #include "pendular/engine/flow_simulation.hpp"
 #include "pendular/scenario/scenario_spec.hpp"
 #include "pendular/setup/time_step_safety.hpp"
@@ -22,7 +25,9 @@ ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStor
 int scenario_threads(const ScenarioSpec& spec);
 
 /// Builds the engine at t = 0. `force` runs with a time step above the stable limit (otherwise
-/// InputError naming the limit).
-FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force = false);
+/// InputError naming the limit). `notes`, where given, receives what the user should know
+/// about the set-up that is not an error (a lattice that holds fewer spheres than asked for).
+FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force = false,
+                                    std::vector<std::string>* notes = nullptr);
 
 }  // namespace pendular

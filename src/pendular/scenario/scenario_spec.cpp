@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/io/config.hpp"
 #include "pendular/io/toml_reader.hpp"
@@ -395,6 +396,8 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
   const double duration = static_cast<double>(s.steps) * s.time_step;
   TomlTableReader out(root.get_as<toml::table>("output"), name, "output");
   s.output.directory = out.text("directory", s.name + "-output");
+  if (const std::string problem = output_directory_problem(s.output.directory); !problem.empty())
+    out.fail("directory", fmt::format("the output directory cannot be made: {}", problem));
   s.output.vtk_interval = out.real("vtk_interval", duration / 20.0, non_negative, "s");
   s.output.series_interval = out.real("series_interval", duration / 200.0, non_negative, "s");
   s.output.checkpoint_interval =

@@ -1,11 +1,14 @@
 #include "pendular/scenario/study_run.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "pendular/core/atomic_file.hpp"
+#include "pendular/core/error.hpp"
 #include "pendular/core/output_lock.hpp"
 #include "pendular/io/plot_support.hpp"
 #include "pendular/scenario/analysis_table.hpp"
@@ -68,6 +71,27 @@ std::string study_csv(const std::string& key, const std::vector<StudyPoint>& poi
   return out;
 }
 
+/// study.plot and study.x name results of the analysis: known once the first run has them,
+/// so a misspelt name stops the study then, instead of a figure silently left out at its end.
+void check_plotted_names(const ScenarioSpec& study, const std::vector<AnalysisResult>& results) {
+  const StudySpec& st = study.study.value();
+  std::vector<std::string> names;
+  for (const AnalysisResult& r : results) names.push_back(r.name);
+  const auto known = [&](const std::string& n) {
+    return std::find(names.begin(), names.end(), n) != names.end();
+  };
+  std::vector<std::string> asked = st.plot;
+  if (!st.x_result.empty()) asked.push_back(st.x_result);
+  for (const std::string& name : asked) {
+    if (known(name)) continue;
+    throw InputError(fmt::format(
+        "{}: error: key 'study.{}': '{}' is not a result of the {} analysis; its results are {}",
+        study.source.string(), name == st.x_result ? "x" : "plot", name,
+        study.analysis != nullptr ? std::string{study.analysis->kind()} : std::string{"(none)"},
+        fmt::join(names, ", ")));
+  }
+}
+
 }  // namespace
 
 StudySummary run_study(
@@ -102,6 +126,7 @@ StudySummary run_study(
       done = r.results;
       summary.runs.push_back(std::move(r));
     }
+    if (k == 0) check_plotted_names(study, *done);
     summary.points.push_back({st.values[k], *done});
     write_file_atomically(study.output.directory / study_file_name,
                           study_csv(st.key, summary.points));
