@@ -3,6 +3,7 @@
 // a hang or a silent difference.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -159,6 +160,25 @@ TEST(HostileScenario, ADurationBeyondAnyStepCountIsRefused) {
                        "steps; at most 1e15 steps");
 }
 
+TEST(HostileScenario, AnInsertionBeyondTheMachinesMemoryIsRefusedAtOnce) {
+  // 1e8 spheres (the count's limit) at about 1 kB each: 100 GB.
+  const double memory =
+      static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+  if (memory > 90e9) GTEST_SKIP() << "this machine could hold 1e8 particles";
+  std::string text = slurp(settling_bed);
+  text.replace(text.find("method = \"lattice\""), 18, "method = \"random\"");
+  text.erase(text.find("gap_fraction"),
+             text.find('\n', text.find("gap_fraction")) - text.find("gap_fraction") + 1);
+  TempFile scenario("random.toml", text);
+  const auto r = run_command("timeout 60 " + std::string{PENDULAR_BINARY} + " check " +
+                             scenario.path().string() + " --set insert[0].count=100000000");
+  EXPECT_NE(r.output.find("random insertion: 1e+08 spheres need about 100 GB (1000 B per "
+                          "particle), more than the"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
 TEST(HostileScenario, ALatticeThatHoldsFewerThanAskedSaysSo) {
   const auto r = run_pendular("check " + settling_bed + " --set 'insert[0].count=100000'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -176,6 +196,35 @@ TEST(HostileInput, AnUnusableOutputDirectoryIsRefusedByCheck) {
           " is not a directory");
   expect_clear_refusal(run_pendular("sweep --no-plot --out " + file.path().string()),
                        "exists and is not a directory");
+}
+
+// Two inputs that once took minutes (a validation quadratic in their size); `timeout` turns a
+// relapse into a failure instead of a hung suite.
+TEST(HostileInput, AHeaderOfManyColumnsIsReadAtOnceAndNotEchoedWhole) {
+  std::string header;
+  std::string row;
+  for (int c = 0; c < 200000; ++c) {
+    header += (c == 0 ? "c" : ",c") + std::to_string(c);
+    row += c == 0 ? "1" : ",1";
+  }
+  TempFile tracks("wide.csv", header + "\n" + row + "\n");
+  const auto r = run_command("timeout 20 " + std::string{PENDULAR_BINARY} + " analyze " +
+                             tracks.path().string());
+  expect_clear_refusal(r, "c18, c19, ... (200000 columns in all)");
+  EXPECT_LT(r.output.size(), 1000u) << r.output.substr(0, 1000);
+}
+
+TEST(HostileInput, AStudyOfManyValuesIsValidatedAtOnce) {
+  std::string text = slurp(PENDULAR_SOURCE_DIR "/examples/scenarios/oblique-wet-collision.toml");
+  const std::size_t from = text.find("values = [");
+  ASSERT_NE(from, std::string::npos);
+  std::string values = "values = [";
+  for (int k = 0; k < 6000; ++k) values += (k == 0 ? "" : ", ") + std::to_string(0.1 + k * 1e-6);
+  text.replace(from, text.find(']', from) + 1 - from, values + "]");
+  TempFile scenario("study.toml", text);
+  const auto r = run_command("timeout 30 " + std::string{PENDULAR_BINARY} + " check " +
+                             scenario.path().string() + " > /dev/null");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
 TEST(HostileInput, ACheckIntervalOfZeroNamesItsRange) {

@@ -9,10 +9,25 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
 
 #include "pendular/core/error.hpp"
 
 namespace pendular {
+
+namespace {
+
+/// `text` for a message: at most 40 characters.
+std::string shortened(std::string_view text) {
+  constexpr std::size_t limit = 40;
+  if (text.size() <= limit) return std::string{text};
+  return fmt::format("{}... ({} characters)", text.substr(0, limit), text.size());
+}
+
+}  // namespace
 
 namespace {
 
@@ -170,17 +185,17 @@ void CsvReader::read_header(char delimiter) {
         fmt::format("{}:{}: error: the header has an unclosed quote", name_, line_number_));
   }
   header_ = {line_number_, cells_};
+  std::unordered_map<std::string_view, std::size_t> first_at;  // linear in the columns
+  first_at.reserve(cells_.size());
   for (std::size_t c = 0; c < cells_.size(); ++c) {
     if (cells_[c].text.empty()) {
       throw InputError(fmt::format("{}:{}:{}: error: header cell {} is empty", name_, line_number_,
                                    cells_[c].column, c + 1));
     }
-    for (std::size_t d = 0; d < c; ++d) {
-      if (cells_[d].text == cells_[c].text) {
-        throw InputError(
-            fmt::format("{}:{}:{}: error: column '{}' appears twice (also at column {})", name_,
-                        line_number_, cells_[c].column, cells_[c].text, cells_[d].column));
-      }
+    if (const auto [at, fresh] = first_at.emplace(header_.cells[c].text, c); !fresh) {
+      throw InputError(fmt::format("{}:{}:{}: error: column '{}' appears twice (also at column {})",
+                                   name_, line_number_, cells_[c].column, shortened(cells_[c].text),
+                                   cells_[at->second].column));
     }
   }
 }
@@ -229,9 +244,16 @@ std::optional<std::size_t> CsvColumns::find_column(std::string_view wanted) cons
 }
 
 std::string CsvColumns::header_names() const {
+  // A message echoes at most the first columns, each shortened: a header of 10^5 columns or
+  // one of a megabyte is not repeated whole.
+  constexpr std::size_t shown = 20;
   std::vector<std::string> names;
-  for (const CsvCell& c : header_.cells) names.push_back(c.text);
-  return fmt::format("{}", fmt::join(names, ", "));
+  for (std::size_t c = 0; c < std::min(shown, header_.cells.size()); ++c)
+    names.push_back(shortened(header_.cells[c].text));
+  std::string out = fmt::format("{}", fmt::join(names, ", "));
+  if (header_.cells.size() > shown)
+    out += fmt::format(", ... ({} columns in all)", header_.cells.size());
+  return out;
 }
 
 std::size_t CsvColumns::column(std::string_view wanted, std::string_view hint) const {

@@ -15,6 +15,7 @@
 
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
+#include "pendular/core/input_file.hpp"
 #include "pendular/io/csv_table.hpp"
 
 namespace pendular {
@@ -30,6 +31,22 @@ constexpr double log_normal_cut_sigmas = 4.0;
 constexpr double min_truncated_mass = 1e-3;
 /// More lattice spheres than this is a unit mistake rather than a scenario.
 constexpr double max_lattice_spheres = 1e8;
+
+/// Bytes a particle takes from insertion to the end of a run, with room to spare: the set-up's
+/// transient arrays and the run's store and lists peak below 700 B (docs/decisions.md, Memory).
+constexpr double bytes_per_particle = 1000.0;
+
+/// Refuses `spheres` particles that would not fit in this machine's memory, before any is
+/// allocated (instead of a std::bad_alloc after minutes).
+void check_memory_for(double spheres, std::string_view insertion) {
+  const double physical = 2.0 * static_cast<double>(half_physical_memory());
+  const double needed = spheres * bytes_per_particle;
+  if (needed <= physical) return;
+  throw InputError(fmt::format(
+      "{} insertion: {:.3g} spheres need about {:.3g} GB ({:g} B per particle), more than the "
+      "{:.3g} GB of this machine; give a smaller count or region",
+      insertion, spheres, needed / 1e9, bytes_per_particle, physical / 1e9));
+}
 
 std::string vec_text(const Vec3& v) {
   return fmt::format("({:g}, {:g}, {:g})", v.x, v.y, v.z);
@@ -495,6 +512,7 @@ std::vector<InsertedSphere> insert_lattice(const InsertionRegion& region,
         "limit of {:g}; check the units or give a count",
         region_text(region), fit, r, max_lattice_spheres));
   }
+  check_memory_for(wanted, "lattice");
 
   std::vector<InsertedSphere> out;
   out.reserve(static_cast<std::size_t>(wanted));
@@ -548,6 +566,7 @@ std::vector<InsertedSphere> insert_random(const InsertionRegion& region,
     }
   }
   if (count == 0) return {};
+  check_memory_for(static_cast<double>(count), "random");
 
   std::mt19937_64 rng(seed);
   std::vector<double> r(count);

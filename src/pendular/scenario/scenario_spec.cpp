@@ -312,9 +312,23 @@ StudySpec read_study(TomlTableReader& r) {
   return study;
 }
 
+}  // namespace
+
+/// A scenario file as parsed once: its TOML tree without [study] and its option tables, before
+/// any override. A study's runs start from it instead of parsing the text (with every study
+/// value in it) again for each run, which made a long study's validation quadratic.
+struct ParsedScenarioFile {
+  toml::table root;
+  Config models;
+};
+
+namespace {
+
 ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
-                                 const std::vector<std::string>& overrides, bool with_study) {
-  toml::table root = parse_toml(text, name);
+                                 const std::vector<std::string>& overrides, bool with_study,
+                                 const ParsedScenarioFile* parsed = nullptr) {
+  toml::table pristine = parsed != nullptr ? parsed->root : parse_toml(text, name);
+  toml::table root = pristine;
   std::vector<std::string> model_overrides;
   for (const std::string& o : overrides) {
     const std::string head = o.substr(0, o.find_first_of(".="));
@@ -328,7 +342,7 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
 
   ScenarioSpec s;
   s.source = name;
-  s.text = std::string{text};
+  if (with_study) s.text = std::string{text};  // a study's runs do not need it
   s.overrides = overrides;
   const std::filesystem::path base = std::filesystem::path(name).parent_path();
 
@@ -338,7 +352,9 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
     if (std::find(model_tables.begin(), model_tables.end(), k.str()) == model_tables.end())
       foreign.emplace_back(k.str());
   }
-  Config models = Config::parse(text, name, foreign);
+  const Config file_models =
+      parsed != nullptr ? parsed->models : Config::parse(text, name, foreign);
+  Config models = file_models;
   for (const std::string& o : model_overrides) models.apply_override(o);
   models.validate();
   s.models = model_selection_from(models);
@@ -459,6 +475,9 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
   s.fingerprint = fingerprint_of(root);
   // Every run of a study is read now, so that a bad key or value fails before the first run.
   if (s.study) {
+    pristine.erase("study");
+    s.parsed = std::make_shared<const ParsedScenarioFile>(
+        ParsedScenarioFile{std::move(pristine), file_models});
     for (std::size_t k = 0; k < s.study->values.size(); ++k) (void)study_run_scenario(s, k);
   }
   return s;
@@ -481,7 +500,8 @@ ScenarioSpec study_run_scenario(const ScenarioSpec& study, std::size_t index) {
   overrides.push_back(st.key + "=" + st.values.at(index));
   ScenarioSpec run;
   try {
-    run = parse_scenario_impl(study.text, study.source.string(), overrides, false);
+    run = parse_scenario_impl(study.text, study.source.string(), overrides, false,
+                              study.parsed.get());
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: error: [study] value {} of key '{}': {}", st.where,
                                  st.values[index], printable(st.key), e.what()));

@@ -84,7 +84,9 @@ struct ScenarioSpec {
   std::shared_ptr<const ScenarioAnalysis> analysis;  ///< null without an [analysis] table
   double analysis_interval = 0.0;                    ///< s between analysis samples
   std::optional<StudySpec> study;
-  std::string text;                    ///< the scenario file's text, for the study's runs
+  std::string text;  ///< the scenario file's text, for the study's runs
+  /// The file as parsed, for a study's runs (null for a run of a study and for no study).
+  std::shared_ptr<const struct ParsedScenarioFile> parsed;
   std::vector<std::string> overrides;  ///< the --set assignments it was read with
   /// Hash of everything but the run length and outputs: a checkpoint continues only the same
   /// physics.
