@@ -176,3 +176,12 @@ pendular_test_group("unit" *)
 file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/pendular_test_labels.cmake" "${pendular_test_labels_script}")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
   "${CMAKE_CURRENT_BINARY_DIR}/pendular_test_labels.cmake")
+
+# Kills at random moments, flipped bytes and a full disk against the binary
+# (docs/hardening.md, "Fault injection").
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME FaultInjection.KillsFlippedBytesAndAFullDiskLoseNothing
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.py
+    $<TARGET_FILE:pendular> ${PROJECT_SOURCE_DIR})
+set_tests_properties(FaultInjection.KillsFlippedBytesAndAFullDiskLoseNothing PROPERTIES
+  LABELS "cli;slow" TIMEOUT 600)

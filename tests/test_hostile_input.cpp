@@ -227,6 +227,17 @@ TEST(HostileInput, AStudyOfManyValuesIsValidatedAtOnce) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
+TEST(HostileInput, AFitScanBeyondAMillionCollisionsIsRefusedBeforeItStarts) {
+  TempFile data("points.csv", "stokes,restitution,restitution_error\n2,0.3,0.05\n4,0.5,0.05\n");
+  const auto r = run_command("timeout 60 " + std::string{PENDULAR_BINARY} + " fit " +
+                             data.path().string() + " --config " + PENDULAR_SOURCE_DIR +
+                             "/examples/stokes-cradle-ss-3000cp.toml --model davis-og --grid "
+                             "100000000 --no-plot");
+  expect_clear_refusal(r,
+                       "--grid 100000000: error: a scan of 1 parameter(s) over 100000000 "
+                       "points would run 2e+08 collisions");
+}
+
 TEST(HostileInput, ACheckIntervalOfZeroNamesItsRange) {
   const auto r = run_pendular("collide --check --check-every 0");
   EXPECT_EQ(r.exit_code, 2) << r.output;

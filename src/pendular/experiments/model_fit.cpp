@@ -656,6 +656,17 @@ ModelFit fit_model(const Config& config, std::string_view model,
   Fitter fitter{objective, params.size(), {}, {}};
   const std::size_t n_grid =
       options.grid_points != 0 ? options.grid_points : (params.size() == 1 ? 25 : 13);
+  // The scan runs every data point's collision at every grid node: bounded before it starts.
+  constexpr double max_scan_collisions = 1e6;
+  const double scan = std::pow(static_cast<double>(n_grid), static_cast<double>(params.size())) *
+                      static_cast<double>(data.size());
+  if (scan > max_scan_collisions) {
+    throw InputError(fmt::format(
+        "--grid {}: error: a scan of {} parameter(s) over {} points would run {:.3g} collisions "
+        "for the {} data points; at most {:g}: give a smaller --grid (the refinement after the "
+        "scan finds the minimum to 1e-4 of the range)",
+        n_grid, params.size(), n_grid, scan, data.size(), max_scan_collisions));
+  }
   for (std::size_t k = 0; k < params.size(); ++k) {
     fitter.grids.push_back(
         grid(objective.lower(k), objective.upper(k), std::max<std::size_t>(n_grid, 3)));
