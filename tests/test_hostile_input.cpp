@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include "pendular/core/error.hpp"
 #include "test_support.hpp"
 
 namespace pendular {
@@ -236,6 +237,15 @@ TEST(HostileInput, AFitScanBeyondAMillionCollisionsIsRefusedBeforeItStarts) {
   expect_clear_refusal(r,
                        "--grid 100000000: error: a scan of 1 parameter(s) over 100000000 "
                        "points would run 2e+08 collisions");
+}
+
+TEST(HostileInput, AMessageEchoingAHugeInputKeepsItsStartAndSaysWhatWasCut) {
+  const InputError e("where: error: key 'k': " + std::string(1000000, 'x'));
+  const std::string message = e.what();
+  EXPECT_LT(message.size(), InputError::max_message_length + 100);
+  EXPECT_EQ(message.rfind("where: error: key 'k': xxx", 0), 0u);
+  EXPECT_NE(message.find("... (996023 more characters of the message left out)"), std::string::npos)
+      << message.substr(message.size() - 100);
 }
 
 TEST(HostileInput, ACheckIntervalOfZeroNamesItsRange) {

@@ -36,13 +36,22 @@ inline std::string printable(std::string_view text, std::size_t max_length = 80)
 }
 
 /// A problem with what the user gave us. `what()` is the complete, printable message (control
-/// characters other than newlines are escaped, whatever the input held).
+/// characters other than newlines are escaped, whatever the input held), at most
+/// `max_message_length` bytes: a message that echoes a huge input keeps its start (where, which
+/// key, what) and says how much was left out.
 class InputError : public std::runtime_error {
  public:
+  static constexpr std::size_t max_message_length = 4000;
+
   explicit InputError(const std::string& message) : std::runtime_error(escape_controls(message)) {}
 
  private:
-  static std::string escape_controls(const std::string& message) {
+  static std::string escape_controls(const std::string& full) {
+    const std::string message = full.size() <= max_message_length
+                                    ? full
+                                    : full.substr(0, max_message_length) + "... (" +
+                                          std::to_string(full.size() - max_message_length) +
+                                          " more characters of the message left out)";
     std::string out;
     std::size_t start = 0;
     for (std::size_t end = message.find('\n');; end = message.find('\n', start)) {

@@ -76,6 +76,7 @@ std::string study_csv(const std::string& key, const std::vector<StudyPoint>& poi
 void check_plotted_names(const ScenarioSpec& study, const std::vector<AnalysisResult>& results) {
   const StudySpec& st = study.study.value();
   std::vector<std::string> names;
+  names.reserve(results.size());
   for (const AnalysisResult& r : results) names.push_back(r.name);
   const auto known = [&](const std::string& n) {
     return std::find(names.begin(), names.end(), n) != names.end();
