@@ -221,13 +221,11 @@ TEST(CliRun, InterruptedRunKeepsACheckpointAndItsRestartMatchesAStraightRun) {
   TempFile scenario("bed.toml", small_bed());
   const auto split = scenario.dir() / "split";
   // SIGINT goes out only once the first checkpoint exists, so the run is stepping and its
-  // handler installed however slow the start (a fixed delay failed under ASan on a loaded CI).
-  // The wait is capped at 120 s so that a broken run cannot hang the test.
-  const std::string checkpoint = (split / "checkpoint.bin").string();
-  const auto interrupted = testing::run_command(
+  // handler installed.
+  const auto interrupted = testing::run_once_written(
       std::string{PENDULAR_BINARY} + " " + fmt_args(scenario.path(), split) +
-      " --set simulation.steps=10000000 2>&1 & pid=$!; i=0; while [ ! -e '" + checkpoint +
-      "' ] && [ $i -lt 2400 ]; do sleep 0.05; i=$((i+1)); done; kill -INT $pid; wait $pid");
+          " --set simulation.steps=10000000 2>&1",
+      testing::quoted(split / "checkpoint.bin"), "kill -INT $pid; wait $pid");
   ASSERT_EQ(interrupted.exit_code, 130) << interrupted.output;
   EXPECT_NE(interrupted.output.find("--restart"), std::string::npos) << interrupted.output;
   const auto summary = nlohmann::json::parse(slurp(split / "summary.json"));
@@ -249,11 +247,10 @@ TEST(CliRun, SigtermStopsARunAsSigintDoesAndTheHintRepeatsTheOverrides) {
   // checkpoint (exit 143, the shell's code for it), and the hint is the whole command.
   TempFile scenario("bed.toml", small_bed());
   const auto out = scenario.dir() / "terminated";
-  const std::string checkpoint = (out / "checkpoint.bin").string();
-  const auto terminated = testing::run_command(
+  const auto terminated = testing::run_once_written(
       std::string{PENDULAR_BINARY} + " " + fmt_args(scenario.path(), out) +
-      " --set simulation.steps=10000000 2>&1 & pid=$!; i=0; while [ ! -e '" + checkpoint +
-      "' ] && [ $i -lt 2400 ]; do sleep 0.05; i=$((i+1)); done; kill -TERM $pid; wait $pid");
+          " --set simulation.steps=10000000 2>&1",
+      testing::quoted(out / "checkpoint.bin"), "kill -TERM $pid; wait $pid");
   ASSERT_EQ(terminated.exit_code, 143) << terminated.output;
   EXPECT_NE(terminated.output.find("--set simulation.steps=10000000 --restart`"), std::string::npos)
       << terminated.output;

@@ -336,16 +336,14 @@ TEST(HostileOutput, ADirectoryHoldingARunIsNeitherDestroyedNorMixed) {
 TEST(HostileOutput, ASecondWriterIsRefusedWithTheFirstOnesProcess) {
   TempFile dir("unused", "");
   const fs::path out = dir.dir() / "busy";
-  const std::string checkpoint = (out / "checkpoint.bin").string();
   // The first run goes on (10^7 steps) until killed; the second starts once the first has
-  // written its first checkpoint (at most 120 s).
-  const auto r = run_command(
+  // written its first checkpoint.
+  const auto r = testing::run_once_written(
       std::string{PENDULAR_BINARY} + " " + short_run(out) +
-      " --set simulation.steps=10000000 --set output.checkpoint_interval=4e-4 > /dev/null 2>&1 "
-      "& pid=$!; i=0; while [ ! -e '" +
-      checkpoint + "' ] && [ $i -lt 2400 ]; do sleep 0.05; i=$((i+1)); done; " + PENDULAR_BINARY +
-      " " + short_run(out) +
-      " --overwrite 2>&1; rc=$?; echo holder=$pid; kill -KILL $pid; exit $rc");
+          " --set simulation.steps=10000000 --set output.checkpoint_interval=4e-4 > /dev/null 2>&1",
+      testing::quoted(out / "checkpoint.bin"),
+      std::string{PENDULAR_BINARY} + " " + short_run(out) +
+          " --overwrite 2>&1; rc=$?; echo holder=$pid; kill -KILL $pid; exit $rc");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   const std::size_t at = r.output.find("holder=") + 7;
   const std::string holder = r.output.substr(at, r.output.find_first_not_of("0123456789", at) - at);

@@ -62,4 +62,23 @@ inline CommandResult run_pendular(const std::string& args) {
   return run_command(std::string{PENDULAR_BINARY} + " " + args);
 }
 
+/// `path` in single quotes, for a shell command line.
+inline std::string quoted(const std::filesystem::path& path) {
+  std::string out = "'";
+  out += path.string();
+  out += '\'';
+  return out;
+}
+
+/// Starts the shell command `background` (its process is then $pid), waits until a file that
+/// the shell pattern `written` names exists, then runs `then`: a signal or a second command is
+/// sent once the first is surely under way, however slow its start (a fixed delay failed under
+/// ASan on a loaded CI). The wait is capped at 120 s so that a broken run cannot hang the test.
+inline CommandResult run_once_written(const std::string& background, const std::string& written,
+                                      const std::string& then) {
+  return run_command(background + " & pid=$!; i=0; until ls " + written +
+                     " > /dev/null 2>&1 || [ $i -ge 2400 ]; do sleep 0.05; i=$((i+1)); done; " +
+                     then);
+}
+
 }  // namespace pendular::testing

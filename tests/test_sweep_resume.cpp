@@ -28,22 +28,22 @@ const std::string slow_sweep =
     "sweep --models easo --stokes 0.5:12:10 --no-plot --threads 1 "
     "--set run.adaptive_time_step=false --out ";
 
+/// Starts the slow sweep into `out` (stderr to `err`), sends SIG (INT, TERM) once its first
+/// point is written, and returns "rc=STATUS" with the sweep's exit status.
+std::string interrupt_slow_sweep(const std::filesystem::path& out, const std::filesystem::path& err,
+                                 const std::string& sig) {
+  return testing::run_once_written(std::string{PENDULAR_BINARY} + " " + slow_sweep + out.string() +
+                                       " > /dev/null 2>" + err.string(),
+                                   (out / "points").string() + "/*.csv",
+                                   "kill -" + sig + " $pid; wait $pid; echo rc=$?")
+      .output;
+}
+
 TEST(SweepResume, InterruptedSweepResumesToTheSameTable) {
   TempFile dir("unused", "");
   const auto out = dir.dir() / "interrupted";
-  // Start the sweep, wait (at most 60 s, for slow sanitizer builds) for its first finished
-  // point, then send SIGINT.
-  const std::string script =
-      "sh -c '" + std::string{PENDULAR_BINARY} + " " + slow_sweep + out.string() +
-      " > /dev/null 2>" + (dir.dir() / "err.txt").string() +
-      " & pid=$!; for i in $(seq 1 3000); do ls " + (out / "points").string() +
-      "/*.csv >/dev/null 2>&1 && break; sleep 0.02; done; kill -INT $pid; wait $pid; "
-      "echo rc=$?'";
-  FILE* pipe = ::popen(script.c_str(), "r");
-  std::string rc;
-  char buf[256];
-  while (std::fgets(buf, sizeof buf, pipe) != nullptr) rc += buf;
-  ::pclose(pipe);
+  // Start the sweep, wait for its first finished point, then send SIGINT.
+  const std::string rc = interrupt_slow_sweep(out, dir.dir() / "err.txt", "INT");
   std::ifstream err_in(dir.dir() / "err.txt");
   std::stringstream err;
   err << err_in.rdbuf();
@@ -66,17 +66,7 @@ TEST(SweepResume, InterruptedSweepResumesToTheSameTable) {
 TEST(SweepResume, SigtermKeepsTheFinishedPointsAsSigintDoes) {
   TempFile dir("unused", "");
   const auto out = dir.dir() / "terminated";
-  const std::string script =
-      "sh -c '" + std::string{PENDULAR_BINARY} + " " + slow_sweep + out.string() +
-      " > /dev/null 2>" + (dir.dir() / "err.txt").string() +
-      " & pid=$!; for i in $(seq 1 3000); do ls " + (out / "points").string() +
-      "/*.csv >/dev/null 2>&1 && break; sleep 0.02; done; kill -TERM $pid; wait $pid; "
-      "echo rc=$?'";
-  FILE* pipe = ::popen(script.c_str(), "r");
-  std::string rc;
-  char buf[256];
-  while (std::fgets(buf, sizeof buf, pipe) != nullptr) rc += buf;
-  ::pclose(pipe);
+  const std::string rc = interrupt_slow_sweep(out, dir.dir() / "err.txt", "TERM");
   ASSERT_NE(rc.find("rc=143"), std::string::npos) << rc;
   const std::string rows = data_rows(out / "sweep.csv");
   EXPECT_GE(std::count(rows.begin(), rows.end(), '\n'), 2);  // the header and a point at least

@@ -64,11 +64,11 @@ std::string read_input_file(const std::filesystem::path& file, std::string_view 
   return bytes;
 }
 
-std::uintmax_t half_physical_memory() noexcept {
+std::uintmax_t physical_memory() noexcept {
   const long pages = ::sysconf(_SC_PHYS_PAGES);
   const long page = ::sysconf(_SC_PAGESIZE);
-  if (pages <= 0 || page <= 0) return std::uintmax_t{1} << 34;  // 16 GiB where unknown
-  return static_cast<std::uintmax_t>(pages) * static_cast<std::uintmax_t>(page) / 2;
+  if (pages <= 0 || page <= 0) return std::uintmax_t{1} << 35;
+  return static_cast<std::uintmax_t>(pages) * static_cast<std::uintmax_t>(page);
 }
 
 }  // namespace pendular

@@ -14,8 +14,13 @@ namespace pendular {
 std::string read_input_file(const std::filesystem::path& file, std::string_view what,
                             std::uintmax_t max_bytes);
 
-/// Half the machine's physical memory (bytes): the bound on a file read whole into memory
-/// whose size grows with the run (a checkpoint).
-std::uintmax_t half_physical_memory() noexcept;
+/// The machine's physical memory (bytes); 32 GiB where it cannot be read.
+std::uintmax_t physical_memory() noexcept;
+
+/// Half of it: the bound on a file read whole into memory whose size grows with the run (a
+/// checkpoint).
+inline std::uintmax_t half_physical_memory() noexcept {
+  return physical_memory() / 2;
+}
 
 }  // namespace pendular

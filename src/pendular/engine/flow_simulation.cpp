@@ -174,15 +174,8 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
     if (!contact) continue;  // on a cylinder's axis: a link there ends (end_wall_links)
     if (contact->gap >= reach) continue;
     const PairMaterial& m = wall_materials_[w][p.material[k]];
-    // The wall is a sphere of infinite radius and mass (liquid/wall_liquid.hpp), and the contact
-    // point lies one radius from the centre.
-    PairGeometry g;
-    g.normal = contact->normal;
-    g.gap = contact->gap;
-    g.distance = p.radius[k] + contact->gap;
-    set_wall_pair_radii(g, p.radius[k], p.mass[k]);
-    set_contact_roots(g);
-    g.lever_arm_i = p.radius[k];
+    // The wall is a sphere of infinite radius and mass (liquid/wall_liquid.hpp).
+    PairGeometry g = wall_pair_geometry(contact->normal, contact->gap, p.radius[k], p.mass[k]);
     g.relative_velocity = velocity_estimate_[k] - contact->wall_velocity;
     g.approach_speed = dot(g.relative_velocity, g.normal);
     g.tangential_velocity = g.relative_velocity - g.normal * g.approach_speed +
@@ -423,12 +416,8 @@ double FlowSimulation::stored_elastic_energy_bound() const {
     for (std::size_t k = 0; k < p.size(); ++k) {
       const auto contact = wall_contact(walls_[w].shape, p.position[k], p.radius[k], time_);
       if (!contact || contact->gap >= 0.0) continue;
-      PairGeometry g;
-      g.normal = contact->normal;
-      g.gap = contact->gap;
-      g.distance = p.radius[k] + contact->gap;
-      set_wall_pair_radii(g, p.radius[k], p.mass[k]);
-      set_contact_roots(g);
+      const PairGeometry g =
+          wall_pair_geometry(contact->normal, contact->gap, p.radius[k], p.mass[k]);
       const PairMaterial& m = wall_materials_[w][p.material[k]];
       energy +=
           std::visit([&](const auto& law) { return law.normal_force(g, m); }, law_) * -contact->gap;

@@ -20,17 +20,6 @@ namespace pendular {
 
 namespace {
 
-/// `text` for a message: at most 40 characters.
-std::string shortened(std::string_view text) {
-  constexpr std::size_t limit = 40;
-  if (text.size() <= limit) return std::string{text};
-  return fmt::format("{}... ({} characters)", text.substr(0, limit), text.size());
-}
-
-}  // namespace
-
-namespace {
-
 bool is_blank(char c) {
   return c == ' ' || c == '\t' || c == '\r';
 }
@@ -194,8 +183,8 @@ void CsvReader::read_header(char delimiter) {
     }
     if (const auto [at, fresh] = first_at.emplace(header_.cells[c].text, c); !fresh) {
       throw InputError(fmt::format("{}:{}:{}: error: column '{}' appears twice (also at column {})",
-                                   name_, line_number_, cells_[c].column, shortened(cells_[c].text),
-                                   cells_[at->second].column));
+                                   name_, line_number_, cells_[c].column,
+                                   printable(cells_[c].text, 40), cells_[at->second].column));
     }
   }
 }
@@ -244,12 +233,12 @@ std::optional<std::size_t> CsvColumns::find_column(std::string_view wanted) cons
 }
 
 std::string CsvColumns::header_names() const {
-  // A message echoes at most the first columns, each shortened: a header of 10^5 columns or
-  // one of a megabyte is not repeated whole.
+  // A message echoes at most the first columns, each cut at 40 characters: a header of 10^5 columns
+  // or one of a megabyte is not repeated whole.
   constexpr std::size_t shown = 20;
   std::vector<std::string> names;
   for (std::size_t c = 0; c < std::min(shown, header_.cells.size()); ++c)
-    names.push_back(shortened(header_.cells[c].text));
+    names.push_back(printable(header_.cells[c].text, 40));
   std::string out = fmt::format("{}", fmt::join(names, ", "));
   if (header_.cells.size() > shown)
     out += fmt::format(", ... ({} columns in all)", header_.cells.size());

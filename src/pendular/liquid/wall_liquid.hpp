@@ -22,6 +22,21 @@ inline void set_wall_pair_radii(PairGeometry& g, double radius, double mass) noe
   g.effective_mass = mass;
 }
 
+/// The position part of a particle-wall pair's geometry (the velocities are the caller's): a
+/// particle of radius r and mass m at `gap` from the wall, `normal` pointing to the wall; the
+/// contact point lies one radius from the centre.
+inline PairGeometry wall_pair_geometry(const Vec3& normal, double gap, double radius,
+                                       double mass) noexcept {
+  PairGeometry g;
+  g.normal = normal;
+  g.gap = gap;
+  g.distance = radius + gap;
+  set_wall_pair_radii(g, radius, mass);
+  set_contact_roots(g);
+  g.lever_arm_i = radius;
+  return g;
+}
+
 /// Largest gap (m) at which a wall link of this model can exist; beyond it the caller skips the
 /// wall without looking up its history.
 template <class Model>

@@ -39,7 +39,7 @@ constexpr double bytes_per_particle = 1000.0;
 /// Refuses `spheres` particles that would not fit in this machine's memory, before any is
 /// allocated (instead of a std::bad_alloc after minutes).
 void check_memory_for(double spheres, std::string_view insertion) {
-  const double physical = 2.0 * static_cast<double>(half_physical_memory());
+  const auto physical = static_cast<double>(physical_memory());
   const double needed = spheres * bytes_per_particle;
   if (needed <= physical) return;
   throw InputError(fmt::format(
