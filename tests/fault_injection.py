@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Fault injection (docs/hardening.md): a short run and a small sweep killed at random moments,
-random bytes flipped in checkpoints and sweep points, and a disk that fills up. After each
-fault the program must give the uninterrupted results (after --restart, or by resuming the
-sweep) or refuse with a clear message (exit 2, or exit 1 naming the file that could not be
-written) -- never a silent difference. Usage: fault_injection.py PENDULAR SOURCE_DIR [SEED]."""
+random bytes flipped in checkpoints and sweep points, and a disk that fills up (a file-size
+limit, and a small tmpfs where this user may mount one). After each fault the program must give
+the uninterrupted results (after --restart, or by resuming the sweep) or refuse with a clear
+message (exit 2, or exit 1 naming the file that could not be written) -- never a silent
+difference. Usage: fault_injection.py PENDULAR SOURCE_DIR [SEED]."""
 import os
 import random
 import shutil
@@ -122,6 +123,30 @@ try:
     r = run(bed(out, steps, ["--restart"] if restart else ["--overwrite"]))
     check(r.returncode == 0, f"after the full disk: {r.stderr[:300]}")
     same_outputs(straight, out, "full disk then --restart")
+
+    # 5. A real full disk: a tmpfs smaller than the run's outputs (where this user may mount
+    # one). The run fails naming the file; with room made, --restart gives the straight bits.
+    disk = os.path.join(work, "tmpfs")
+    os.mkdir(disk)
+    need = sum(os.path.getsize(os.path.join(straight, f)) for f in os.listdir(straight))
+    size = lambda b: f"size={max(64, b // 1024)}k"
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", size(need * 6 // 10), "tmpfs", disk],
+                      capture_output=True).returncode != 0:
+        print("tmpfs: cannot mount one here (needs root); the file-size limit above stands in")
+    else:
+        try:
+            out = os.path.join(disk, "out")
+            r = run(bed(out, steps))
+            check(r.returncode == 1 and "cannot write output file" in r.stderr,
+                  f"full tmpfs: exit {r.returncode}: {r.stderr[:300]}")
+            check("internal error" not in r.stderr, f"full tmpfs: {r.stderr[:300]}")
+            subprocess.run(["mount", "-o", "remount," + size(need * 3), disk], check=True)
+            restart = os.path.exists(os.path.join(out, "checkpoint.bin"))
+            r = run(bed(out, steps, ["--restart"] if restart else ["--overwrite"]))
+            check(r.returncode == 0, f"after the full tmpfs: {r.stderr[:300]}")
+            same_outputs(straight, out, "full tmpfs then --restart")
+        finally:
+            subprocess.run(["umount", disk])
 finally:
     shutil.rmtree(work, ignore_errors=True)
 

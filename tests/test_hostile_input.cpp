@@ -5,8 +5,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "pendular/core/error.hpp"
@@ -310,6 +313,42 @@ TEST_F(HostileCheckpoint, AnyChangedByteIsFoundByTheChecksum) {
   std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << bytes;
   const auto r = restart();
   EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+// Formats 3 and 4 carry no checksum: what they hold is checked before the engine steps it.
+TEST_F(HostileCheckpoint, AnUncheckedFormatIsCheckedForUnsoundValues) {
+  const std::string bytes = slurp(checkpoint);
+  std::string unchecked = bytes.substr(0, bytes.size() - sizeof(std::uint64_t));
+  const auto u64_at = [&](std::size_t at) {
+    std::uint64_t v = 0;
+    std::memcpy(&v, unchecked.data() + at, sizeof v);
+    return v;
+  };
+  const std::size_t version_at = 8 + u64_at(0);
+  const std::uint32_t format_4 = 4;
+  std::memcpy(unchecked.data() + version_at, &format_4, sizeof format_4);
+  // Then the layout and tag texts, time, step and next id; then the ids and the positions.
+  std::size_t at = version_at + 4;
+  at += 8 + u64_at(at);
+  at += 8 + u64_at(at);
+  at += 3 * 8;
+  const std::uint64_t n = u64_at(at);
+  ASSERT_GT(n, 1u);
+  const std::size_t ids_at = at + 8;
+  const std::size_t first_x_at = ids_at + 8 * n + 8;
+  const auto restart_from = [&](const std::string& file) {
+    std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << file;
+    return restart();
+  };
+  EXPECT_EQ(restart_from(unchecked).exit_code, 0) << "format 4 still loads";
+
+  std::string damaged = unchecked;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::memcpy(damaged.data() + first_x_at, &nan, sizeof nan);
+  expect_clear_refusal(restart_from(damaged), "checkpoint is truncated or corrupt");
+  damaged = unchecked;
+  std::memcpy(damaged.data() + ids_at + 8, damaged.data() + ids_at, 8);  // two particles, one id
+  expect_clear_refusal(restart_from(damaged), "checkpoint is truncated or corrupt");
 }
 
 TEST(HostileOutput, ADirectoryHoldingARunIsNeitherDestroyedNorMixed) {

@@ -9,3 +9,6 @@ function(pendular_fuzzer name)
 endfunction()
 pendular_fuzzer(fuzz_config)
 pendular_fuzzer(fuzz_tracks)
+pendular_fuzzer(fuzz_checkpoint)
+target_compile_definitions(fuzz_checkpoint PRIVATE
+  PENDULAR_FUZZ_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/checkpoint-scenario.toml")

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -39,6 +40,22 @@ std::uint32_t format_of(std::string_view bytes) {
   std::uint32_t version = 0;
   if (bytes.size() >= at + sizeof version) std::memcpy(&version, bytes.data() + at, sizeof version);
   return version;
+}
+
+/// True if every particle's values can be stepped: finite, a positive radius and mass, no
+/// negative liquid, and ids (`sorted_ids`, the store's in increasing order) that are unique and
+/// below the next id to give. A checkpoint of format 3 or 4 carries no checksum, so a changed
+/// byte reaches these values unnoticed.
+bool particles_are_sound(const ParticleStore& p, const std::vector<ParticleId>& sorted_ids) {
+  const auto finite = [](double v) { return std::isfinite(v); };
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!is_finite(p.position[k]) || !is_finite(p.velocity[k]) ||
+        !is_finite(p.angular_velocity[k]) || !is_finite(p.force[k]) || !is_finite(p.torque[k]) ||
+        !finite(p.radius[k]) || !(p.radius[k] > 0.0) || !finite(p.mass[k]) || !(p.mass[k] > 0.0) ||
+        !finite(p.liquid_volume[k]) || p.liquid_volume[k] < 0.0 || p.id[k] >= p.next_id())
+      return false;
+  }
+  return std::adjacent_find(sorted_ids.begin(), sorted_ids.end()) == sorted_ids.end();
 }
 
 /// The checkpoint's bytes without its checksum, once the checksum matches them.
@@ -317,6 +334,9 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
     if (!(inverse_mass[k] == p.inverse_mass(k))) r.corrupt();  // written as 1 / mass
   for (const MaterialIndex m : p.material)
     if (m >= materials_.material_count()) r.corrupt();
+  std::vector<ParticleId> ids = p.id;
+  std::sort(ids.begin(), ids.end());
+  if (!particles_are_sound(p, ids)) r.corrupt();
   VerletList::Snapshot list;
   const std::vector<std::uint32_t> pair_i = r.array<std::uint32_t>();
   const std::vector<std::uint32_t> pair_j = r.array<std::uint32_t>();
@@ -344,6 +364,8 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   for (const std::uint32_t i : pair_i) ++list.first_pair[i + 1];
   for (std::size_t i = 0; i < n; ++i) list.first_pair[i + 1] += list.first_pair[i];
   list.position_at_build = r.array<std::array<float, 3>>();
+  for (const auto& x : list.position_at_build)
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2])) r.corrupt();
   list.build_origin = r.value<Vec3>();
   for (Vec3& s : list.shifts) s = r.value<Vec3>();
   list.skin = r.value<double>();
@@ -367,7 +389,9 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
       s.in_contact = r.value<std::uint8_t>() != 0;
       s.liquid.pair = r.state(version, layout);
       s.liquid.particle_share = r.value<double>();
-      states.emplace(id, s);
+      // A link names a particle of the file, once.
+      if (!std::binary_search(ids.begin(), ids.end(), id) || !states.emplace(id, s).second)
+        r.corrupt();
     }
   }
   std::vector<double> wall_film_taken = r.array<double>();
