@@ -669,7 +669,8 @@ def run_pendular(exe, csv_path, meta, n, steps, model, threads, work, repeat):
         with open(scenario, "w") as f:
             f.write(text)
         load = loadavg()
-        proc, usage = timed([exe, "run", scenario], rdir, threads=threads)
+        # Every round runs into the same directory: --overwrite replaces the last round's run.
+        proc, usage = timed([exe, "run", scenario, "--overwrite"], rdir, threads=threads)
         code = "pendular"
         try:
             with open(os.path.join(outdir, "summary.json")) as f:
