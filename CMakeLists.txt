@@ -14,6 +14,10 @@ option(PENDULAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PENDULAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PENDULAR_WERROR "Treat warnings as errors" ON)
 option(PENDULAR_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
+# MPI (Debian libopenmpi-dev): several processes share a sweep's, a study's or a fit's work.
+# AUTO builds with it where it is found; ON requires it; OFF builds the one-process program.
+set(PENDULAR_MPI AUTO CACHE STRING "Build with MPI: AUTO, ON or OFF")
+set_property(CACHE PENDULAR_MPI PROPERTY STRINGS AUTO ON OFF)
 
 # All dependencies are Debian packages (scripts/install-deps.sh).
 find_package(fmt REQUIRED)
@@ -24,6 +28,16 @@ find_package(Threads REQUIRED)
 # xxHash (libxxhash-dev) ships no CMake package, only pkg-config's.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(xxhash REQUIRED IMPORTED_TARGET libxxhash)
+if(PENDULAR_MPI STREQUAL "ON")
+  find_package(MPI REQUIRED COMPONENTS CXX)
+elseif(PENDULAR_MPI STREQUAL "AUTO")
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MPI_CXX_FOUND)
+  message(STATUS "pendular: with MPI ${MPI_CXX_VERSION} (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "pendular: without MPI (one process)")
+endif()
 
 add_library(pendular_warnings INTERFACE)
 target_compile_options(pendular_warnings INTERFACE

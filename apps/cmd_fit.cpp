@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "pendular/core/error.hpp"
+#include "pendular/core/process_group.hpp"
 #include "pendular/experiments/model_fit.hpp"
 #include "pendular/reports/analysis_output.hpp"
 #include "pendular/reports/analysis_plot.hpp"
@@ -55,6 +56,9 @@ std::vector<std::string> models_of(const std::string& text) {
   return out;
 }
 
+int report_fits(const FitArgs& a, const std::vector<Measurement>& data,
+                const std::vector<ModelFit>& fits, const FitContext& context);
+
 int run_fit(const FitArgs& a) {
   const std::vector<std::string> models = models_of(a.model);
   const Config config = load_config(a.config, a.overrides);
@@ -63,6 +67,7 @@ int run_fit(const FitArgs& a) {
   options.threads = a.threads;
   options.grid_points = a.grid;
   options.use_stokes_errors = !a.ignore_stokes_errors;
+  options.group = &ProcessGroup::world();
   const FitContext context{a.data, config.case_name(), config.source_name()};
 
   std::vector<ModelFit> fits;
@@ -99,6 +104,12 @@ int run_fit(const FitArgs& a) {
     fits = fit_models(config, models, data, extra, options);
   }
 
+  // Every process holds the same fits; the root writes and tells them.
+  return options.group->on_root([&] { return report_fits(a, data, fits, context); });
+}
+
+int report_fits(const FitArgs& a, const std::vector<Measurement>& data,
+                const std::vector<ModelFit>& fits, const FitContext& context) {
   std::vector<std::string> written;
   if (!a.no_plot) {
     const fs::path png{a.plot};

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "pendular/core/process_group.hpp"
 #include "pendular/scenario/scenario_run.hpp"
 #include "pendular/scenario/study_run.hpp"
 #include "run_control.hpp"
@@ -77,7 +78,15 @@ int run_run(const RunArgs& a) {
   interrupt_requested.store(false);
   const InterruptGuard guard;
   options.interrupt = &interrupt_requested;
+  options.group = &ProcessGroup::world();
   if (spec.study) return run_study_command(a, spec, options);
+  if (options.group->distributed()) {
+    throw InputError(fmt::format(
+        "{}: error: started as {} processes, but one scenario runs on one process (its threads: "
+        "simulation.threads); a scenario with a [study] table shares its runs over the "
+        "processes. Run this one without the MPI launcher",
+        spec.source.string(), options.group->size()));
+  }
   const RunSummary s = run_scenario(spec, options);
   for (const std::string& w : s.warnings) std::cerr << "warning: " << w << "\n";
   if (!a.quiet) {

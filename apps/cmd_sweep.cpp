@@ -11,12 +11,14 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "commands.hpp"
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/core/output_lock.hpp"
+#include "pendular/core/process_group.hpp"
 #include "pendular/experiments/sweep.hpp"
 #include "pendular/experiments/sweep_journal.hpp"
 #include "pendular/experiments/sweep_output.hpp"
@@ -113,6 +115,10 @@ std::string summary(const std::vector<SweepPoint>& points) {
   return s;
 }
 
+int report_sweep(const SweepArgs& a, const std::vector<SweepCase>& cases,
+                 const std::vector<std::string>& models, const std::vector<SweepJob>& jobs,
+                 SweepRunResult& run, double elapsed, unsigned threads, int processes);
+
 int run_sweep_command(const SweepArgs& a) {
   // What to run: the given cases (each its own model and speed unless told otherwise), or the
   // built-in defaults.
@@ -161,22 +167,28 @@ int run_sweep_command(const SweepArgs& a) {
   const auto threads = static_cast<unsigned>(
       std::min<std::size_t>(a.threads == 0 ? hardware : a.threads, jobs.size()));
 
+  // On several processes the root holds the directory, reads what is resumed and writes the
+  // table; every process records the points it runs.
+  const ProcessGroup& group = ProcessGroup::world();
   const fs::path dir{a.out};
-  if (const std::string problem = output_directory_problem(dir); !problem.empty())
-    throw InputError(
-        fmt::format("--out {}: error: the output directory cannot be made: {}", a.out, problem));
-  const OutputDirectoryLock lock(dir);  // one sweep at a time in a directory
-  remove_stale_temporaries(dir);
-
-  // Every finished point is kept in DIR/points, so an interrupted sweep resumes where it
-  // stopped; --fresh discards what an earlier run left.
   const fs::path points_dir = dir / "points";
-  if (a.fresh) {
-    std::error_code ignored;  // a missing record is fine; the journal reports a real problem
-    fs::remove_all(points_dir, ignored);
-  }
+  std::optional<OutputDirectoryLock> lock;
+  group.on_root([&] {
+    if (const std::string problem = output_directory_problem(dir); !problem.empty())
+      throw InputError(
+          fmt::format("--out {}: error: the output directory cannot be made: {}", a.out, problem));
+    lock.emplace(dir);  // one sweep at a time in a directory
+    remove_stale_temporaries(dir);
+    // Every finished point is kept in DIR/points, so an interrupted sweep resumes where it
+    // stopped; --fresh discards what an earlier run left.
+    if (a.fresh) {
+      std::error_code ignored;  // a missing record is fine; the journal reports a real problem
+      fs::remove_all(points_dir, ignored);
+    }
+    const SweepJournal made(points_dir);
+    remove_stale_temporaries(points_dir);  // of a killed sweep's points
+  });
   const SweepJournal journal(points_dir);
-  remove_stale_temporaries(points_dir);  // of a killed sweep's points
 
   const auto start = Clock::now();
   SweepProgress progress;
@@ -184,8 +196,18 @@ int run_sweep_command(const SweepArgs& a) {
   interrupt_requested.store(false);
   const InterruptGuard guard;  // Ctrl-C: finish the running points, start no new ones
   SweepRunResult run =
-      run_sweep_resumable(jobs, {threads, progress, &journal, &interrupt_requested});
+      run_sweep_resumable(jobs, {threads, progress, &journal, &interrupt_requested, &group});
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  return group.on_root(
+      [&] { return report_sweep(a, cases, models, jobs, run, elapsed, threads, group.size()); });
+}
+
+/// The root's part of a sweep: the table, what was resumed, the figure and the exit code.
+int report_sweep(const SweepArgs& a, const std::vector<SweepCase>& cases,
+                 const std::vector<std::string>& models, const std::vector<SweepJob>& jobs,
+                 SweepRunResult& run, double elapsed, unsigned threads, int processes) {
+  const fs::path dir{a.out};
+  const fs::path points_dir = dir / "points";
 
   std::vector<SweepPoint> results;
   for (std::optional<SweepPoint>& p : run.points)
@@ -211,11 +233,13 @@ int run_sweep_command(const SweepArgs& a) {
   const std::size_t passes = std::max<std::size_t>(1, models.size());
   const std::size_t per_pass = jobs.size() / (cases.size() * passes);
   const auto plural = [](std::size_t n) { return n == 1 ? "" : "s"; };
+  const std::string on_processes =
+      processes > 1 ? fmt::format(" on {} processes ×", processes) : std::string{" on"};
   std::cout << fmt::format(
-      "pendular sweep — {} case{} × {} model{} × {} point{} = {} run{} in {:.2f} s on {} "
+      "pendular sweep — {} case{} × {} model{} × {} point{} = {} run{} in {:.2f} s{} {} "
       "thread{}\n",
       cases.size(), plural(cases.size()), passes, plural(passes), per_pass, plural(per_pass),
-      jobs.size(), plural(jobs.size()), elapsed, threads, plural(threads));
+      jobs.size(), plural(jobs.size()), elapsed, on_processes, threads, plural(threads));
   std::cout << summary(results);
   std::cout << fmt::format("  table           {}\n", csv.string());
   if (!a.no_plot) {

@@ -6,7 +6,9 @@
 
 #include <functional>
 #include <optional>
+#include <streambuf>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pendular/experiments/collision.hpp"
@@ -15,6 +17,19 @@
 namespace pendular::cli {
 
 using Command = std::function<int()>;
+
+/// Whether a command shares its work over the processes an MPI launcher started (docs/cli.md,
+/// "Several processes"); any other runs on the root alone, the others waiting for its end.
+inline bool shares_work(std::string_view name) {
+  return name == "sweep" || name == "fit" || name == "run";
+}
+
+/// A stream buffer that drops what is written to it: the output of every process but the root.
+class NullBuffer : public std::streambuf {
+ protected:
+  int overflow(int c) override { return traits_type::not_eof(c); }
+  std::streamsize xsputn(const char* /*text*/, std::streamsize count) override { return count; }
+};
 
 Command add_collide(CLI::App& app);
 Command add_check(CLI::App& app);

@@ -3,16 +3,51 @@
 #include <fmt/format.h>
 #include <malloc.h>
 
+#include <cstdio>
 #include <iostream>
 #include <map>
+#include <streambuf>
+#include <string>
 
 #include "commands.hpp"
 #include "pendular/core/error.hpp"
+#include "pendular/core/process_group.hpp"
 #include "pendular/version.hpp"
 
 namespace {
+using pendular::ExitCode;
+
+/// Runs a command and turns what it throws into a message and an exit code. On several
+/// processes only the root prints: an input error is every process's (each reads and checks
+/// the same input), as is a SharedFailure; any other failure is this process's alone, and
+/// ends every process (the others may wait for it in a collective) with its rank named.
+int exit_code_of(const pendular::cli::Command& run) {
+  const auto& group = pendular::ProcessGroup::world();
+  const auto alone = [&](const std::string& message) {
+    if (!group.distributed()) {
+      std::cerr << message << '\n';
+      return static_cast<int>(ExitCode::runtime_failure);
+    }
+    fmt::print(stderr, "rank {} of {}: {}\n", group.rank(), group.size(), message);
+    std::fflush(stderr);
+    group.abort(static_cast<int>(ExitCode::runtime_failure));
+  };
+  try {
+    return run();
+  } catch (const pendular::InputError& e) {
+    std::cerr << e.what() << '\n';
+    return static_cast<int>(ExitCode::input_error);
+  } catch (const pendular::SharedFailure& e) {
+    std::cerr << e.what() << '\n';
+    return e.exit_code();
+  } catch (const pendular::RuntimeFailure& e) {
+    return alone(std::string{"error: "} + e.what());
+  } catch (const std::exception& e) {
+    return alone(std::string{"internal error: "} + e.what());
+  }
+}
+
 int run(int argc, char** argv) {
-  using pendular::ExitCode;
   CLI::App app{"pendular: DEM of wet granular matter in the pendular regime"};
   app.set_version_flag("--version", std::string{pendular::version});
   app.require_subcommand(1);
@@ -37,22 +72,18 @@ int run(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : static_cast<int>(ExitCode::input_error);
-  }
-  try {
-    for (const auto& [name, run] : commands) {
-      if (app.got_subcommand(name)) return run();
-    }
-  } catch (const pendular::InputError& e) {
-    std::cerr << e.what() << '\n';
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // Every refusal starts with "error:", as the program's own do.
+    std::cerr << fmt::format("error: {}\nrun with --help for the options\n", e.what());
     return static_cast<int>(ExitCode::input_error);
-  } catch (const pendular::RuntimeFailure& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return static_cast<int>(ExitCode::runtime_failure);
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << '\n';
-    return static_cast<int>(ExitCode::runtime_failure);
+  }
+  for (const auto& [name, run] : commands) {
+    if (!app.got_subcommand(name)) continue;
+    const auto& group = pendular::ProcessGroup::world();
+    if (!group.distributed() || pendular::cli::shares_work(name)) return exit_code_of(run);
+    // A command with nothing to share runs on the root; the others end with its exit code.
+    const int code = group.is_root() ? exit_code_of(run) : 0;
+    return std::stoi(group.broadcast(std::to_string(code)));
   }
   return static_cast<int>(ExitCode::input_error);
 }
@@ -66,7 +97,17 @@ int main(int argc, char** argv) {
   ::mallopt(M_MMAP_THRESHOLD, 128 * 1024);
   // Nothing may escape main: even building the command line (allocation) is guarded.
   try {
+    const pendular::ProcessSession session(argc, argv);
+    // Only the root speaks: the others' output would repeat its own (progress, results).
+    pendular::cli::NullBuffer quiet;
+    if (!pendular::ProcessGroup::world().is_root()) {
+      std::cout.rdbuf(&quiet);
+      std::cerr.rdbuf(&quiet);
+    }
     return run(argc, argv);
+  } catch (const pendular::InputError& e) {
+    std::cerr << e.what() << '\n';
+    return static_cast<int>(pendular::ExitCode::input_error);
   } catch (...) {
     std::cerr << "internal error: unexpected exception\n";
     return static_cast<int>(pendular::ExitCode::runtime_failure);

@@ -5,7 +5,7 @@ packages=(
   cmake ninja-build g++ clang clang-tidy clang-format libclang-rt-14-dev
   libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libgsl-dev libxxhash-dev pkg-config
-  gnuplot-nox python3 python3-vtk9 libomp-14-dev
+  gnuplot-nox python3 python3-vtk9 libomp-14-dev libopenmpi-dev openmpi-bin
 )
 missing=()
 for p in "${packages[@]}"; do

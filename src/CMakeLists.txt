@@ -32,8 +32,10 @@ pendular_room_library(pendular_base
     pendular/core/checksum.cpp
     pendular/core/output_lock.cpp
     pendular/core/pair_history.cpp
+    pendular/core/process_group.cpp
   PUBLIC fmt::fmt
-  PRIVATE PkgConfig::xxhash)
+  PRIVATE PkgConfig::xxhash $<$<BOOL:${MPI_CXX_FOUND}>:MPI::MPI_CXX>)
+target_compile_definitions(pendular_base PRIVATE PENDULAR_HAVE_MPI=$<BOOL:${MPI_CXX_FOUND}>)
 # Nothing reads errno after a math call; without it sqrt is one instruction and can be shared
 # between the force laws of a pair.
 # No contraction of a product and a sum into a fused multiply-add: results must not depend on
@@ -84,6 +86,7 @@ pendular_room_library(pendular_engine
 pendular_room_library(pendular_io
   SOURCES
     pendular/io/toml_reader.cpp
+    pendular/io/toml_guard.cpp
     pendular/io/options.cpp
     pendular/io/config.cpp
     pendular/io/plot_support.cpp
@@ -104,6 +107,7 @@ pendular_room_library(pendular_experiments
   SOURCES
     pendular/experiments/sweep_output.cpp
     pendular/experiments/sweep_journal.cpp
+    pendular/experiments/sweep_distribution.cpp
     pendular/experiments/collision.cpp
     pendular/experiments/sweep.cpp
     pendular/experiments/track_analysis.cpp

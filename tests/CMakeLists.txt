@@ -41,6 +41,7 @@ add_executable(pendular_tests
   test_model_parts.cpp
   test_reference_data.cpp
   test_pair_history.cpp
+  test_process_group.cpp
   test_hostile_input.cpp
 )
 target_link_libraries(pendular_tests PRIVATE pendular_reference_cases GTest::gtest_main
@@ -185,3 +186,15 @@ add_test(NAME FaultInjection.KillsFlippedBytesAndAFullDiskLoseNothing
     $<TARGET_FILE:pendular> ${PROJECT_SOURCE_DIR})
 set_tests_properties(FaultInjection.KillsFlippedBytesAndAFullDiskLoseNothing PROPERTIES
   LABELS "cli;slow" TIMEOUT 600)
+
+# The program on 1, 2 and 4 processes under the MPI launcher against one process without it
+# (docs/cli.md, "Several processes"): more processes than cores, and as root where CI runs.
+if(MPI_CXX_FOUND)
+  foreach(processes 1 2 4)
+    add_test(NAME MPI.SharedWorkEqualsOneProcessOn${processes}Processes
+      COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/mpi_runs.py
+        ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:pendular> ${processes} --oversubscribe)
+    set_tests_properties(MPI.SharedWorkEqualsOneProcessOn${processes}Processes PROPERTIES
+      LABELS "mpi;cli;slow" TIMEOUT 600)
+  endforeach()
+endif()

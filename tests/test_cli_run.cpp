@@ -279,8 +279,10 @@ TEST_P(CliRunBadInput, IsRefusedWithFileKeyAndRange) {
   ASSERT_NE(at, std::string::npos) << c.from;
   text.replace(at, c.from.size(), c.to);
   TempFile scenario("bad.toml", text);
+  // Each case its own output directory: the cases run in parallel.
+  const std::string out = " --set 'output.directory=\"" + (scenario.dir() / "out").string() + "\"'";
   for (const char* command : {"check", "run"}) {
-    const auto r = run_pendular(std::string{command} + " " + scenario.path().string());
+    const auto r = run_pendular(std::string{command} + " " + scenario.path().string() + out);
     EXPECT_EQ(r.exit_code, 2) << command << ": " << r.output;
     EXPECT_NE(r.output.find(c.expected), std::string::npos) << command << ": " << r.output;
     EXPECT_NE(r.output.find("bad.toml"), std::string::npos) << r.output;

@@ -132,6 +132,53 @@ TEST(HostileScenario, AnOverlappingPackingRunsWithoutAFalseBlowUp) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
+TEST(HostileScenario, ASpeedWhoseEnergyOverflowsIsRefused) {
+  expect_clear_refusal(check_with_spheres("x,y,z,radius,vx,vy,vz\n0.002,0.005,0.003,0.0005,"
+                                          "1e300,0,0\n0.006,0.005,0.003,0.0005,0,0,0\n"),
+                       "its kinetic energy is not a finite number");
+}
+
+// Keys of some 100 000 dotted parts made the TOML reader overflow its stack (SIGSEGV).
+TEST(HostileInput, AKeyOfTooManyDottedPartsIsRefusedBeforeParsing) {
+  std::string parts;
+  for (int k = 0; k < 100000; ++k) parts += "a.";
+  for (const std::string& text :
+       {parts + "a = 1\n", "[" + parts + "a]\n", "x = 1\n\"a\"." + parts + "a = 1\n"}) {
+    TempFile file("deep.toml", text);
+    const auto r = run_pendular("check " + file.path().string());
+    expect_clear_refusal(r, "error: a dotted key of more than 64 parts");
+  }
+  // Dots inside strings, comments and numbers are no key's.
+  TempFile fine("fine.toml", "name = \"" + parts + "\" # " + parts + "\nsphere1.speed = 0.25\n");
+  const auto r = run_pendular("check " + fine.path().string());
+  EXPECT_EQ(r.exit_code, 0) << r.output.substr(0, 400);
+}
+
+TEST(HostileInput, ACollisionOfMoreThanATrillionStepsIsRefused) {
+  expect_clear_refusal(run_pendular("collide --json --set run.time_step=5e-324"),
+                       "key 'run.time_step': time step 4.94066e-324 s would take");
+}
+
+TEST(HostileInput, ANoiseBeyondAMetreIsRefused) {
+  TempFile dir("unused", "");
+  expect_clear_refusal(
+      run_pendular("synth-tracks --noise 1e308 --out " + (dir.dir() / "tracks").string()),
+      "--noise: error:");
+}
+
+TEST(HostileScenario, SpheresThatMissEachOtherHaveNoRestitution) {
+  TempFile dir("unused", "");
+  const fs::path out = dir.dir() / "out";
+  const auto r = run_pendular(
+      "run " PENDULAR_SOURCE_DIR
+      "/examples/scenarios/oblique-wet-collision.toml --quiet --set 'study.values=[1.5707963]' "
+      "--set 'output.directory=\"" +
+      out.string() + "\"'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string table = slurp(out / "study.csv");
+  EXPECT_NE(table.find("1.5707963,nan,nan,missed,"), std::string::npos) << table;
+}
+
 TEST(HostileScenario, AParticleBehindAWallIsRefused) {
   expect_clear_refusal(
       check_with_spheres("x,y,z,radius\n0.002,0.005,0.003,0.0005\n0.005,0.005,-0.0001,0.0001\n"),
@@ -410,6 +457,25 @@ TEST_F(HostileCheckpoint, AMissingOrTruncatedSeriesIsRefused) {
       << series.substr(0, series.rfind('\n', series.size() - 2) + 1);
   expect_clear_refusal(restart(), "series.csv does not hold the rows written up to the checkpoint");
   std::ofstream(out / "series.csv", std::ios::binary | std::ios::trunc) << series;
+  EXPECT_EQ(restart().exit_code, 0);
+}
+
+// The series and the .pvd index a restart reads back are regular files, or refused at once.
+TEST_F(HostileCheckpoint, ASeriesOrIndexThatIsNoRegularFileIsRefusedWithoutBlocking) {
+  for (const char* name : {"series.csv", "particles.pvd"}) {
+    const fs::path file = out / name;
+    const std::string kept = slurp(file);
+    fs::remove(file);
+    ASSERT_EQ(::mkfifo(file.c_str(), 0600), 0);
+    const auto r = run_command("timeout 60 " + std::string{PENDULAR_BINARY} + " " + short_run(out) +
+                               " --set simulation.steps=60 --restart");
+    expect_clear_refusal(r, "not a regular file");
+    fs::remove(file);
+    fs::create_symlink("/dev/zero", file);
+    expect_clear_refusal(restart(), "not a regular file");
+    fs::remove(file);
+    std::ofstream(file, std::ios::binary) << kept;
+  }
   EXPECT_EQ(restart().exit_code, 0);
 }
 

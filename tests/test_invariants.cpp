@@ -128,5 +128,15 @@ TEST(Invariants, CollideCheckFailsACollisionThatGainsEnergy) {
   EXPECT_EQ(testing::run_pendular("collide --check").exit_code, 0);
 }
 
+TEST(Invariants, ARestitutionAboveOneIsNeverReportedEvenWithoutCheck) {
+  // --force lets a step too long for the contact run; the energy it gains is the integration's
+  // error, so the point fails instead of giving e > 1.
+  const auto r = testing::run_pendular(
+      "collide --force --set contact.model=hooke --set contact.restitution=1 --set "
+      "run.time_step=5e-6 --set run.adaptive_time_step=false");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the collision gained energy: e = 1.00"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace pendular

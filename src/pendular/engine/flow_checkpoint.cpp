@@ -69,7 +69,8 @@ std::string verified(std::string bytes, const std::string& name) {
   if (bytes.empty() || xxh3_of(bytes) != stored) {
     throw InputError(fmt::format(
         "{}: error: checkpoint is damaged: its checksum does not match its contents (a changed "
-        "or lost byte), so the run cannot continue from it; run again without --restart",
+        "or lost byte), so the run cannot continue from it; run again with --overwrite "
+        "(from t = 0) in place of --restart",
         name));
   }
   return bytes;

@@ -285,8 +285,9 @@ CollisionResult run_collision(const CollisionSpec& spec,
   }
   result.restitution = (result.v2_final - result.v1_final) / result.v1_initial;
   // No model here gives a passive collision energy: a rebound faster than the impact is the
-  // integration's error (a time step too long for the contact), never physics.
-  if (monitor && result.restitution > 1.0 + passive_restitution_slack) {
+  // integration's error (a time step too long for the contact, run with --force), never
+  // physics, so it is never reported as a result, with or without --check.
+  if (result.restitution > 1.0 + passive_restitution_slack) {
     throw RuntimeFailure(fmt::format(
         "the collision gained energy: e = {:.6g} > 1 at St = {:.4g}, which no passive pair model "
         "gives; the time step ({:.3g} s) is too long for the contact (run.adaptive_time_step = "

@@ -21,6 +21,8 @@
 #include <thread>
 
 #include "pendular/core/error.hpp"
+#include "pendular/core/process_group.hpp"
+#include "pendular/experiments/collision_packing.hpp"
 #include "pendular/experiments/sweep.hpp"
 #include "pendular/io/options.hpp"
 #include "pendular/liquid/pair_model.hpp"
@@ -133,12 +135,21 @@ void parallel_for(std::size_t n, unsigned threads, Body&& f) {
   if (error) std::rethrow_exception(error);
 }
 
+const ProcessGroup& this_process_alone() {
+  static const ProcessGroup alone;
+  return alone;
+}
+
 /// The forward model: the case's collisions with a model and parameter values.
 class ForwardModel {
  public:
   ForwardModel(const Config& config, std::string_view model, std::vector<std::string> keys,
-               unsigned threads)
-      : base_(config), model_(model), keys_(std::move(keys)), threads_(threads) {
+               unsigned threads, const ProcessGroup* group = nullptr)
+      : base_(config),
+        model_(model),
+        keys_(std::move(keys)),
+        threads_(threads),
+        group_(group != nullptr ? *group : this_process_alone()) {
     try {
       base_.apply_override(fmt::format("model.name={}", model_));
       base_.validate();
@@ -179,19 +190,49 @@ class ForwardModel {
     c.validate();
     const CollisionSpec spec = collision_spec_from(c);
     std::vector<CollisionResult> out(stokes.size());
-    parallel_for(stokes.size(), threads_, [&](std::size_t i) {
-      CollisionSpec s = spec;
-      s.impact_speed = speed(stokes[i]);
-      // Parameter values far from the configured ones may need a finer step (a small rebound
-      // gap or viscous floor): use the stable step there rather than refuse the point.
-      if (const double stable = time_step_report(s).stable_step(); s.time_step > stable) {
-        s.time_step = 0.999 * stable;
-        s.max_time_step = std::max(s.max_time_step, s.time_step);
-        ++reduced_step_;
-      }
-      out[i] = run_collision(s);
-      ++collisions_;
-    });
+    // Several processes: each runs its share of the points on its threads, and every process
+    // gets every result (each runs the same optimiser on them).
+    std::vector<std::size_t> mine = group_.share_of(stokes.size());
+    std::exception_ptr error;
+    std::atomic<std::size_t> reduced{0};
+    try {
+      parallel_for(mine.size(), threads_, [&](std::size_t k) {
+        const std::size_t i = mine[k];
+        CollisionSpec s = spec;
+        s.impact_speed = speed(stokes[i]);
+        // Parameter values far from the configured ones may need a finer step (a small rebound
+        // gap or viscous floor): use the stable step there rather than refuse the point.
+        if (const double stable = time_step_report(s).stable_step(); s.time_step > stable) {
+          s.time_step = 0.999 * stable;
+          s.max_time_step = std::max(s.max_time_step, s.time_step);
+          ++reduced;
+        }
+        out[i] = run_collision(s);
+      });
+    } catch (...) {
+      if (!group_.distributed()) throw;
+      error = std::current_exception();
+    }
+    collisions_ += stokes.size();
+    if (!group_.distributed()) {
+      reduced_step_ += reduced.load();
+      return out;
+    }
+    // The root collects the shares (a failure ends every process with it) and sends them on.
+    std::string bytes;
+    pack_value(bytes, static_cast<std::uint64_t>(reduced.load()));
+    for (const std::size_t i : mine) pack_collision_result(bytes, out[i]);
+    std::string all;
+    const std::vector<std::string> shares = group_.gather_results(bytes, error, 0);
+    for (const std::string& share : shares) all += share;  // by rank
+    all = group_.broadcast(std::move(all));
+    ByteReader in(all);
+    const auto processes = static_cast<std::size_t>(group_.size());
+    for (std::size_t rank = 0; rank < processes; ++rank) {
+      reduced_step_ += in.value<std::uint64_t>();
+      for (std::size_t i = rank; i < stokes.size(); i += processes)
+        out[i] = unpack_collision_result(in);
+    }
     return out;
   }
 
@@ -200,6 +241,7 @@ class ForwardModel {
   std::string model_;
   std::vector<std::string> keys_;
   unsigned threads_;
+  const ProcessGroup& group_;
   mutable std::atomic<std::size_t> collisions_{0};
   mutable std::atomic<std::size_t> reduced_step_{0};
 };
@@ -643,7 +685,7 @@ ModelFit fit_model(const Config& config, std::string_view model,
   std::vector<std::string> keys;
   keys.reserve(params.size());
   for (const FitParameter& p : params) keys.push_back(p.key);
-  const ForwardModel forward(config, model, keys, options.threads);
+  const ForwardModel forward(config, model, keys, options.threads, options.group);
   for (const Measurement& m : data) {
     try {
       (void)forward.speed(m.stokes);

@@ -27,6 +27,8 @@
 
 namespace pendular {
 
+class ProcessGroup;
+
 /// One measured point.
 struct Measurement {
   double stokes = 0.0;
@@ -79,6 +81,9 @@ struct FitOptions {
   bool use_stokes_errors = true;
   bool curve = true;  ///< compute the fitted e(St) curve for the plot
   std::size_t curve_points = 60;
+  /// The processes that share every set of collisions (nullptr: this one alone); each runs
+  /// the same optimiser on the results, so that every process holds the same fit.
+  const ProcessGroup* group = nullptr;
 };
 
 struct ParameterFit {

@@ -20,6 +20,7 @@
 
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
+#include "pendular/experiments/sweep_distribution.hpp"
 #include "pendular/experiments/sweep_journal.hpp"
 #include "pendular/version.hpp"
 
@@ -270,6 +271,8 @@ std::vector<SweepPoint> run_sweep(const std::vector<SweepJob>& jobs, unsigned th
 
 SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
                                    const SweepRunOptions& options) {
+  static const ProcessGroup this_process_alone;
+  const ProcessGroup& group = options.group != nullptr ? *options.group : this_process_alone;
   const std::size_t total = jobs.size();
   SweepRunResult run;
   run.points.resize(total);
@@ -288,7 +291,7 @@ SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
       repeats.emplace_back(i, at->second);
       continue;
     }
-    if (options.journal != nullptr) {
+    if (options.journal != nullptr && group.is_root()) {
       if (auto p = options.journal->find(jobs[i])) {
         run.points[i] = std::move(*p);
         ++run.resumed;
@@ -297,11 +300,18 @@ SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
     }
     order.push_back(i);
   }
+  if (group.distributed()) order = shared_job_order(group, order);  // the root's journal's
   // Slow impacts take the most steps (approach and bridge both last ~1/u): start them first so
-  // that no long run is left alone at the end. Results still go to their job's index.
+  // that no long run is left alone at the end. Results still go to their job's index. Several
+  // processes deal the sorted list out in turn, so that each gets slow and fast ones alike.
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return jobs[a].spec.impact_speed < jobs[b].spec.impact_speed;
   });
+  if (group.distributed()) {
+    std::vector<std::size_t> mine;
+    for (const std::size_t k : group.share_of(order.size())) mine.push_back(order[k]);
+    order = std::move(mine);
+  }
   const std::size_t to_run = order.size();
   const auto workers =
       static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(threads, to_run)));
@@ -309,8 +319,11 @@ SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::mutex mutex;  // guards `done`, `error` and the progress callback
-  std::size_t done = run.resumed + repeats.size();
+  // Several processes: each shows its own share's progress.
+  std::size_t done = group.distributed() ? 0 : run.resumed + repeats.size();
+  const std::size_t progress_total = group.distributed() ? to_run : total;
   std::exception_ptr error;
+  std::size_t error_job = 0;
   const auto cancelled = [&] {
     return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
   };
@@ -332,17 +345,20 @@ SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
         }
       } catch (...) {
         const std::lock_guard lock(mutex);
-        if (!error) error = std::current_exception();
+        if (!error) {
+          error = std::current_exception();
+          error_job = i;
+        }
         failed.store(true, std::memory_order_relaxed);
         return;
       }
       const std::lock_guard lock(mutex);
       ++done;
-      if (options.progress) options.progress(done, total);
+      if (options.progress) options.progress(done, progress_total);
     }
   };
 
-  if (options.progress) options.progress(done, total);
+  if (options.progress) options.progress(done, progress_total);
   std::vector<std::thread> pool;
   pool.reserve(workers - 1);
   try {
@@ -354,7 +370,15 @@ SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
   }
   work();  // the calling thread is a worker too
   for (std::thread& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
+  if (group.distributed()) {
+    SweepShare share{{}, error, error_job};
+    for (const std::size_t i : order)
+      if (run.points[i]) share.finished.push_back(i);
+    collect_sweep_points(group, run, share);
+    if (!group.is_root()) return run;  // the root holds the points and tells the results
+  } else if (error) {
+    std::rethrow_exception(error);
+  }
   for (const auto& [job, earlier] : repeats) {
     run.points[job] = run.points[earlier];
     ++run.repeated;

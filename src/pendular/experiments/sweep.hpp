@@ -111,13 +111,19 @@ std::vector<SweepPoint> run_sweep(const std::vector<SweepJob>& jobs, unsigned th
 
 class SweepJournal;
 
+class ProcessGroup;
+
 /// How a resumable sweep runs: threads, progress, where finished points are recorded and found
 /// again, and a flag that, once set (e.g. by SIGINT), stops workers from starting new jobs.
 struct SweepRunOptions {
-  unsigned threads = 0;
+  unsigned threads = 0;  ///< per process
   SweepProgress progress;
   const SweepJournal* journal = nullptr;
   const std::atomic<bool>* cancel = nullptr;
+  /// The processes that share the jobs (nullptr: this one alone). Each runs its share on its
+  /// own threads; the root's journal says what is left, and the root's result holds every
+  /// point (the others' results hold no points).
+  const ProcessGroup* group = nullptr;
 };
 
 /// What a resumable sweep produced: one entry per job, empty where the job did not run.

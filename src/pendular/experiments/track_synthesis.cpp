@@ -37,8 +37,12 @@ SyntheticTracks synthesize_tracks(const CollisionSpec& spec, const TrackSynthesi
     throw InputError(fmt::format("--fps: error: {} is not a frame rate in (0, {:g}] per second",
                                  o.fps, max_fps));
   }
-  if (!(o.noise >= 0.0) || !std::isfinite(o.noise))
-    throw InputError(fmt::format("--noise: error: {} is not a noise level >= 0", o.noise));
+  // A camera's position noise is a fraction of the field of view, well below a metre.
+  constexpr double max_noise = 1.0;  // m
+  if (!(o.noise >= 0.0) || !(o.noise <= max_noise)) {
+    throw InputError(fmt::format("--noise: error: {:g} mm is not a noise level in [0, {:g}] mm",
+                                 o.noise * 1e3, max_noise * 1e3));
+  }
   if (!(o.before >= 0.0) || !(o.after >= 0.0) || !std::isfinite(o.before) ||
       !std::isfinite(o.after))
     throw InputError("error: the recorded durations before and after must be finite and >= 0");

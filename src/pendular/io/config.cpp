@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "pendular/core/error.hpp"
+#include "pendular/io/toml_guard.hpp"
 
 namespace pendular {
 
@@ -165,6 +166,7 @@ Config Config::parse(std::string_view text, const std::string& name,
   Config c = defaults();
   c.source_name_ = name;
   toml::table root;
+  check_toml_key_parts(text, name);
   try {
     root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
@@ -217,6 +219,7 @@ void Config::apply_override(std::string_view assignment) {
   const OptionSpec* spec = find_option(key);
   if (spec == nullptr) unknown_key(o, key);
   OptionValue value;
+  check_toml_key_parts(text, "--set " + printable(assignment));
   try {
     const toml::table t = toml::parse("value = " + text);
     value = convert(*spec, *t.get("value"), o);

@@ -17,6 +17,7 @@
 
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
+#include "pendular/core/input_file.hpp"
 
 namespace pendular {
 
@@ -369,13 +370,9 @@ void PvdIndex::load_existing(double up_to_time) {
     entries_.clear();
     return;
   }
-  std::ifstream in(file_, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in || ec) {
-    throw InputError(fmt::format("{}: error: cannot read the .pvd index", file_.string()));
-  }
-  std::vector<PvdEntry> all = PvdParser(file_, std::move(text).str()).entries();
+  // Only a regular file is read (a FIFO in its place would block the restart).
+  std::vector<PvdEntry> all =
+      PvdParser(file_, read_input_file(file_, "the .pvd index", half_physical_memory())).entries();
   entries_.clear();
   for (PvdEntry& e : all) {
     if (e.time <= up_to_time) entries_.push_back(std::move(e));

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "pendular/io/plot_support.hpp"
@@ -141,6 +142,7 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
     const bool categorical = !first.text.empty();
     const std::optional<std::size_t> spread = spread_of(r);
     std::vector<std::string> levels;
+    std::size_t drawn = 0;
     for (std::size_t i = 0; i < points.size(); ++i) {
       if (r >= points[i].results.size()) continue;
       const AnalysisResult& res = points[i].results[r];
@@ -151,6 +153,7 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
         y = static_cast<double>(it - levels.begin());
       }
       if (!std::isfinite(y)) continue;
+      ++drawn;
       data += fmt::format("{:.9g} {:.9g}", x_of(i), y);
       if (spread) {
         const double sd =
@@ -173,6 +176,32 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
     s += spread ? "set key top left box opaque\n" : "set key off\n";
     s += panel + 1 == panels ? fmt::format("set xlabel {}\n", gp_quote(x_label))
                              : std::string{"unset xlabel\n"};
+    if (drawn == 0) {
+      // No run gave this result a value (spheres that missed each other): an empty panel that
+      // says so, over the studied range, where gnuplot would stop on an empty plot. Its data
+      // block keeps one undefined point, as gnuplot counts no empty block as an index.
+      data += "NaN NaN\n";
+      double lo = std::numeric_limits<double>::infinity();
+      double hi = -lo;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        if (!std::isfinite(x_of(i))) continue;
+        lo = std::min(lo, x_of(i));
+        hi = std::max(hi, x_of(i));
+      }
+      if (!(lo < hi)) {  // one studied value, or none with a finite x
+        const double centre = std::isfinite(lo) ? lo : 0.0;
+        lo = centre - 0.5;
+        hi = centre + 0.5;
+      }
+      s += fmt::format("set xrange [{:.9g}:{:.9g}]\nset yrange [-1:1]\n", lo, hi);
+      s += fmt::format("set label 1 {} at graph 0.5, graph 0.5 center\n",
+                       gp_quote(fmt::format("no run gave {} a value", first.name)));
+      s += "plot 1/0 notitle\nunset label 1\nset autoscale x\n";
+      if (numeric) s += "set autoscale xfix\n";
+      if (!numeric)
+        s += fmt::format("set xrange [-0.5:{}]\n", static_cast<double>(points.size()) - 0.5);
+      continue;
+    }
     s += fmt::format("plot {} index {} using {} lw 2 pt 7 lc rgb '{}' title {}\n", d, panel,
                      spread ? "1:2:3 with yerrorlines" : "1:2 with linespoints",
                      palette_colour(panel),

@@ -5,7 +5,8 @@
 //   e_n = -(v_after . n)/(v_before . n),   e_t = (v_c,after . t)/|v_c,before|,  t = v_c,before/|..|
 // (Foerster et al. 1994, as used for wet oblique impacts by Kantak & Davis 2006). e_t < 0 means
 // the contact points slide backwards after the impact; e_t is undefined head-on (no tangential
-// motion) and reported as NaN there.
+// motion) and reported as NaN there. Spheres that never interact (a grazing angle) give the
+// outcome "missed" and no restitution.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -38,6 +39,7 @@ enum Column : std::size_t {
   w2x,
   w2y,
   w2z,
+  interacting,  ///< 1 where the pair holds a history (contact, bridge or lubrication), else 0
   column_count
 };
 
@@ -67,7 +69,8 @@ class RestitutionAnalysis final : public ScenarioAnalysis {
             "w1z_rad_per_s",
             "w2x_rad_per_s",
             "w2y_rad_per_s",
-            "w2z_rad_per_s"};
+            "w2z_rad_per_s",
+            "interacting"};
   }
 
   [[nodiscard]] std::vector<double> sample(const FlowSimulation& sim) const override {
@@ -89,6 +92,7 @@ class RestitutionAnalysis final : public ScenarioAnalysis {
       row[w1x + k] = component(p.angular_velocity[a], static_cast<int>(k));
       row[w2x + k] = component(p.angular_velocity[b], static_cast<int>(k));
     }
+    row[interacting] = pair_holds_history(sim, a, b) ? 1.0 : 0.0;
     return row;
   }
 
@@ -103,6 +107,16 @@ class RestitutionAnalysis final : public ScenarioAnalysis {
     std::size_t closest = 0;
     for (std::size_t k = 1; k < table.rows.size(); ++k)
       if (table.rows[k][gap] < table.rows[closest][gap]) closest = k;
+    // Spheres that passed each other (a grazing angle) without a contact, a bridge or a film's
+    // resistance have no restitution.
+    const bool met =
+        table.rows[closest][gap] < 0.0 ||
+        std::any_of(table.rows.begin(), table.rows.end(),
+                    [](const std::vector<double>& row) { return row[interacting] > 0.0; });
+    if (!met) {  // still approaching at the end: undecided; moving apart: they missed
+      if (table.rows.back()[normal_speed] <= 0.0) out[2].text = "missed";
+      return out;
+    }
     const Vec3 d = vec_at(table.rows[closest], dx);
     const Vec3 n = d * (1.0 / norm(d));
     const std::vector<double>& before = table.rows.front();

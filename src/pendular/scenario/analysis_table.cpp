@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "pendular/core/error.hpp"
+#include "pendular/core/input_file.hpp"
 
 namespace pendular {
 
@@ -42,8 +43,10 @@ AnalysisTable read_analysis_rows(const std::filesystem::path& file,
                                  const std::vector<std::string>& columns, double t) {
   AnalysisTable table;
   table.columns = columns;
-  std::ifstream in(file);
-  if (!in) return table;
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec) && !ec) return table;
+  // Only a regular file is read (a FIFO in its place would block the restart).
+  std::istringstream in(read_input_file(file, "the analysis table", half_physical_memory()));
   std::string line;
   std::getline(in, line);
   if (line != header_of(columns)) {

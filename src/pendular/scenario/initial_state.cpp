@@ -50,16 +50,25 @@ void check_particles_as_inserted(const ScenarioSpec& spec, const ParticleStore& 
       }
     }
     const double inverse_inertia = p.inverse_inertia(k);
-    if (std::isnormal(p.mass[k]) && std::isfinite(p.inverse_mass(k)) &&
-        std::isfinite(inverse_inertia) && inverse_inertia > 0.0) {
-      continue;
+    if (!std::isnormal(p.mass[k]) || !std::isfinite(p.inverse_mass(k)) ||
+        !std::isfinite(inverse_inertia) || !(inverse_inertia > 0.0)) {
+      throw InputError(fmt::format(
+          "{}: error: {} of radius {:g} m and density {:g} kg/m^3 has a mass of {:g} kg: a "
+          "particle's mass and moment of inertia must be positive finite numbers (a radius of "
+          "at least 1e-9 m at the density of a solid)",
+          spec.source.string(), particle_name(spec, p, origins, k), p.radius[k],
+          spec.material.density, p.mass[k]));
     }
-    throw InputError(fmt::format(
-        "{}: error: {} of radius {:g} m and density {:g} kg/m^3 has a mass of {:g} kg: a "
-        "particle's mass and moment of inertia must be positive finite numbers (a radius of "
-        "at least 1e-9 m at the density of a solid)",
-        spec.source.string(), particle_name(spec, p, origins, k), p.radius[k],
-        spec.material.density, p.mass[k]));
+    // A speed whose square overflows would run with infinite energies in every table.
+    const Vec3& v = p.velocity[k];
+    const Vec3& w = p.angular_velocity[k];
+    const double kinetic = 0.5 * p.mass[k] * dot(v, v) + 0.5 * dot(w, w) / inverse_inertia;
+    if (!std::isfinite(kinetic)) {
+      throw InputError(fmt::format(
+          "{}: error: {} moves at ({:g}, {:g}, {:g}) m/s spinning at ({:g}, {:g}, {:g}) rad/s: "
+          "its kinetic energy is not a finite number",
+          spec.source.string(), particle_name(spec, p, origins, k), v.x, v.y, v.z, w.x, w.y, w.z));
+    }
   }
 }
 

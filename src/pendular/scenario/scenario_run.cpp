@@ -76,7 +76,12 @@ std::string series_row(double t, const FlowStatistics& s) {
 
 /// The rows of an earlier run's series up to time t (a restart rewrites what came after).
 std::string series_up_to(const fs::path& file, double t) {
-  std::ifstream in(file);
+  std::error_code missing;
+  // A missing table holds no rows (the restart's check then refuses it); anything else in its
+  // place that is not a regular file (a FIFO, a device) is refused before it is read.
+  std::istringstream in(fs::exists(file, missing) || missing
+                            ? read_input_file(file, "the series", half_physical_memory())
+                            : std::string{});
   std::string rows;
   std::string line;
   bool header = true;
@@ -266,13 +271,14 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   summary.rss_before_setup_bytes = resident_bytes();
   const fs::path dir = spec.output.directory;
   summary.directory = dir;
+  // The set-up first: what it refuses (a time step, an overlap) leaves the directory alone.
+  FlowSimulation sim = make_flow_simulation(spec, options.force, &summary.warnings);
   const OutputDirectoryLock lock(dir);
   remove_stale_temporaries(dir);
   if (!options.restart) claim_for_a_new_run(spec, options.overwrite);
   const fs::path checkpoint = dir / checkpoint_file_name;
   const fs::path series_file = dir / series_file_name;
 
-  FlowSimulation sim = make_flow_simulation(spec, options.force, &summary.warnings);
   const ScenarioAnalysis* analysis = spec.analysis.get();
   const fs::path analysis_file =
       analysis != nullptr ? dir / fmt::format("{}.csv", analysis->kind()) : fs::path{};
@@ -284,8 +290,8 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     std::error_code ec;
     if (!fs::exists(checkpoint, ec)) {
       throw InputError(
-          fmt::format("{}: error: --restart: no checkpoint in {} (run without "
-                      "--restart to start from t = 0)",
+          fmt::format("{}: error: --restart: no checkpoint in {} (run with --overwrite "
+                      "instead to start again from t = 0)",
                       spec.source.string(), dir.string()));
     }
     const auto [fingerprint, outputs] = parse_checkpoint_tag(sim.load_checkpoint(checkpoint));

@@ -13,6 +13,8 @@
 
 namespace pendular {
 
+class ProcessGroup;
+
 struct RunOptions {
   bool restart = false;  ///< continue from OUTPUT/checkpoint.bin
   /// Replace a run already in OUTPUT (its frames, tables and checkpoint are removed first);
@@ -22,6 +24,9 @@ struct RunOptions {
   std::function<void(std::uint64_t done, std::uint64_t total, std::uint64_t first)> progress;
   const std::atomic<bool>* interrupt = nullptr;  ///< once set, stop after a checkpoint
   bool plot = true;                              ///< plot the analysis at the end (gnuplot)
+  /// The processes that share the work (a study's runs; nullptr: this one alone). One run is
+  /// always one process's.
+  const ProcessGroup* group = nullptr;
 };
 
 struct RunSummary {

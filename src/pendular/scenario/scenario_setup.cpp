@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
@@ -82,7 +83,9 @@ std::vector<InsertedSphere> spheres_of(const InsertionGroup& g,
       }
     }
   } catch (const InputError& e) {
-    throw InputError(fmt::format("{}: in this [[insert]] group: {}", g.where, e.what()));
+    const bool said = std::string_view{e.what()}.find("error:") != std::string_view::npos;
+    throw InputError(fmt::format("{}: {}in this [[insert]] group: {}", g.where,
+                                 said ? "" : "error: ", e.what()));
   }
   velocities.resize(spheres.size());
   liquid.resize(spheres.size());

@@ -13,6 +13,7 @@
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/io/config.hpp"
+#include "pendular/io/toml_guard.hpp"
 #include "pendular/io/toml_reader.hpp"
 #include "pendular/liquid/film.hpp"
 
@@ -42,6 +43,7 @@ std::string read_text(const std::filesystem::path& file) {
 }
 
 toml::table parse_toml(std::string_view text, const std::string& name) {
+  check_toml_key_parts(text, name);
   try {
     return toml::parse(text, name);
   } catch (const toml::parse_error& e) {
@@ -96,6 +98,7 @@ void apply_override(toml::table& root, const std::string& assignment) {
   const std::string value = assignment.substr(eq + 1);
   const std::string origin = "--set " + assignment;
   toml::table snippet;
+  check_toml_key_parts(value, origin);
   try {
     snippet = toml::parse("v = " + value, origin);
   } catch (const toml::parse_error&) {
@@ -517,7 +520,9 @@ ScenarioSpec load_scenario(const std::filesystem::path& file,
 
 bool is_scenario_file(const std::filesystem::path& file) {
   try {
-    const toml::table root = toml::parse(read_text(file), file.string());
+    const std::string text = read_text(file);
+    check_toml_key_parts(text, file.string());  // else its own reader refuses it
+    const toml::table root = toml::parse(text, file.string());
     return root.contains("domain") || root.contains("insert");
   } catch (const std::exception&) {
     return false;

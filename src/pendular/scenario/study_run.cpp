@@ -4,12 +4,18 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <exception>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "pendular/core/atomic_file.hpp"
+#include "pendular/core/byte_packing.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/core/output_lock.hpp"
+#include "pendular/core/process_group.hpp"
 #include "pendular/io/plot_support.hpp"
 #include "pendular/scenario/analysis_table.hpp"
 
@@ -93,52 +99,143 @@ void check_plotted_names(const ScenarioSpec& study, const std::vector<AnalysisRe
   }
 }
 
+void pack_results(std::string& out, const std::vector<AnalysisResult>& results) {
+  pack_value(out, static_cast<std::uint64_t>(results.size()));
+  for (const AnalysisResult& r : results) {
+    pack_text(out, r.name);
+    pack_value(out, r.value);
+    pack_text(out, r.unit);
+    pack_text(out, r.text);
+  }
+}
+
+std::vector<AnalysisResult> unpack_results(ByteReader& in) {
+  std::vector<AnalysisResult> results(in.value<std::uint64_t>());
+  for (AnalysisResult& r : results) {
+    r.name = in.text();
+    r.value = in.value<double>();
+    r.unit = in.text();
+    r.text = in.text();
+  }
+  return results;
+}
+
+/// Every process's finished runs (their results), interruptions and warnings into the root's
+/// `results` and `summary`; a failure of any process's run ends every process with it.
+void collect_study_results(const ProcessGroup& group,
+                           std::vector<std::optional<std::vector<AnalysisResult>>>& results,
+                           StudySummary& summary, const std::exception_ptr& error,
+                           std::size_t error_at) {
+  std::string mine;
+  pack_value(mine, static_cast<std::uint8_t>(summary.interrupted ? 1 : 0));
+  pack_value(mine, static_cast<std::uint64_t>(summary.warnings.size()));
+  for (const std::string& w : summary.warnings) pack_text(mine, w);
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    if (!results[k]) continue;
+    pack_value(mine, static_cast<std::uint64_t>(k));
+    pack_results(mine, *results[k]);
+  }
+  const std::vector<std::string> shares = group.gather_results(mine, error, error_at);
+  if (!group.is_root()) return;
+  summary.warnings.clear();
+  for (const std::string& share : shares) {
+    ByteReader in(share);
+    if (in.value<std::uint8_t>() != 0) summary.interrupted = true;
+    const auto warnings = in.value<std::uint64_t>();
+    for (std::uint64_t w = 0; w < warnings; ++w) summary.warnings.push_back(in.text());
+    while (!in.at_end()) {
+      const auto k = static_cast<std::size_t>(in.value<std::uint64_t>());
+      results.at(k) = unpack_results(in);
+    }
+  }
+  // A run not done (another process's, interrupted before it) leaves the study interrupted.
+  for (const auto& r : results)
+    if (!r) summary.interrupted = true;
+}
+
 }  // namespace
 
 StudySummary run_study(
     const ScenarioSpec& study, const RunOptions& options,
     const std::function<void(std::size_t, std::size_t, const ScenarioSpec&)>& announce) {
+  static const ProcessGroup this_process_alone;
+  const ProcessGroup& group = options.group != nullptr ? *options.group : this_process_alone;
   const StudySpec& st = study.study.value();
   StudySummary summary;
-  const OutputDirectoryLock lock(study.output.directory);
-  remove_stale_temporaries(study.output.directory);
-  write_file_atomically(study.output.directory / "scenario.toml", study.effective_toml);
+  // The root holds the study's directory and writes its table; each process runs its share of
+  // the runs, each run in its own directory.
+  std::optional<OutputDirectoryLock> lock;
+  group.on_root([&] {
+    lock.emplace(study.output.directory);
+    remove_stale_temporaries(study.output.directory);
+    write_file_atomically(study.output.directory / "scenario.toml", study.effective_toml);
+  });
   const std::size_t count = st.values.size();
-  for (std::size_t k = 0; k < count; ++k) {
-    const ScenarioSpec run = study_run_scenario(study, k);
-    std::optional<std::vector<AnalysisResult>> done;
-    RunOptions run_options = options;
-    if (options.restart) {
-      done = completed_results(run);
-      std::error_code ec;
-      run_options.restart = !done && fs::exists(run.output.directory / checkpoint_file_name, ec);
-      // A run killed before its first checkpoint left nothing to continue: it starts again.
-      run_options.overwrite = !done && !run_options.restart;
-    }
-    if (!done) {
-      if (announce) announce(k, count, run);
-      RunSummary r = run_scenario(run, run_options);
-      for (std::string& w : r.warnings) summary.warnings.push_back(std::move(w));
-      if (r.interrupted) {
-        summary.runs.push_back(std::move(r));
-        summary.interrupted = true;
-        break;
+  std::vector<std::size_t> mine;
+  for (std::size_t k = 0; k < count; ++k) mine.push_back(k);
+  if (group.distributed()) mine = group.share_of(count);
+
+  std::vector<std::optional<std::vector<AnalysisResult>>> results(count);
+  std::exception_ptr error;
+  std::size_t error_at = 0;
+  for (const std::size_t k : mine) {
+    try {
+      const ScenarioSpec run = study_run_scenario(study, k);
+      std::optional<std::vector<AnalysisResult>> done;
+      RunOptions run_options = options;
+      run_options.group = nullptr;  // the run is this process's alone
+      if (options.restart) {
+        done = completed_results(run);
+        std::error_code ec;
+        run_options.restart = !done && fs::exists(run.output.directory / checkpoint_file_name, ec);
+        // A run killed before its first checkpoint left nothing to continue: it starts again.
+        run_options.overwrite = !done && !run_options.restart;
       }
-      done = r.results;
-      summary.runs.push_back(std::move(r));
+      if (!done) {
+        if (announce) announce(k, count, run);
+        RunSummary r = run_scenario(run, run_options);
+        for (std::string& w : r.warnings) summary.warnings.push_back(std::move(w));
+        if (r.interrupted) {
+          summary.runs.push_back(std::move(r));
+          summary.interrupted = true;
+          break;
+        }
+        done = r.results;
+        summary.runs.push_back(std::move(r));
+      }
+      results[k] = std::move(done);
+      if (group.distributed()) continue;  // the root writes the table once it has every run
+      if (k == 0) check_plotted_names(study, *results[k]);
+      summary.points.push_back({st.values[k], *results[k]});
+      write_file_atomically(study.output.directory / study_file_name,
+                            study_csv(st.key, summary.points));
+    } catch (...) {
+      if (!group.distributed()) throw;
+      error = std::current_exception();
+      error_at = k;
+      break;
     }
-    if (k == 0) check_plotted_names(study, *done);
-    summary.points.push_back({st.values[k], *done});
-    write_file_atomically(study.output.directory / study_file_name,
-                          study_csv(st.key, summary.points));
   }
-  if (!summary.interrupted && options.plot && study.analysis != nullptr) {
-    if (gnuplot_available()) {
-      plot_study(summary.points, st.key, st.plot, st.x_result, study.output.directory);
-    } else {
-      summary.warnings.emplace_back("gnuplot not found: study.png not plotted");
+  if (group.distributed()) {
+    collect_study_results(group, results, summary, error, error_at);
+    summary.interrupted = group.broadcast(summary.interrupted ? "1" : "0") == "1";
+    group.on_root([&] {
+      if (summary.interrupted) return;
+      if (count > 0) check_plotted_names(study, *results[0]);
+      for (std::size_t k = 0; k < count; ++k) summary.points.push_back({st.values[k], *results[k]});
+      write_file_atomically(study.output.directory / study_file_name,
+                            study_csv(st.key, summary.points));
+    });
+  }
+  group.on_root([&] {
+    if (!summary.interrupted && options.plot && study.analysis != nullptr) {
+      if (gnuplot_available()) {
+        plot_study(summary.points, st.key, st.plot, st.x_result, study.output.directory);
+      } else {
+        summary.warnings.emplace_back("gnuplot not found: study.png not plotted");
+      }
     }
-  }
+  });
   return summary;
 }
 

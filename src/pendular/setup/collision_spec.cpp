@@ -11,6 +11,10 @@
 namespace pendular {
 
 namespace {
+
+/// The most steps a collision may take (at 0.1 us a step, about a day).
+constexpr double max_collision_steps = 1e12;
+
 SphereSpec sphere_from(const Config& c, const std::string& s) {
   SphereSpec sp;
   sp.radius = c.real(s + ".radius");
@@ -86,6 +90,14 @@ CollisionSpec collision_spec_from(const Config& c) {
   spec.adaptive = c.boolean("run.adaptive_time_step");
   spec.max_time_step = c.real("run.max_time_step");
   spec.step_tolerance = c.real("run.step_tolerance");
+  // Every event (film touch, contact, rupture) is stepped at run.time_step: a run of more
+  // steps than this would not end in a day, whatever the adaptive steps between the events.
+  if (const double steps = spec.max_time / spec.time_step; !(steps <= max_collision_steps)) {
+    c.fail("run.time_step",
+           fmt::format("time step {:g} s would take {:.3g} steps to reach run.max_time = {:g} s; "
+                       "at most {:g} steps (raise run.time_step or lower run.max_time)",
+                       spec.time_step, steps, spec.max_time, max_collision_steps));
+  }
   if (c.has_value("run.initial_gap")) spec.initial_gap = c.real("run.initial_gap");
   return spec;
 }

@@ -1,0 +1,175 @@
+#!/usr/bin/env python3
+"""pendular on several processes (docs/cli.md, "Several processes"): MPIEXEC -n N pendular ...
+must give what one process gives, written once, and end every process cleanly on bad input or a
+failure. Usage: mpi_runs.py MPIEXEC PENDULAR N [MPIEXEC_FLAG ...].
+
+Checked at N processes, against the same command on one process without a launcher:
+  1. a sweep's table, row for row (the points dealt out over the processes, collected by the root);
+  2. a sweep resumed from a one-process start: "resumed K of M", the table the same again;
+  3. a bad input: exit 2 with its message once (printed by the root alone);
+  4. a point that fails (an energy gain under --check): exit 1, the failure's message once;
+  5. a command that shares no work (check, collide) runs once: one report, one output file;
+  6. a fit (each set of collisions shared): the one-process fit;
+  7. a study (its runs shared): the one-process table and runs; a scenario without a study on
+     several processes is refused, once;
+  8. a sweep interrupted by SIGINT to the launcher keeps every finished point, and the rerun
+     completes the table of one process."""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+mpiexec, pendular, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
+flags = sys.argv[4:]
+failures = []
+env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+           OMPI_MCA_rmaps_base_oversubscribe="1")
+
+
+def alone(args):
+    return subprocess.run([pendular] + args, capture_output=True, text=True, timeout=300, env=env)
+
+
+def launched(args):
+    return subprocess.run([mpiexec, "-n", str(n)] + flags + [pendular] + args,
+                          capture_output=True, text=True, timeout=300, env=env)
+
+
+def check(condition, what, detail=""):
+    if not condition:
+        failures.append(what)
+        print(f"FAIL ({n} processes): {what}\n{detail[:2000]}")
+
+
+def read(path):
+    try:
+        with open(path, "rb") as f:
+            return f.read()
+    except OSError:
+        return None
+
+
+def rows(directory):
+    with open(os.path.join(directory, "sweep.csv")) as f:
+        return [line for line in f.read().splitlines() if line and not line.startswith("#")]
+
+
+work = tempfile.mkdtemp(prefix=f"pendular-mpi-{n}-")
+try:
+    sweep = ["sweep", "--models", "easo,washino,davis-og,davis-pgt", "--stokes", "0.3:12:12",
+             "--no-plot", "--threads", "1", "--out"]
+    reference = os.path.join(work, "one-process")
+    r = alone(sweep + [reference])
+    check(r.returncode == 0, "the one-process sweep", r.stderr)
+
+    # 1. The table of one process, from N.
+    out = os.path.join(work, "shared")
+    r = launched(sweep + [out])
+    check(r.returncode == 0, "the sweep exits 0", r.stdout + r.stderr)
+    check(rows(out) == rows(reference), "the sweep's table equals one process's")
+    check(r.stdout.count("pendular sweep") == 1, "the sweep reports once", r.stdout)
+    check(len(os.listdir(os.path.join(out, "points"))) == 96, "every point recorded once")
+
+    # 2. Resumed from a one-process start of the same sweep (every other point of it kept).
+    out = os.path.join(work, "resumed")
+    shutil.copytree(reference, out)
+    for name in sorted(os.listdir(os.path.join(out, "points")))[::2]:
+        os.remove(os.path.join(out, "points", name))
+    os.remove(os.path.join(out, "sweep.csv"))
+    r = launched(sweep + [out])
+    check(r.returncode == 0 and "resumed         48 of 96 points" in r.stdout,
+          "the resumed sweep says what it took", r.stdout + r.stderr)
+    check(os.path.exists(os.path.join(out, "sweep.csv")) and rows(out) == rows(reference),
+          "the resumed table equals one process's")
+
+    # 3. Bad input: exit 2, its message once.
+    r = launched(["sweep", "--models", "nosuch", "--no-plot", "--out", os.path.join(work, "bad")])
+    check(r.returncode == 2, "a bad input exits 2", r.stderr)
+    check(r.stderr.count("unknown model 'nosuch'") == 1, "a bad input's message once", r.stderr)
+    r = launched(["check", os.path.join(work, "none.toml")])
+    check(r.returncode == 2 and r.stderr.count("cannot read") == 1,
+          "check of a missing file: exit 2, once", r.stderr)
+
+    # 4. A failing point: exit 1, its message once, from whichever process ran it.
+    failing = ["sweep", "--force", "--check", "--set", "run.time_step=1e-4", "--set",
+               "run.adaptive_time_step=false", "--models", "easo", "--speeds", "0.05,0.1,0.5",
+               "--no-plot", "--threads", "1", "--out"]
+    one = alone(failing + [os.path.join(work, "failing-1")])
+    r = launched(failing + [os.path.join(work, "failing-n")])
+    check(r.returncode == 1, "a failing point exits 1", r.stderr)
+    message = one.stderr.strip().splitlines()[-1] if one.stderr.strip() else "?"
+    check(r.stderr.count("the collision gained energy") == 1 and message in r.stderr,
+          "a failing point: one process's message, once", r.stderr + "\n--- one process:\n" + message)
+
+    # 5. Commands that share no work run on the root alone.
+    r = launched(["check"])
+    check(r.returncode == 0 and (r.stdout + r.stderr).count(": ok") == 1, "check reports once",
+          r.stdout + r.stderr)
+    collide_out = os.path.join(work, "trajectory.csv")
+    r = launched(["collide", "--trajectory", collide_out])
+    check(r.returncode == 0 and os.path.exists(collide_out), "collide runs once", r.stderr)
+
+    # 6. A fit: every process runs its share of each set of collisions and the same optimiser;
+    # the root reports the one-process fit.
+    source = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    case = os.path.join(source, "examples", "stokes-cradle-ss-3000cp.toml")
+    table = os.path.join(work, "measurements.csv")
+    alone(["analyze", os.path.join(source, "examples", "tracks"), "--config", case, "--table",
+           table, "--no-plot"])
+    fit = ["fit", table, "--model", "davis-pgt", "--config", case, "--no-plot", "--json",
+           "--threads", "1"]
+
+    def fitted(result):
+        try:
+            j = json.loads(result.stdout)
+        except ValueError:
+            return None
+        for f in j.get("models", []):
+            f.pop("seconds", None)
+        return j
+    one, r = alone(fit), launched(fit)
+    check(r.returncode == 0 and fitted(r) is not None and fitted(r) == fitted(one),
+          "the fit equals one process's", r.stdout[:1000] + r.stderr)
+
+    # 7. A study: its runs dealt out, the root's study.csv and each run's series those of one
+    # process.
+    drum = [os.path.join(source, "examples", "scenarios", "rotating-drum.toml"), "--quiet",
+            "--set", "simulation.duration=0.03", "--set", "insert[0].count=300", "--set",
+            "analysis.interval=0.005", "--set", "output.vtk_interval=0.01"]
+    one_dir, shared_dir = os.path.join(work, "study-1"), os.path.join(work, "study-n")
+    alone(["run"] + drum + ["--set", f'output.directory="{one_dir}"'])
+    r = launched(["run"] + drum + ["--set", f'output.directory="{shared_dir}"'])
+    check(r.returncode == 0, "the study exits 0", r.stderr)
+    same = all(read(os.path.join(one_dir, *p)) == read(os.path.join(shared_dir, *p))
+               for p in [("study.csv",)] + [(f"study-0{k}", "series.csv") for k in range(4)])
+    check(same, "the study's table and runs equal one process's")
+    r = launched(["run", os.path.join(source, "examples", "scenarios", "settling-bed.toml"),
+                  "--set", f'output.directory="{os.path.join(work, "bed")}"'])
+    check(n == 1 or (r.returncode == 2 and r.stderr.count("one scenario runs on one process") == 1),
+          "a scenario without [study] on several processes: refused, once", r.stderr)
+
+    # 8. SIGINT to the launcher: the finished points kept; the rerun gives one process's table.
+    long_sweep = ["sweep", "--stokes", "0.2:12:600", "--no-plot", "--threads", "1", "--out"]
+    out = os.path.join(work, "interrupted")
+    proc = subprocess.Popen([mpiexec, "-n", str(n)] + flags + [pendular] + long_sweep + [out],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
+    time.sleep(1.5)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    kept = len(os.listdir(os.path.join(out, "points"))) if os.path.isdir(os.path.join(out, "points")) else 0
+    r = launched(long_sweep + [out])
+    check(r.returncode == 0, "the rerun after SIGINT completes", r.stderr)
+    fresh = os.path.join(work, "not-interrupted")
+    alone(long_sweep + [fresh])
+    check(rows(out) == rows(fresh), "the interrupted sweep's rerun equals one process's table")
+    print(f"SIGINT after 1.5 s: {kept} of 4800 points kept; "
+          f"{'resumed' if 'resumed' in r.stdout else 'nothing resumed'} on the rerun")
+finally:
+    shutil.rmtree(work, ignore_errors=True)
+
+print(f"{n} processes: {len(failures)} failure(s)")
+sys.exit(1 if failures else 0)

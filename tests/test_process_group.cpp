@@ -1,0 +1,88 @@
+// The process group as one process sees it (the many-process paths run under the MPI launcher:
+// tests/mpi_runs.py), and the packing of what processes send each other.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "pendular/core/byte_packing.hpp"
+#include "pendular/core/error.hpp"
+#include "pendular/core/process_group.hpp"
+#include "pendular/experiments/collision_packing.hpp"
+
+namespace pendular {
+namespace {
+
+TEST(ProcessGroup, AloneItTakesEveryItemAndRunsTheRootsStepItself) {
+  const ProcessGroup& world = ProcessGroup::world();
+  ASSERT_FALSE(world.distributed()) << "the test program is not started by a launcher";
+  EXPECT_EQ(world.share_of(3), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(world.on_root([] { return 3; }), 3);
+  // What the step throws reaches the caller as it was thrown.
+  EXPECT_THROW(world.on_root([] { throw InputError("x.toml: error: bad"); }), InputError);
+  EXPECT_THROW(world.on_root([] { throw RuntimeFailure("disk full"); }), RuntimeFailure);
+  const auto failed = std::make_exception_ptr(RuntimeFailure("a point failed"));
+  EXPECT_THROW((void)world.gather_results("r", failed, 0), RuntimeFailure);
+  EXPECT_EQ(world.gather_results("r", nullptr, 0), (std::vector<std::string>{"r"}));
+}
+
+TEST(ProcessGroup, AFailureTravelsWithItsExitCodeAndMessage) {
+  const std::string input = ProcessGroup::failure_text(
+      std::make_exception_ptr(InputError("x.toml:2:3: error: key 'a': bad")));
+  try {
+    (void)ProcessGroup::throw_if_failed(input);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "x.toml:2:3: error: key 'a': bad");
+  }
+  const std::string runtime =
+      ProcessGroup::failure_text(std::make_exception_ptr(RuntimeFailure("it blew up")));
+  try {
+    (void)ProcessGroup::throw_if_failed(runtime);
+    FAIL() << "expected SharedFailure";
+  } catch (const SharedFailure& e) {
+    EXPECT_EQ(e.exit_code(), 1);
+    EXPECT_STREQ(e.what(), "error: it blew up");  // as main prints a RuntimeFailure
+  }
+  EXPECT_EQ(ProcessGroup::throw_if_failed(ProcessGroup::shared_failure_text(3, "")), 3);
+}
+
+TEST(BytePacking, ACollisionResultComesBackBitForBit) {
+  CollisionResult r;
+  r.model = "davis-pgt/hertz";
+  r.stokes = 2.5;
+  r.rebound_time = std::numeric_limits<double>::quiet_NaN();
+  r.restitution = 0.1 + 0.2;  // not a short decimal
+  r.outcome = CollisionOutcome::rebound;
+  r.min_gap = -0.0;
+  r.steps = 123456789012345ULL;
+  r.liquid_final = std::numeric_limits<double>::denorm_min();
+  std::string bytes;
+  pack_collision_result(bytes, r);
+  ByteReader in(bytes);
+  const CollisionResult back = unpack_collision_result(in);
+  EXPECT_TRUE(in.at_end());
+  EXPECT_EQ(back.model, r.model);
+  EXPECT_EQ(back.stokes, r.stokes);
+  EXPECT_FALSE(back.capillary_number.has_value());
+  ASSERT_TRUE(back.rebound_time.has_value());
+  EXPECT_TRUE(std::isnan(*back.rebound_time));
+  EXPECT_EQ(std::memcmp(&back.restitution, &r.restitution, sizeof(double)), 0);
+  EXPECT_TRUE(std::signbit(back.min_gap));
+  EXPECT_EQ(back.outcome, r.outcome);
+  EXPECT_EQ(back.steps, r.steps);
+  EXPECT_EQ(back.liquid_final, r.liquid_final);
+}
+
+TEST(BytePacking, AReaderPastTheEndThrows) {
+  std::string bytes;
+  pack_text(bytes, "abc");
+  ByteReader in(bytes.substr(0, bytes.size() - 1));
+  EXPECT_THROW((void)in.text(), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace pendular
