@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <iostream>
 #include <optional>
 #include <streambuf>
 #include <string>
@@ -24,11 +25,34 @@ inline bool shares_work(std::string_view name) {
   return name == "sweep" || name == "fit" || name == "run";
 }
 
-/// A stream buffer that drops what is written to it: the output of every process but the root.
+/// A stream buffer that drops what is written to it.
 class NullBuffer : public std::streambuf {
  protected:
   int overflow(int c) override { return traits_type::not_eof(c); }
   std::streamsize xsputn(const char* /*text*/, std::streamsize count) override { return count; }
+};
+
+/// std::cout and std::cerr silenced for its lifetime where `quiet` (every process but the
+/// root), their own buffers given back at its end: the streams are flushed once more at exit,
+/// after the buffer here is gone.
+class QuietStreams {
+ public:
+  explicit QuietStreams(bool quiet) {
+    if (!quiet) return;
+    out_ = std::cout.rdbuf(&null_);
+    err_ = std::cerr.rdbuf(&null_);
+  }
+  ~QuietStreams() {
+    if (out_ != nullptr) std::cout.rdbuf(out_);
+    if (err_ != nullptr) std::cerr.rdbuf(err_);
+  }
+  QuietStreams(const QuietStreams&) = delete;
+  QuietStreams& operator=(const QuietStreams&) = delete;
+
+ private:
+  NullBuffer null_;
+  std::streambuf* out_ = nullptr;
+  std::streambuf* err_ = nullptr;
 };
 
 Command add_collide(CLI::App& app);

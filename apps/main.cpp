@@ -99,11 +99,7 @@ int main(int argc, char** argv) {
   try {
     const pendular::ProcessSession session(argc, argv);
     // Only the root speaks: the others' output would repeat its own (progress, results).
-    pendular::cli::NullBuffer quiet;
-    if (!pendular::ProcessGroup::world().is_root()) {
-      std::cout.rdbuf(&quiet);
-      std::cerr.rdbuf(&quiet);
-    }
+    const pendular::cli::QuietStreams quiet(!pendular::ProcessGroup::world().is_root());
     return run(argc, argv);
   } catch (const pendular::InputError& e) {
     std::cerr << e.what() << '\n';

@@ -80,7 +80,8 @@ TEST(BytePacking, ACollisionResultComesBackBitForBit) {
 TEST(BytePacking, AReaderPastTheEndThrows) {
   std::string bytes;
   pack_text(bytes, "abc");
-  ByteReader in(bytes.substr(0, bytes.size() - 1));
+  const std::string cut = bytes.substr(0, bytes.size() - 1);
+  ByteReader in(cut);
   EXPECT_THROW((void)in.text(), std::out_of_range);
 }
 

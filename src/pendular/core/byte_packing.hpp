@@ -27,6 +27,7 @@ inline void pack_text(std::string& out, std::string_view text) {
 class ByteReader {
  public:
   explicit ByteReader(std::string_view bytes) : bytes_(bytes) {}
+  explicit ByteReader(std::string&&) = delete;  // it would read a destroyed string
   template <class T>
   T value() {
     static_assert(std::is_trivially_copyable_v<T>);
