@@ -159,6 +159,13 @@ TEST(HostileInput, ACollisionOfMoreThanATrillionStepsIsRefused) {
                        "key 'run.time_step': time step 4.94066e-324 s would take");
 }
 
+TEST(HostileInput, ASphereWithoutAMassToStepWithIsRefusedByItsKey) {
+  expect_clear_refusal(run_pendular("collide --set sphere1.radius=5e-324"),
+                       "key 'sphere1.radius': a sphere of radius 4.94066e-324 m");
+  expect_clear_refusal(run_pendular("collide --set sphere2.density=5e-324"),
+                       "key 'sphere2.density': a sphere of radius");
+}
+
 TEST(HostileInput, ANoiseBeyondAMetreIsRefused) {
   TempFile dir("unused", "");
   expect_clear_refusal(

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "pendular/core/constants.hpp"
 #include "pendular/io/config.hpp"
 #include "pendular/liquid/film.hpp"
 #include "pendular/setup/model_setup.hpp"
@@ -21,6 +22,17 @@ SphereSpec sphere_from(const Config& c, const std::string& s) {
   sp.material.density = c.real(s + ".density");
   sp.material.youngs_modulus = c.real(s + ".youngs_modulus");
   sp.material.poisson_ratio = c.real(s + ".poisson_ratio");
+  // Each value within its range, the mass they make may still be no number to step with.
+  const double r = sp.radius;
+  if (const double mass = 4.0 / 3.0 * pi * r * r * r * sp.material.density;
+      !std::isnormal(mass) || !std::isnormal(mass * r * r)) {
+    const bool radius_too_small = r < 1e-9;
+    c.fail(s + (radius_too_small ? ".radius" : ".density"),
+           fmt::format("a sphere of radius {:g} m and density {:g} kg/m^3 has a mass of {:g} kg "
+                       "and no finite moment of inertia; a radius of at least 1e-9 m at the "
+                       "density of a solid",
+                       r, sp.material.density, mass));
+  }
   const std::string content = s + ".liquid_content";
   sp.film_thickness = c.has_value(content)
                           ? film_thickness_from_liquid_content(sp.radius, c.real(content))
