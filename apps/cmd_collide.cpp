@@ -47,7 +47,7 @@ std::vector<std::string> split_models(const std::string& list) {
     out.push_back(name);
   }
   if (out.empty())
-    throw InputError("--models: give at least one model, e.g. --models easo,davis-pgt");
+    throw InputError("--models: error: give at least one model, e.g. --models easo,davis-pgt");
   return out;
 }
 

@@ -166,6 +166,11 @@ TEST(HostileInput, ASphereWithoutAMassToStepWithIsRefusedByItsKey) {
                        "key 'sphere2.density': a sphere of radius");
 }
 
+TEST(HostileInput, AScenarioValueFromTheCommandLineIsNamedByItsArgument) {
+  expect_clear_refusal(run_pendular("check " + settling_bed + " --set simulation.time_step=nan"),
+                       "--set simulation.time_step=nan: error: key 'simulation.time_step'");
+}
+
 TEST(HostileInput, ANoiseBeyondAMetreIsRefused) {
   TempFile dir("unused", "");
   expect_clear_refusal(

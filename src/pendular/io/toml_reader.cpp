@@ -15,7 +15,8 @@ namespace {
 
 std::string location(const toml::source_region& s, const std::string& file) {
   std::string path = s.path ? std::string{*s.path} : file;
-  if (s.begin.line == 0) return path;
+  // A value given on the command line is named by its argument ("--set KEY=VALUE") alone.
+  if (s.begin.line == 0 || path.starts_with("--set ")) return path;
   return fmt::format("{}:{}:{}", path, s.begin.line, s.begin.column);
 }
 

@@ -110,7 +110,9 @@ void apply_override(toml::table& root, const std::string& assignment) {
     table = descend(*table, std::string{rest.substr(0, dot)}, origin, key);
     rest.remove_prefix(dot + 1);
   }
-  table->insert_or_assign(std::string{rest}, *snippet.get("v"));
+  // Moved, not copied: a copied node loses its source, and a message then names the file
+  // where the value came from --set.
+  table->insert_or_assign(std::string{rest}, std::move(*snippet.get("v")));
   // The run length is one choice: setting steps replaces a duration and the reverse.
   if (key == "simulation.steps") table->erase("duration");
   if (key == "simulation.duration") table->erase("steps");
