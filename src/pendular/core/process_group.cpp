@@ -142,35 +142,6 @@ std::vector<std::string> ProcessGroup::gather(const std::string& text) const {
   return texts;
 }
 
-std::vector<double> ProcessGroup::all_gather(const std::vector<double>& values) const {
-  if (!distributed()) return values;
-  const int mine = checked_count(values.size());
-  std::vector<int> counts(static_cast<std::size_t>(size_));
-  MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  std::vector<int> offsets(counts.size());
-  std::size_t total = 0;
-  for (std::size_t r = 0; r < counts.size(); ++r) {
-    offsets[r] = checked_count(total);
-    total += static_cast<std::size_t>(counts[r]);
-  }
-  std::vector<double> all(total);
-  MPI_Allgatherv(values.data(), mine, MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
-                 MPI_DOUBLE, MPI_COMM_WORLD);
-  return all;
-}
-
-bool ProcessGroup::any(bool value) const {
-  if (!distributed()) return value;
-  int mine = value ? 1 : 0;
-  int result = 0;
-  MPI_Allreduce(&mine, &result, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  return result != 0;
-}
-
-void ProcessGroup::barrier() const {
-  if (distributed()) MPI_Barrier(MPI_COMM_WORLD);
-}
-
 void ProcessGroup::abort(int exit_code) const noexcept {
   if (distributed()) MPI_Abort(MPI_COMM_WORLD, exit_code);
   std::_Exit(exit_code);
@@ -221,13 +192,6 @@ std::string ProcessGroup::broadcast(std::string text) const {
 std::vector<std::string> ProcessGroup::gather(const std::string& text) const {
   return {text};
 }
-std::vector<double> ProcessGroup::all_gather(const std::vector<double>& values) const {
-  return values;
-}
-bool ProcessGroup::any(bool value) const {
-  return value;
-}
-void ProcessGroup::barrier() const {}
 void ProcessGroup::abort(int exit_code) const noexcept {
   std::_Exit(exit_code);
 }

@@ -43,8 +43,6 @@ class ProcessGroup {
   [[nodiscard]] std::string broadcast(std::string text) const;
   /// On the root, every process's `text` by rank; elsewhere empty.
   [[nodiscard]] std::vector<std::string> gather(const std::string& text) const;
-  /// Every process's `values`, concatenated by rank, on every process.
-  [[nodiscard]] std::vector<double> all_gather(const std::vector<double>& values) const;
   /// gather() of the results of work shared over the processes, and the outcome of that work:
   /// where any process failed (`error`, met at position `error_at` of the work's list), every
   /// process throws the failure of the lowest position, as on_root does. A failure that is not
@@ -53,9 +51,6 @@ class ProcessGroup {
   [[nodiscard]] std::vector<std::string> gather_results(const std::string& result,
                                                         const std::exception_ptr& error,
                                                         std::size_t error_at) const;
-  /// True on every process if `value` is true on any.
-  [[nodiscard]] bool any(bool value) const;
-  void barrier() const;
   /// Ends every process of the group with `exit_code` (MPI_Abort): for a failure that one
   /// process met alone, where the others may be waiting in a collective.
   [[noreturn]] void abort(int exit_code) const noexcept;
