@@ -1,6 +1,7 @@
 // `pendular sweep`: the e–St sweep (the paper's Fig. 4) over cases × models × points, in
 // parallel, writing DIR/sweep.csv and the figure DIR/fig4.{png,svg} (with its gnuplot script).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -24,6 +25,7 @@
 #include "pendular/experiments/sweep_output.hpp"
 #include "pendular/io/options.hpp"
 #include "pendular/reports/plot.hpp"
+#include "pendular/setup/collision_spec.hpp"
 #include "run_control.hpp"
 
 namespace pendular::cli {
@@ -145,15 +147,42 @@ int run_sweep_command(const SweepArgs& a) {
       }
     }
   }
-  const std::vector<std::string> models =
-      a.models.empty() && a.configs.empty() ? default_sweep_models() : a.models;
+  // Wet cases given without models or points run the paper's grid, as the built-in cases do:
+  // the four models over its Stokes range. A dry case (no film, or no viscosity and so no St)
+  // runs its own model at its own speed.
+  const bool every_case_wet = std::all_of(cases.begin(), cases.end(), [](const SweepCase& c) {
+    if (!c.config.has_value("liquid.viscosity") || !(c.config.real("liquid.viscosity") > 0.0))
+      return false;
+    const CollisionSpec spec = collision_spec_from(c.config);
+    return spec.striker.film_thickness + spec.target.film_thickness > 0.0;
+  });
+  const bool grid = a.configs.empty() || every_case_wet;
+  const bool default_models = a.models.empty() && grid;
+  const bool default_points = a.stokes.empty() && a.speeds.empty() && grid;
+  const std::vector<std::string> models = default_models ? default_sweep_models() : a.models;
   SweepPoints points;
   if (!a.stokes.empty()) {
     points.stokes = stokes_values(parse_stokes_range(a.stokes));
   } else if (!a.speeds.empty()) {
     points.speeds = a.speeds;
-  } else if (a.configs.empty()) {
+  } else if (default_points) {
     points = default_sweep_points();
+  }
+  if (!a.configs.empty() && (default_models || default_points)) {
+    const std::string grid_models = fmt::format("the models {}", fmt::join(models, ", "));
+    const std::string grid_points = "40 Stokes numbers from 0.2 to 12";
+    std::cerr << fmt::format(
+        "sweep: {} (the paper's grid: no {} given); {} choose{} others, --speeds U one point\n",
+        default_models && default_points ? "each case runs " + grid_models + " at " + grid_points
+        : default_models                 ? "each case runs " + grid_models
+                                         : "each model runs at " + grid_points,
+        default_models && default_points ? "--models or --stokes"
+        : default_models                 ? "--models"
+                                         : "--stokes or --speeds",
+        default_models && default_points ? "--models and --stokes MIN:MAX:N"
+        : default_models                 ? "--models"
+                                         : "--stokes MIN:MAX:N",
+        default_models && default_points ? "" : "s");
   }
 
   std::vector<SweepJob> jobs = sweep_jobs(cases, models, points, a.force);
@@ -272,15 +301,15 @@ Command add_sweep(CLI::App& app) {
                   "the built-in cases)");
   sub->add_option("--models", args->models,
                   "comma-separated pair models to run every case with, via model.name (default: "
-                  "each case's own)")
+                  "easo, washino, davis-og, davis-pgt for wet cases; a dry case's own)")
       ->delimiter(',')
       ->allow_extra_args(false);
   auto* stokes = sub->add_option("--stokes", args->stokes,
                                  "MIN:MAX:N: N Stokes numbers from MIN to MAX, log-spaced; each "
                                  "is run at the speed that gives it (needs liquid.viscosity)");
   auto* speeds = sub->add_option("--speeds", args->speeds,
-                                 "comma-separated impact speeds in m/s (default: each case's "
-                                 "sphere1.speed)")
+                                 "comma-separated impact speeds in m/s (default: St 0.2-12 for "
+                                 "wet cases; a dry case's sphere1.speed)")
                      ->delimiter(',')
                      ->allow_extra_args(false);
   stokes->excludes(speeds);

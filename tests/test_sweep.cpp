@@ -312,6 +312,29 @@ TEST(CliSweep, WritesTheTableAndTheFigure) {
   EXPECT_EQ(r.output.find("\r"), std::string::npos) << "no progress bar when stderr is no tty";
 }
 
+TEST(CliSweep, AWetCaseAloneRunsThePapersGridAndSaysSo) {
+  TempFile dir("unused", "");
+  const std::string examples = std::string{PENDULAR_SOURCE_DIR} + "/examples/";
+  const auto wet =
+      run_pendular("sweep " + examples + "stokes-cradle-ss-3000cp.toml --no-plot --out " +
+                   (dir.dir() / "wet").string());
+  ASSERT_EQ(wet.exit_code, 0) << wet.output;
+  EXPECT_NE(wet.output.find("1 case × 4 models × 40 points = 160 runs"), std::string::npos)
+      << wet.output;
+  EXPECT_NE(wet.output.find("the paper's grid: no --models or --stokes given"), std::string::npos)
+      << wet.output;
+  // One point only when asked; a dry case (no film) runs its own model at its own speed.
+  const auto one = run_pendular("sweep " + examples +
+                                "stokes-cradle-ss-3000cp.toml --models easo "
+                                "--speeds 0.2 --no-plot --out " +
+                                (dir.dir() / "one").string());
+  EXPECT_NE(one.output.find("1 case × 1 model × 1 point = 1 run"), std::string::npos) << one.output;
+  EXPECT_EQ(one.output.find("the paper's grid"), std::string::npos) << one.output;
+  const auto dry = run_pendular("sweep " + examples + "stokes-cradle-ss.toml --no-plot --out " +
+                                (dir.dir() / "dry").string());
+  EXPECT_NE(dry.output.find("1 case × 1 model × 1 point = 1 run"), std::string::npos) << dry.output;
+}
+
 TEST(CliSweep, BadStokesSyntaxExitsWithUsage) {
   const auto r = run_pendular("sweep --stokes 0.2:12 --no-plot --out /tmp/pendular-unused");
   EXPECT_EQ(r.exit_code, 2);

@@ -139,11 +139,12 @@ struct SweepRunResult {
 SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
                                    const SweepRunOptions& options);
 
-/// The cases `pendular sweep` runs when given no CONFIG. Today: the built-in default config.
+/// The cases `pendular sweep` runs when given no CONFIG: the paper's two oils.
 std::vector<SweepCase> default_sweep_cases();
-/// The models it runs when given neither CONFIG nor --models. Today: none (each case's own).
+/// The models it runs without --models (the built-in cases, or wet cases): the paper's four.
 std::vector<std::string> default_sweep_models();
-/// The points it runs when given neither CONFIG nor --stokes/--speeds. Today: the case's speed.
+/// The points it runs without --stokes or --speeds (the built-in cases, or wet cases): the
+/// paper's Fig. 4 axis, 40 Stokes numbers from 0.2 to 12.
 SweepPoints default_sweep_points();
 
 }  // namespace pendular
