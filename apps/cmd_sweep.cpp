@@ -21,6 +21,7 @@
 #include "pendular/core/output_lock.hpp"
 #include "pendular/core/process_group.hpp"
 #include "pendular/experiments/sweep.hpp"
+#include "pendular/experiments/sweep_critical.hpp"
 #include "pendular/experiments/sweep_journal.hpp"
 #include "pendular/experiments/sweep_output.hpp"
 #include "pendular/io/options.hpp"
@@ -46,6 +47,8 @@ struct SweepArgs {
   bool no_plot = false;
   bool fresh = false;
   bool force = false;
+  bool critical = false;
+  double critical_tolerance = 1e-3;
   CheckOptions check;
 };
 
@@ -76,7 +79,8 @@ std::string command_line(const SweepArgs& a) {
 }
 
 /// Per (case, model): outcomes, the range of e and the lowest St (or speed) that rebounded.
-std::string summary(const std::vector<SweepPoint>& points) {
+std::string summary(const std::vector<SweepPoint>& points,
+                    const std::vector<SweepCriticalStokes>& critical) {
   std::vector<std::pair<std::string, std::string>> groups;
   for (const SweepPoint& p : points) {
     const std::pair key{p.case_name, p.model};
@@ -107,7 +111,18 @@ std::string summary(const std::vector<SweepPoint>& points) {
                      model, rebound, agglomerate);
     if (undecided > 0) s += fmt::format("  undecided {}", undecided);
     if (rebound + agglomerate > 0) s += fmt::format("  e {:.3f}..{:.3f}", e_min, e_max);
-    if (first_rebound != nullptr) {
+    const auto found =
+        std::find_if(critical.begin(), critical.end(),
+                     [&, &in_case = case_name, &of_model = model](const SweepCriticalStokes& k) {
+                       return k.case_name == in_case && k.model == of_model;
+                     });
+    if (found != critical.end()) {
+      s += std::isfinite(found->critical())
+               ? fmt::format("  critical St {:.4g} ({:.4g}..{:.4g})", found->critical(),
+                             found->lower, found->upper)
+               : std::string{"  critical St -"};
+      if (!found->note.empty()) s += fmt::format(" ({})", found->note);
+    } else if (first_rebound != nullptr) {
       s += std::isfinite(first_rebound->stokes)
                ? fmt::format("  lowest rebound St {:.3g}", first_rebound->stokes)
                : fmt::format("  lowest rebound {:.3g} m/s", first_rebound->speed);
@@ -185,6 +200,11 @@ int run_sweep_command(const SweepArgs& a) {
         default_models && default_points ? "" : "s");
   }
 
+  if (a.critical && !every_case_wet) {
+    throw InputError(
+        "--critical: error: the critical Stokes number needs wet cases (liquid.viscosity > 0 "
+        "and a film on a sphere)");
+  }
   std::vector<SweepJob> jobs = sweep_jobs(cases, models, points, a.force);
   for (SweepJob& job : jobs) {
     a.check.apply(job.spec);
@@ -269,10 +289,17 @@ int report_sweep(const SweepArgs& a, const std::vector<SweepCase>& cases,
       "thread{}\n",
       cases.size(), plural(cases.size()), passes, plural(passes), per_pass, plural(per_pass),
       jobs.size(), plural(jobs.size()), elapsed, on_processes, threads, plural(threads));
-  std::cout << summary(results);
+  std::vector<SweepCriticalStokes> critical;
+  if (a.critical) {
+    critical = find_critical_stokes(cases, results, a.critical_tolerance, a.force, threads);
+    write_file_atomically(dir / "critical.csv", critical_stokes_csv(critical));
+  }
+  std::cout << summary(results, critical);
   std::cout << fmt::format("  table           {}\n", csv.string());
+  if (a.critical)
+    std::cout << fmt::format("  critical St     {}\n", (dir / "critical.csv").string());
   if (!a.no_plot) {
-    const PlotFiles fig = plot_sweep(csv, dir / "fig4.png", dir / "fig4.svg");
+    const PlotFiles fig = plot_sweep(csv, dir / "fig4.png", dir / "fig4.svg", {}, critical);
     std::cout << fmt::format("  figure          {}, {}\n", fig.png.string(), fig.svg.string());
     std::cout << fmt::format("  gnuplot script  {} (data {})\n", fig.script.string(),
                              fig.data.string());
@@ -322,6 +349,13 @@ Command add_sweep(CLI::App& app) {
   sub->add_flag("--no-plot", args->no_plot, "write sweep.csv only, do not run gnuplot");
   args->check.add_to(*sub);
   sub->add_flag("--force", args->force, "run even if run.time_step is above the stable limit");
+  sub->add_flag("--critical", args->critical,
+                "find each case × model's critical St by bisection between the grid's points "
+                "(written to DIR/critical.csv and drawn in the figure)");
+  sub->add_option("--critical-tolerance", args->critical_tolerance,
+                  "relative width of the critical St's bracket")
+      ->check(CLI::Range(1e-9, 1.0))
+      ->capture_default_str();
   sub->add_flag("--fresh", args->fresh,
                 "discard the points an earlier run of this sweep left in DIR/points");
   sub->footer(options_help());

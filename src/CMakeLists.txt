@@ -108,6 +108,7 @@ pendular_room_library(pendular_experiments
     pendular/experiments/sweep_output.cpp
     pendular/experiments/sweep_journal.cpp
     pendular/experiments/sweep_distribution.cpp
+    pendular/experiments/sweep_critical.cpp
     pendular/experiments/collision.cpp
     pendular/experiments/sweep.cpp
     pendular/experiments/track_analysis.cpp

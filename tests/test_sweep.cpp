@@ -12,6 +12,7 @@
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/experiments/sweep.hpp"
+#include "pendular/experiments/sweep_critical.hpp"
 #include "pendular/experiments/sweep_output.hpp"
 #include "pendular/reports/collision_output.hpp"
 #include "pendular/reports/plot.hpp"
@@ -333,6 +334,44 @@ TEST(CliSweep, AWetCaseAloneRunsThePapersGridAndSaysSo) {
   const auto dry = run_pendular("sweep " + examples + "stokes-cradle-ss.toml --no-plot --out " +
                                 (dir.dir() / "dry").string());
   EXPECT_NE(dry.output.find("1 case × 1 model × 1 point = 1 run"), std::string::npos) << dry.output;
+}
+
+TEST(SweepCritical, TheBracketHoldsTheOutcomeChangeWithinTheTolerance) {
+  // The paper's 3000 cP case: a coarse grid, then bisection to 1e-3; the collisions at the
+  // bracket's ends must agglomerate and rebound, as the bisection says.
+  std::vector<SweepCase> cases = {default_sweep_cases().front()};
+  const std::vector<SweepJob> jobs = sweep_jobs(
+      cases, {"easo", "davis-pgt"}, {.speeds = {}, .stokes = stokes_values({0.3, 6.0, 5})});
+  const std::vector<SweepPoint> grid = run_sweep(jobs, 2);
+  const std::vector<SweepCriticalStokes> found = find_critical_stokes(cases, grid, 1e-3, false, 2);
+  ASSERT_EQ(found.size(), 2U);
+  for (const SweepCriticalStokes& k : found) {
+    SCOPED_TRACE(k.model);
+    EXPECT_TRUE(k.note.empty()) << k.note;
+    ASSERT_TRUE(std::isfinite(k.critical()));
+    EXPECT_LE(k.upper / k.lower - 1.0, 1e-3);
+    EXPECT_GT(k.collisions, 0U);
+    const auto outcome_at = [&](double stokes) {
+      return run_sweep_job(sweep_jobs(cases, {k.model}, {.speeds = {}, .stokes = {stokes}}).at(0))
+          .outcome;
+    };
+    EXPECT_EQ(outcome_at(k.lower), CollisionOutcome::agglomerate);
+    EXPECT_EQ(outcome_at(k.upper), CollisionOutcome::rebound);
+  }
+  // The table: the geometric mean of the bracket.
+  const std::string csv = critical_stokes_csv(found);
+  EXPECT_NE(csv.find(fmt::format("ss-3000cp,easo,{:.9g},", found[0].critical())), std::string::npos)
+      << csv;
+}
+
+TEST(CliSweep, CriticalNeedsWetCases) {
+  const auto r = run_pendular("sweep " PENDULAR_SOURCE_DIR
+                              "/examples/stokes-cradle-ss.toml --critical --no-plot --out "
+                              "/tmp/pendular-unused-critical");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--critical: error: the critical Stokes number needs wet cases"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(CliSweep, BadStokesSyntaxExitsWithUsage) {

@@ -127,7 +127,7 @@ double at_time_zero(const std::vector<double>& t, const std::vector<double>& x) 
 }  // namespace
 
 PlotFiles plot_sweep(const fs::path& csv, const fs::path& png, const fs::path& svg,
-                     const PlotOptions& options) {
+                     const PlotOptions& options, const std::vector<SweepCriticalStokes>& critical) {
   const std::vector<SweepPoint> points = read_sweep_csv(csv);
   if (points.empty())
     throw InputError(fmt::format("{}: error: the sweep table has no rows to plot", csv.string()));
@@ -235,7 +235,20 @@ PlotFiles plot_sweep(const fs::path& csv, const fs::path& png, const fs::path& s
                                    data_name, it->second, m + 1, gp_quote(models[m])));
     }
     if (curves.empty()) curves.emplace_back("NaN notitle");
+    // The critical St of each model, where found, as a dashed line in the model's colour.
+    int arrows = 0;
+    for (const SweepCriticalStokes& k : critical) {
+      const auto m = std::find(models.begin(), models.end(), k.model);
+      const double st = k.critical();
+      if (k.case_name != cases[c] || m == models.end() || !by_stokes || !std::isfinite(st))
+        continue;
+      s += fmt::format(
+          "set arrow {} from {:.6g}, graph 0 to {:.6g}, graph 1 nohead lw 1.5 dt 2 lc rgb '{}'\n",
+          ++arrows, st, st,
+          plot_support::palette_colour(static_cast<std::size_t>(m - models.begin())));
+    }
     s += fmt::format("plot {}\n", fmt::join(curves, ", \\\n     "));
+    if (arrows > 0) s += "unset arrow\n";
   }
   s += "unset multiplot\n";
   s += close_outputs();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "pendular/experiments/sweep_critical.hpp"
 #include "pendular/io/plot_support.hpp"
 
 namespace pendular {
@@ -16,8 +17,11 @@ namespace pendular {
 /// per case, one line with points per model. Without Stokes numbers (a dry sweep) the x axis is
 /// the impact speed (linear). Undecided runs are left out. Throws InputError for an unreadable
 /// table and RuntimeFailure if gnuplot is missing or fails.
+/// `critical`, where given (`sweep --critical`), draws each model's critical St as a dashed
+/// vertical line in its colour.
 PlotFiles plot_sweep(const std::filesystem::path& csv, const std::filesystem::path& png,
-                     const std::filesystem::path& svg, const PlotOptions& options = {});
+                     const std::filesystem::path& svg, const PlotOptions& options = {},
+                     const std::vector<SweepCriticalStokes>& critical = {});
 
 /// One trajectory CSV (`pendular collide --trajectory`) and its legend label; an empty label is
 /// the file's model.name if it records one, else the file stem.

@@ -1,0 +1,109 @@
+#include "pendular/experiments/sweep_critical.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <thread>
+#include <utility>
+
+#include "pendular/core/error.hpp"
+
+namespace pendular {
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+SweepCriticalStokes bisect(const SweepCase& c, const std::string& model,
+                           const std::vector<SweepPoint>& grid, double tolerance, bool force) {
+  SweepCriticalStokes found{c.name, model, nan, nan, 0, ""};
+  // The bracket from the grid: the lowest rebound, and the highest agglomerate below it.
+  for (const SweepPoint& p : grid) {
+    if (p.case_name != c.name || p.model != model || !std::isfinite(p.stokes)) continue;
+    if (p.outcome == CollisionOutcome::rebound && !(p.stokes >= found.upper))
+      found.upper = p.stokes;
+  }
+  for (const SweepPoint& p : grid) {
+    if (p.case_name != c.name || p.model != model || !std::isfinite(p.stokes)) continue;
+    if (p.outcome == CollisionOutcome::agglomerate && !(p.stokes <= found.lower) &&
+        !(p.stokes >= found.upper))
+      found.lower = p.stokes;
+  }
+  if (!std::isfinite(found.upper)) {
+    found.note = "no rebound on the grid: the critical St lies above it";
+    return found;
+  }
+  if (!std::isfinite(found.lower)) {
+    found.note = "no agglomerate below the lowest rebound: the critical St lies below the grid";
+    return found;
+  }
+  while (found.upper / found.lower - 1.0 > tolerance) {
+    const double mid = std::sqrt(found.lower * found.upper);
+    std::vector<SweepJob> jobs = sweep_jobs({c}, {model}, {.speeds = {}, .stokes = {mid}}, force);
+    const SweepPoint p = run_sweep_job(jobs.at(0));
+    ++found.collisions;
+    if (p.outcome == CollisionOutcome::undecided) {
+      found.note = fmt::format("St {:.6g} was undecided within run.max_time", mid);
+      break;
+    }
+    (p.outcome == CollisionOutcome::rebound ? found.upper : found.lower) = mid;
+  }
+  return found;
+}
+
+}  // namespace
+
+std::vector<SweepCriticalStokes> find_critical_stokes(const std::vector<SweepCase>& cases,
+                                                      const std::vector<SweepPoint>& grid,
+                                                      double tolerance, bool allow_unsafe_time_step,
+                                                      unsigned threads) {
+  std::vector<std::pair<const SweepCase*, std::string>> pairs;
+  for (const SweepPoint& p : grid) {
+    const auto c = std::find_if(cases.begin(), cases.end(),
+                                [&](const SweepCase& k) { return k.name == p.case_name; });
+    if (c == cases.end()) continue;
+    if (std::none_of(pairs.begin(), pairs.end(),
+                     [&](const auto& q) { return q.first == &*c && q.second == p.model; }))
+      pairs.emplace_back(&*c, p.model);
+  }
+  std::vector<SweepCriticalStokes> found(pairs.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::exception_ptr error;
+  const auto work = [&] {
+    for (std::size_t k = next++; k < pairs.size(); k = next++) {
+      try {
+        found[k] =
+            bisect(*pairs[k].first, pairs[k].second, grid, tolerance, allow_unsafe_time_step);
+      } catch (...) {
+        const std::lock_guard lock(mutex);
+        if (!error) error = std::current_exception();
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const std::size_t workers =
+      std::max<std::size_t>(1, std::min<std::size_t>(threads, pairs.size()));
+  for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  return found;
+}
+
+std::string critical_stokes_csv(const std::vector<SweepCriticalStokes>& found) {
+  std::string out = "case,model,critical_stokes,lower_stokes,upper_stokes,collisions,note\n";
+  for (const SweepCriticalStokes& c : found) {
+    out += fmt::format("{},{},{:.9g},{:.9g},{:.9g},{},\"{}\"\n", c.case_name, c.model, c.critical(),
+                       c.lower, c.upper, c.collisions, c.note);
+  }
+  return out;
+}
+
+}  // namespace pendular
