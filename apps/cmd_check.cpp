@@ -7,6 +7,7 @@
 #include "pendular/experiments/collision.hpp"
 #include "pendular/io/options.hpp"
 #include "pendular/scenario/scenario_setup.hpp"
+#include "pendular/setup/fitted_defaults.hpp"
 #include "pendular/setup/time_step_safety.hpp"
 
 namespace pendular::cli {
@@ -43,6 +44,8 @@ int run_check(const CheckArgs& a) {
   const Config config = load_config(a.config, a.overrides);
   CollisionSpec spec = collision_spec_from(config);
   enforce_time_step(config, spec, a.force);
+  for (const std::string& w : fitted_default_warnings(config, spec))
+    std::cerr << "warning: " << w << '\n';
   std::cout << config.to_toml() << '\n' << time_step_report(spec).describe(spec.time_step);
   std::cerr << fmt::format("{}: ok\n", config.source_name());
   return 0;

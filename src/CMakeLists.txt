@@ -98,6 +98,7 @@ pendular_room_library(pendular_io
 pendular_room_library(pendular_setup
   SOURCES
     pendular/setup/collision_spec.cpp
+    pendular/setup/fitted_defaults.cpp
     pendular/setup/model_setup.cpp
     pendular/setup/time_step_safety.cpp
   PUBLIC pendular_liquid

@@ -116,6 +116,7 @@ pendular_test_group("physics"
   AnalyzeCommand.ShippedExampleTracksAnalyseToTheirTruth)
 pendular_test_group("cli"
   Cli.*
+  CliCheck.*
   Hostile*
   CliTimeStep.*
   CliRun.*

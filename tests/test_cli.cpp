@@ -14,6 +14,30 @@ namespace {
 using testing::run_pendular;
 using testing::TempFile;
 
+TEST(CliCheck, WarnsWhenThePapersFittedDefaultsMeetOtherMaterials) {
+  const std::string warning =
+      "warning: model.min_separation_ratio: S_min = 1.01 (the default) is the paper's fit";
+  const auto other = testing::run_pendular("check --set model.name=easo --set liquid.viscosity=1");
+  EXPECT_EQ(other.exit_code, 0) << other.output;
+  EXPECT_NE(other.output.find(warning), std::string::npos) << other.output;
+  EXPECT_NE(other.output.find("the liquid (1 Pa s) is neither of the paper's silicone oils"),
+            std::string::npos)
+      << other.output;
+  // Set by the user, or with the paper's spheres and oil: no warning.
+  for (const char* quiet : {"check --set model.name=easo --set liquid.viscosity=1 --set "
+                            "model.min_separation_ratio=1.01",
+                            "check --set model.name=easo"}) {
+    const auto r = testing::run_pendular(quiet);
+    EXPECT_EQ(r.output.find("warning:"), std::string::npos) << quiet << "\n" << r.output;
+  }
+  const auto glass = testing::run_pendular(
+      "check --set model.name=davis-pgt --set sphere2.density=2500 --set "
+      "sphere2.film_thickness=2e-4");
+  EXPECT_NE(glass.output.find("warning: model.glass_transition_pressure: P_GT = 5e+06 Pa"),
+            std::string::npos)
+      << glass.output;
+}
+
 TEST(Cli, CollideJsonHasTheContractFields) {
   const auto r = run_pendular("collide --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
