@@ -161,9 +161,6 @@ ProcessSession::~ProcessSession() {
   if (initialised_) MPI_Finalize();
 }
 
-bool ProcessSession::built_with_mpi() noexcept {
-  return true;
-}
 
 #else  // a build without MPI: this process alone
 
@@ -208,9 +205,6 @@ ProcessSession::ProcessSession(int& /*argc*/, char**& /*argv*/) {
 
 ProcessSession::~ProcessSession() = default;
 
-bool ProcessSession::built_with_mpi() noexcept {
-  return false;
-}
 
 #endif
 

@@ -114,11 +114,8 @@ class ProcessSession {
   ProcessSession(const ProcessSession&) = delete;
   ProcessSession& operator=(const ProcessSession&) = delete;
 
-  /// Whether this build can run on several processes.
-  static bool built_with_mpi() noexcept;
-
  private:
-  bool initialised_ = false;
+  [[maybe_unused]] bool initialised_ = false;  // unread in a build without MPI
 };
 
 }  // namespace pendular
