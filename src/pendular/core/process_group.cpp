@@ -161,7 +161,6 @@ ProcessSession::~ProcessSession() {
   if (initialised_) MPI_Finalize();
 }
 
-
 #else  // a build without MPI: this process alone
 
 namespace {
@@ -204,7 +203,6 @@ ProcessSession::ProcessSession(int& /*argc*/, char**& /*argv*/) {
 }
 
 ProcessSession::~ProcessSession() = default;
-
 
 #endif
 
