@@ -796,16 +796,8 @@ def add_config_files():
     for kind in ("directory", "fifo", "devzero", "missing", "loop", "devnull"):
         def make(ctx, d, kind=kind):
             path = os.path.join(d, "scenario.toml")
-            if kind == "directory":
-                os.mkdir(path)
-            elif kind == "fifo":
-                os.mkfifo(path)
-            elif kind == "devzero":
-                os.symlink("/dev/zero", path)
-            elif kind == "devnull":
-                os.symlink("/dev/null", path)
-            elif kind == "loop":
-                os.symlink(path, path)
+            if kind != "missing":
+                make_special(path, kind)
             return path
         for command in ("run", "check", "collide"):
             file_case(f"the file is a {kind}", make, command=command, expect="refuse",
@@ -1302,14 +1294,30 @@ def written(d, name, res):
     return check_csv_numbers(path) if name.endswith(".csv") else []
 
 
+def make_special(path, kind):
+    """Puts at `path` what is not a readable regular file: a directory, a FIFO, a link to
+    /dev/zero or /dev/null, a link to itself or to nothing, or an empty file. Returns whether
+    `kind` was one of these."""
+    if kind == "directory":
+        os.mkdir(path)
+    elif kind == "fifo":
+        os.mkfifo(path)
+    elif kind in ("devzero", "devnull"):
+        os.symlink("/dev/zero" if kind == "devzero" else "/dev/null", path)
+    elif kind == "loop":
+        os.symlink(path, path)
+    elif kind == "dangling":
+        os.symlink(os.path.join(os.path.dirname(path), "nowhere"), path)
+    elif kind == "empty":
+        write(path, b"")
+    else:
+        return False
+    return True
+
+
 def special(d, kind):
     path = os.path.join(d, "data.csv")
-    if kind == "fifo":
-        os.mkfifo(path)
-    elif kind == "directory":
-        os.mkdir(path)
-    else:
-        os.symlink("/dev/zero", path)
+    make_special(path, kind if kind in ("fifo", "directory") else "devzero")
     return path
 
 
@@ -1416,18 +1424,7 @@ def replace_with(name, kind):
             shutil.rmtree(path)
         elif os.path.lexists(path):
             os.remove(path)
-        if kind == "directory":
-            os.mkdir(path)
-        elif kind == "fifo":
-            os.mkfifo(path)
-        elif kind == "devzero":
-            os.symlink("/dev/zero", path)
-        elif kind == "devnull":
-            os.symlink("/dev/null", path)
-        elif kind == "dangling":
-            os.symlink(os.path.join(out, "nowhere"), path)
-        elif kind == "empty":
-            write(path, b"")
+        make_special(path, kind)
     return damage
 
 
@@ -1567,14 +1564,8 @@ def sweep_damages():
                 path = os.path.join(folder, name)
                 data = read(path)
                 os.remove(path)
-                if kind == "fifo":
-                    os.mkfifo(path)
-                elif kind == "directory":
-                    os.mkdir(path)
-                elif kind == "devzero":
-                    os.symlink("/dev/zero", path)
-                elif kind == "empty":
-                    write(path, b"")
+                if make_special(path, kind):
+                    pass
                 elif kind == "truncated":
                     write(path, data[:len(data) // 2])
                 elif kind == "no-checksum":

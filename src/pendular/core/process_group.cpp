@@ -46,6 +46,11 @@ const ProcessGroup& ProcessGroup::world() noexcept {
   return mutable_world();
 }
 
+const ProcessGroup& ProcessGroup::or_alone(const ProcessGroup* group) noexcept {
+  static const ProcessGroup alone;
+  return group != nullptr ? *group : alone;
+}
+
 std::string ProcessGroup::shared_failure_text(int exit_code, const std::string& message) {
   return fmt::format("{}\n{}", exit_code, message);
 }

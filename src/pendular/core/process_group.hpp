@@ -33,6 +33,8 @@ class ProcessGroup {
   /// The processes this program was started with. Before a ProcessSession exists (a test, a
   /// library user), this process alone.
   static const ProcessGroup& world() noexcept;
+  /// `*group`, or this process alone where it is null (an option left unset).
+  static const ProcessGroup& or_alone(const ProcessGroup* group) noexcept;
 
   [[nodiscard]] int rank() const noexcept { return rank_; }
   [[nodiscard]] int size() const noexcept { return size_; }

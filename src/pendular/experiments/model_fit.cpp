@@ -23,6 +23,7 @@
 #include "pendular/core/error.hpp"
 #include "pendular/core/process_group.hpp"
 #include "pendular/experiments/collision_packing.hpp"
+#include "pendular/experiments/parallel_for.hpp"
 #include "pendular/experiments/sweep.hpp"
 #include "pendular/io/options.hpp"
 #include "pendular/liquid/pair_model.hpp"
@@ -104,42 +105,6 @@ void quiet_gsl() {
   std::call_once(once, [] { gsl_set_error_handler_off(); });
 }
 
-/// Runs f(i) for i in [0, n) on `threads` threads; rethrows the first exception.
-template <class Body>
-void parallel_for(std::size_t n, unsigned threads, Body&& f) {
-  if (threads == 0) threads = std::max(1U, std::thread::hardware_concurrency());
-  const auto workers = static_cast<unsigned>(std::min<std::size_t>(threads, n));
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::mutex mutex;
-  std::exception_ptr error;
-  const auto work = [&] {
-    for (;;) {
-      if (failed.load(std::memory_order_relaxed)) return;
-      const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
-      if (i >= n) return;
-      try {
-        f(i);
-      } catch (...) {
-        const std::lock_guard lock(mutex);
-        if (!error) error = std::current_exception();
-        failed.store(true, std::memory_order_relaxed);
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
-}
-
-const ProcessGroup& this_process_alone() {
-  static const ProcessGroup alone;
-  return alone;
-}
-
 /// The forward model: the case's collisions with a model and parameter values.
 class ForwardModel {
  public:
@@ -149,7 +114,7 @@ class ForwardModel {
         model_(model),
         keys_(std::move(keys)),
         threads_(threads),
-        group_(group != nullptr ? *group : this_process_alone()) {
+        group_(ProcessGroup::or_alone(group)) {
     try {
       base_.apply_override(fmt::format("model.name={}", model_));
       base_.validate();

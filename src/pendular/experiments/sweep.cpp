@@ -271,8 +271,7 @@ std::vector<SweepPoint> run_sweep(const std::vector<SweepJob>& jobs, unsigned th
 
 SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
                                    const SweepRunOptions& options) {
-  static const ProcessGroup this_process_alone;
-  const ProcessGroup& group = options.group != nullptr ? *options.group : this_process_alone;
+  const ProcessGroup& group = ProcessGroup::or_alone(options.group);
   const std::size_t total = jobs.size();
   SweepRunResult run;
   run.points.resize(total);

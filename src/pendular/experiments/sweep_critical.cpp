@@ -3,15 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <limits>
-#include <mutex>
-#include <thread>
 #include <utility>
 
 #include "pendular/core/error.hpp"
+#include "pendular/experiments/parallel_for.hpp"
 
 namespace pendular {
 
@@ -72,28 +69,9 @@ std::vector<SweepCriticalStokes> find_critical_stokes(const std::vector<SweepCas
       pairs.emplace_back(&*c, p.model);
   }
   std::vector<SweepCriticalStokes> found(pairs.size());
-  std::atomic<std::size_t> next{0};
-  std::mutex mutex;
-  std::exception_ptr error;
-  const auto work = [&] {
-    for (std::size_t k = next++; k < pairs.size(); k = next++) {
-      try {
-        found[k] =
-            bisect(*pairs[k].first, pairs[k].second, grid, tolerance, allow_unsafe_time_step);
-      } catch (...) {
-        const std::lock_guard lock(mutex);
-        if (!error) error = std::current_exception();
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  const std::size_t workers =
-      std::max<std::size_t>(1, std::min<std::size_t>(threads, pairs.size()));
-  for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  parallel_for(pairs.size(), std::max(1U, threads), [&](std::size_t k) {
+    found[k] = bisect(*pairs[k].first, pairs[k].second, grid, tolerance, allow_unsafe_time_step);
+  });
   return found;
 }
 

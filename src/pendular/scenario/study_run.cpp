@@ -158,8 +158,7 @@ void collect_study_results(const ProcessGroup& group,
 StudySummary run_study(
     const ScenarioSpec& study, const RunOptions& options,
     const std::function<void(std::size_t, std::size_t, const ScenarioSpec&)>& announce) {
-  static const ProcessGroup this_process_alone;
-  const ProcessGroup& group = options.group != nullptr ? *options.group : this_process_alone;
+  const ProcessGroup& group = ProcessGroup::or_alone(options.group);
   const StudySpec& st = study.study.value();
   StudySummary summary;
   // The root holds the study's directory and writes its table; each process runs its share of
