@@ -81,6 +81,7 @@ pendular_room_library(pendular_engine
     pendular/engine/invariant_monitor.cpp
     pendular/engine/flow_simulation.cpp
     pendular/engine/flow_checkpoint.cpp
+    pendular/engine/flow_changes.cpp
   PUBLIC pendular_neighbor pendular_walls pendular_integrate)
 
 pendular_room_library(pendular_io
@@ -121,6 +122,8 @@ pendular_room_library(pendular_experiments
 pendular_room_library(pendular_scenario
   SOURCES
     pendular/scenario/scenario_spec.cpp
+    pendular/scenario/stage_spec.cpp
+    pendular/scenario/stage_change.cpp
     pendular/scenario/scenario_setup.cpp
     pendular/scenario/initial_state.cpp
     pendular/scenario/run_guard.cpp

@@ -93,7 +93,7 @@ TEST(CliRun, WritesFramesSeriesCheckpointAndSummary) {
     std::vector<std::string> cells;
     std::stringstream row(line);
     for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
-    ASSERT_EQ(cells.size(), 16u) << line;
+    ASSERT_EQ(cells.size(), 17u) << line;
     max_bridges = std::max<std::size_t>(max_bridges, std::stoul(cells[7]));
     total_liquid.push_back(std::stod(cells[11]));
   }

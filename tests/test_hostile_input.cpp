@@ -386,6 +386,10 @@ TEST_F(HostileCheckpoint, AnUncheckedFormatIsCheckedForUnsoundValues) {
   const std::size_t version_at = 8 + u64_at(0);
   const std::uint32_t format_4 = 4;
   std::memcpy(unchecked.data() + version_at, &format_4, sizeof format_4);
+  // Format 6's two values before the closing magic text (the liquid of removed walls and
+  // deleted particles) are not in format 4.
+  const std::size_t magic_text = 8 + u64_at(0);
+  unchecked.erase(unchecked.size() - magic_text - 16, 16);
   // Then the layout and tag texts, time, step and next id; then the ids and the positions.
   std::size_t at = version_at + 4;
   at += 8 + u64_at(at);

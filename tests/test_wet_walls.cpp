@@ -431,7 +431,7 @@ TEST(WetWallsCli, SeriesAccountsForTheFloorsLiquidAndRestartIsByteIdentical) {
     std::vector<std::string> cells;
     std::stringstream row(line);
     for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
-    ASSERT_EQ(cells.size(), 16u) << line;
+    ASSERT_EQ(cells.size(), 17u) << line;
     wall_bridges = std::max<std::size_t>(wall_bridges, std::stoul(cells[13]));
     conserved.push_back(std::stod(cells[11]) - std::stod(cells[15]));
   }

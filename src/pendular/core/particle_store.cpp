@@ -22,6 +22,26 @@ std::size_t ParticleStore::add(const ParticleInit& init) {
   return id.size() - 1;
 }
 
+void ParticleStore::compact(const std::vector<std::uint32_t>& new_slot) {
+  std::size_t kept = 0;
+  const auto compact_field = [&](auto& field) {
+    kept = 0;
+    for (std::size_t k = 0; k < field.size(); ++k)
+      if (new_slot[k] != removed_slot) field[kept++] = field[k];
+    field.resize(kept);
+  };
+  compact_field(id);
+  compact_field(position);
+  compact_field(velocity);
+  compact_field(angular_velocity);
+  compact_field(force);
+  compact_field(torque);
+  compact_field(radius);
+  compact_field(mass);
+  compact_field(liquid_volume);
+  compact_field(material);
+}
+
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   // In place, field by field: no copy of a field, let alone of the store.
   std::vector<bool> visited;

@@ -41,6 +41,11 @@ class ParticleStore {
   /// so pair history, are unchanged.
   void permute(const std::vector<std::uint32_t>& order);
 
+  /// Removes the particles whose `new_slot` is `removed_slot` and moves every other particle k
+  /// to slot new_slot[k] (increasing with k: the order is kept); ids stay as they were.
+  void compact(const std::vector<std::uint32_t>& new_slot);
+  static constexpr std::uint32_t removed_slot = 0xFFFFFFFFU;
+
   /// 1/I of a solid sphere, I = 2/5 m r^2 (1/(kg m^2)); derived, not stored: 8 bytes less per
   /// particle, one division per use.
   [[nodiscard]] double inverse_inertia(std::size_t k) const noexcept {

@@ -29,7 +29,11 @@ constexpr std::string_view magic = "PENDULAR-CHECKPOINT\n";
 // 3: wall liquid links and reservoirs; 4: each pair's history packed in the layout of the model
 // that wrote it, the layout's field names in the header; 5: format 4 followed by the XXH3-64 of
 // every byte before it (formats 3 and 4 still load, unchecked).
-constexpr std::uint32_t format_version = 5;
+constexpr std::uint32_t format_version = 6;
+/// Format 6 adds the liquid of removed walls and deleted particles (a run's stages).
+constexpr std::uint32_t staged_version = 6;
+/// From format 5 on, the file ends with the XXH3-64 of the rest.
+constexpr std::uint32_t checksummed_version = 5;
 constexpr std::uint32_t packed_history_version = 4;
 constexpr std::uint32_t fixed_history_version = 3;
 constexpr std::size_t checksum_size = sizeof(std::uint64_t);
@@ -60,7 +64,7 @@ bool particles_are_sound(const ParticleStore& p, const std::vector<ParticleId>& 
 
 /// The checkpoint's bytes without its checksum, once the checksum matches them.
 std::string verified(std::string bytes, const std::string& name) {
-  if (format_of(bytes) < format_version) return bytes;
+  if (format_of(bytes) < checksummed_version) return bytes;
   std::uint64_t stored = 0;
   if (bytes.size() >= checksum_size) {
     std::memcpy(&stored, bytes.data() + bytes.size() - checksum_size, checksum_size);
@@ -273,7 +277,27 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
     }
   }
   w.array(wall_film_taken_);
+  w.value(retired_wall_film_taken_);
+  w.value(removed_liquid_);
   w.text(magic);
+}
+
+std::uint64_t FlowSimulation::checkpoint_step(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  Reader r(verified(read_input_file(file, "the checkpoint", half_physical_memory()), name), name);
+  if (r.text() != magic)
+    throw InputError(fmt::format("{}: error: not a pendular checkpoint", name));
+  const auto version = r.value<std::uint32_t>();
+  if (version < fixed_history_version || version > format_version) {
+    throw InputError(
+        fmt::format("{}: error: checkpoint format {} is not supported (this build "
+                    "reads formats {} to {})",
+                    name, version, fixed_history_version, format_version));
+  }
+  if (version >= packed_history_version) (void)r.text();  // the pair history's layout
+  (void)r.text();                                         // the tag
+  (void)r.value<double>();                                // the time
+  return r.value<std::uint64_t>();
 }
 
 std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
@@ -397,6 +421,15 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   }
   std::vector<double> wall_film_taken = r.array<double>();
   if (wall_film_taken.size() != walls_.size()) r.corrupt();
+  double retired_wall_film_taken = 0.0;
+  double removed_liquid = 0.0;
+  if (version >= staged_version) {
+    retired_wall_film_taken = r.value<double>();
+    removed_liquid = r.value<double>();
+    if (!std::isfinite(retired_wall_film_taken) || !std::isfinite(removed_liquid) ||
+        removed_liquid < 0.0)
+      r.corrupt();
+  }
   if (r.text() != magic || !r.at_end()) r.corrupt();
 
   particles_ = std::move(p);
@@ -405,6 +438,8 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   list_.restore(std::move(list));
   wall_states_ = std::move(walls);
   wall_film_taken_ = std::move(wall_film_taken);
+  retired_wall_film_taken_ = retired_wall_film_taken;
+  removed_liquid_ = removed_liquid;
   time_ = time;
   step_count_ = steps;
   reach_ = reach;

@@ -42,19 +42,20 @@ FlowSimulation::FlowSimulation(ParticleStore particles, MaterialPairTable materi
       wall_film_taken_(walls_.size(), 0.0) {
   settings_.threads = std::max(1, settings_.threads);
   wet_ = !std::holds_alternative<DryModel>(model_);
-  for (const Wall& w : walls_) {
-    std::vector<PairMaterial> per_material;
-    for (std::size_t m = 0; m < materials_.material_count(); ++m) {
-      per_material.push_back(
-          wall_pair_material(w, materials_.material(static_cast<MaterialIndex>(m))));
-    }
-    wall_materials_.push_back(std::move(per_material));
-  }
+  for (const Wall& w : walls_) wall_materials_.push_back(wall_materials_of(w));
   velocity_estimate_.resize(particles_.size());
   angular_velocity_estimate_.resize(particles_.size());
   rebuild();
   for (std::size_t k = 0; k < particles_.size(); ++k) start_force_evaluation(k);
   compute_forces(false);  // velocity-Verlet needs F(t = 0) for the first half kick
+}
+
+std::vector<PairMaterial> FlowSimulation::wall_materials_of(const Wall& wall) const {
+  std::vector<PairMaterial> per_material;
+  for (std::size_t m = 0; m < materials_.material_count(); ++m)
+    per_material.push_back(
+        wall_pair_material(wall, materials_.material(static_cast<MaterialIndex>(m))));
+  return per_material;
 }
 
 HistoryLayout FlowSimulation::history_layout() const {
@@ -148,8 +149,9 @@ void FlowSimulation::step() {
     moved = moved || list_.moved_too_far(k, p.position[k]);
     start_force_evaluation(k, half_kick, half_spin_kick);
   }
-  time_ += dt;
   ++step_count_;
+  // step x dt, not a sum of steps: the time of step n is the same whichever run reached it.
+  time_ = static_cast<double>(step_count_) * dt;
   if (moved || !list_.built_for(n)) rebuild();
   compute_forces(true);
 }
@@ -386,6 +388,8 @@ FlowStatistics FlowSimulation::statistics() const {
     for (const auto& b : bridges) s.wall_bridge_liquid += b.second;
     s.wall_film_taken += wall_film_taken_[w];
   }
+  s.wall_film_taken += retired_wall_film_taken_;
+  s.removed_liquid = removed_liquid_;
   if (!p.empty())
     s.mean_coordination = 2.0 * static_cast<double>(linked) / static_cast<double>(p.size());
   return s;

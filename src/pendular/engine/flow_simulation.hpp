@@ -60,6 +60,9 @@ struct FlowStatistics {
   /// m^3 net taken from the walls' films: film + bridge + wall-bridge liquid minus this is
   /// conserved
   double wall_film_taken = 0.0;
+  /// m^3 that left the run with deleted particles (their films and bridges): film + bridge +
+  /// wall-bridge liquid - wall_film_taken + this is conserved
+  double removed_liquid = 0.0;
 };
 
 class FlowSimulation {
@@ -94,6 +97,32 @@ class FlowSimulation {
   /// spring force times its depth (the force grows with the depth), pairs and walls.
   [[nodiscard]] double stored_elastic_energy_bound() const;
 
+  // Changes between the stages of a run (scenario/stage_change.hpp). Each keeps every pair
+  // history, wall link and film it does not end, and the liquid balance exact.
+
+  /// Adds a wall (after the others).
+  void add_wall(const Wall& wall);
+  /// Removes wall `index`: its bridges rupture as they do when a particle leaves the wall's
+  /// reach (the particle's share back to its film, the rest to the wall's), its links end; the
+  /// film it gave stays counted in wall_film_taken.
+  void remove_wall(std::size_t index);
+  /// Wall `index` moves with `motion` from time `since` on (continuous there).
+  void change_wall_motion(std::size_t index, const WallMotion& motion, double since);
+  void set_gravity(const Vec3& gravity) noexcept { settings_.gravity = gravity; }
+  /// Another contact law and pair model with the same pair history (InputError otherwise: a
+  /// history the new model does not keep would be lost); the list is rebuilt for its reach.
+  void set_models(AnyContactLaw law, AnyPairModel model);
+  /// Adds particles (ids continue; they start with gravity as their force) and rebuilds the
+  /// list so that they are in it.
+  void add_particles(std::span<const ParticleInit> particles);
+  /// Removes the particles whose slot is marked; their films and bridges (to particles and to
+  /// walls) leave the run, counted in removed_liquid. Returns how many were removed.
+  std::size_t remove_particles(const std::vector<bool>& remove);
+
+  /// The step count stored in a checkpoint file (read before the run's stages are set up for
+  /// it); the same errors as load_checkpoint for a file that is not one.
+  [[nodiscard]] static std::uint64_t checkpoint_step(const std::filesystem::path& file);
+
   /// Writes the complete state atomically; `tag` is stored with it (the scenario fingerprint).
   void save_checkpoint(const std::filesystem::path& file, const std::string& tag) const;
   /// Restores a state written by save_checkpoint for the same set-up; returns its tag. Throws
@@ -110,6 +139,8 @@ class FlowSimulation {
     WallContactState state;
   };
   void rebuild();
+  /// The wall's pair properties against each particle material.
+  [[nodiscard]] std::vector<PairMaterial> wall_materials_of(const Wall& wall) const;
   void start_force_evaluation(std::size_t k) noexcept;
   /// The same with the kick factors h/m and h/I already computed.
   void start_force_evaluation(std::size_t k, double half_kick, double half_spin_kick) noexcept;
@@ -155,7 +186,9 @@ class FlowSimulation {
   std::vector<double> wall_taken_change_;                 ///< [finish block][wall], this evaluation
   /// Per thread, the particles of the block being finished that rebound off a wall.
   std::vector<std::vector<std::pair<std::size_t, WallJump>>> wall_jumps_;
-  std::vector<double> wall_film_taken_;  ///< [wall], m^3
+  std::vector<double> wall_film_taken_;   ///< [wall], m^3
+  double retired_wall_film_taken_ = 0.0;  ///< m^3 net taken by walls since removed
+  double removed_liquid_ = 0.0;           ///< m^3 that left with deleted particles
   /// A plane wall (without a hole) as the finishing pass screens particles against it: the
   /// plane's point at this step's time and the model's wall reach per unit radius, so that the
   /// screen repeats add_wall_forces' own skip test (wall_gap_lower_bound against wall_reach) bit

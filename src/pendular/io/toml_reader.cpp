@@ -11,14 +11,14 @@
 
 namespace pendular {
 
-namespace {
-
-std::string location(const toml::source_region& s, const std::string& file) {
+std::string toml_location(const toml::source_region& s, const std::string& file) {
   std::string path = s.path ? std::string{*s.path} : file;
   // A value given on the command line is named by its argument ("--set KEY=VALUE") alone.
   if (s.begin.line == 0 || path.starts_with("--set ")) return path;
   return fmt::format("{}:{}:{}", path, s.begin.line, s.begin.column);
 }
+
+namespace {
 
 std::optional<double> as_number(const toml::node& n) {
   if (const auto* f = n.as_floating_point()) return f->get();
@@ -46,8 +46,8 @@ const toml::node* TomlTableReader::node(std::string_view key) {
 
 std::string TomlTableReader::where(std::string_view key) const {
   if (table_ != nullptr) {
-    if (const toml::node* n = table_->get(key)) return location(n->source(), file_);
-    return location(table_->source(), file_);
+    if (const toml::node* n = table_->get(key)) return toml_location(n->source(), file_);
+    return toml_location(table_->source(), file_);
   }
   return file_;
 }
@@ -201,7 +201,7 @@ void TomlTableReader::finish() const {
     if (const auto hint = closest_name(k.str(), {read_.begin(), read_.end()}))
       what += fmt::format(" (did you mean '{}'?)", *hint);
     throw InputError(fmt::format("{}: error: key '{}': {}; see docs/scenarios.md for the keys",
-                                 location(n.source(), file_), full_key(k.str()), what));
+                                 toml_location(n.source(), file_), full_key(k.str()), what));
   }
 }
 

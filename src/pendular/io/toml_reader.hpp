@@ -18,6 +18,9 @@
 
 namespace pendular {
 
+/// "file:line:col" of a node's source, or the --set argument that gave it.
+std::string toml_location(const toml::source_region& s, const std::string& file);
+
 class TomlTableReader {
  public:
   /// `path` names the table in messages: "simulation", "wall[2]". `table` may be null (absent).
@@ -38,6 +41,10 @@ class TomlTableReader {
   /// A non-empty array of numbers, strings or booleans, each as TOML text (strings quoted), as
   /// given to --set; for tables that list values of another key ([study] values).
   std::vector<std::string> scalar_list(std::string_view key);
+
+  /// The key's node, marked as read (null if absent): for a sub-table or an array of tables
+  /// that another reader reads.
+  const toml::node* take(std::string_view key) { return node(key); }
 
   /// Throws InputError for every key of the table that no read asked for.
   void finish() const;

@@ -305,6 +305,36 @@ void VerletList::carry_states(ParticleStore& p, std::vector<CarriedKey>& carried
   }
 }
 
+void VerletList::remove_slots(const std::vector<std::uint32_t>& new_slot) {
+  constexpr std::uint32_t removed = ParticleStore::removed_slot;
+  const std::size_t n_old = d_.first_pair.size() - 1;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < n_old; ++k) n += new_slot[k] != removed ? 1 : 0;
+  std::vector<std::uint32_t> first_pair(n + 1, 0);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n_old; ++i) {
+    for (std::size_t k = d_.first_pair[i]; k < d_.first_pair[i + 1]; ++k) {
+      const std::uint32_t j = second(k);
+      if (new_slot[i] == removed || new_slot[j] == removed) continue;
+      // The slots keep their order, so each slot's pairs stay together and in order.
+      d_.pair_code[kept] = new_slot[j] | (d_.pair_code[k] & ~pair_slot_mask);
+      move_history(kept, k);
+      ++first_pair[new_slot[i] + 1];
+      ++kept;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) first_pair[i + 1] += first_pair[i];
+  d_.first_pair = std::move(first_pair);
+  d_.pair_code.resize(kept);
+  d_.state_values.resize(kept);
+  d_.state_flags.resize(kept);
+  std::size_t slot = 0;
+  for (std::size_t k = 0; k < d_.position_at_build.size(); ++k)
+    if (new_slot[k] != removed) d_.position_at_build[slot++] = d_.position_at_build[k];
+  d_.position_at_build.resize(slot);
+  index_second_slots();
+}
+
 void VerletList::index_second_slots() {
   largest_second_.clear();
   std::uint32_t largest = 0;

@@ -104,6 +104,11 @@ class VerletList {
     std::uint64_t build_count = 0;
   };
   [[nodiscard]] const Snapshot& snapshot() const noexcept { return d_; }
+  /// The list after ParticleStore::compact(new_slot): the pairs of removed particles leave with
+  /// their histories (the caller settles their liquid first), every other pair keeps its
+  /// history under its particles' new slots; no search, the list stays valid until its skin
+  /// runs out as before.
+  void remove_slots(const std::vector<std::uint32_t>& new_slot);
   void restore(Snapshot s) {
     d_ = std::move(s);
     index_second_slots();

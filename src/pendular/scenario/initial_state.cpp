@@ -25,19 +25,22 @@ std::string particle_name(const ScenarioSpec& spec, const ParticleStore& p,
   const ParticleId id = p.id[k];
   if (id >= origins.size()) return fmt::format("particle {}", id);
   const ParticleOrigin& o = origins[id];
+  if (o.group == ParticleOrigin::in_the_run) return fmt::format("particle {} (of the run)", id);
   const InsertionGroup& g = spec.groups[o.group];
+  const std::string group = g.label.empty() ? fmt::format("insert[{}]", o.group) : g.label;
   if (g.method == InsertionGroup::Method::file) {
-    return fmt::format("particle {} (insert[{}], data row {} of {})", id, o.group, o.index + 1,
+    return fmt::format("particle {} ({}, data row {} of {})", id, group, o.index + 1,
                        g.file.string());
   }
-  return fmt::format("particle {} (insert[{}], sphere {} of the group)", id, o.group, o.index + 1);
+  return fmt::format("particle {} ({}, sphere {} of the group)", id, group, o.index + 1);
 }
 
 }  // namespace
 
 void check_particles_as_inserted(const ScenarioSpec& spec, const ParticleStore& p,
-                                 std::span<const ParticleOrigin> origins) {
-  for (std::size_t k = 0; k < p.size(); ++k) {
+                                 std::span<const ParticleOrigin> origins,
+                                 std::size_t first_checked) {
+  for (std::size_t k = first_checked; k < p.size(); ++k) {
     for (int a = 0; a < 3; ++a) {
       if (spec.domain.periodic[static_cast<std::size_t>(a)]) continue;
       const double x = component(p.position[k], a);
@@ -178,7 +181,7 @@ class OverlapSearch {
 };
 
 void check_overlaps(const ScenarioSpec& spec, const ParticleStore& p,
-                    std::span<const ParticleOrigin> origins) {
+                    std::span<const ParticleOrigin> origins, std::size_t first_checked) {
   struct Found {
     std::size_t i, j;
     double distance;
@@ -187,6 +190,7 @@ void check_overlaps(const ScenarioSpec& spec, const ParticleStore& p,
   std::vector<Found> deep;
   std::size_t deep_count = 0;
   OverlapSearch(p, spec.domain).for_each_overlap([&](std::size_t i, std::size_t j, double d) {
+    if (i < first_checked && j < first_checked) return;
     const double smaller = std::min(p.radius[i], p.radius[j]);
     if (d <= 1e-9 * smaller) {
       if (coincident.size() < 3) coincident.push_back({i, j, d});
@@ -221,9 +225,9 @@ void check_overlaps(const ScenarioSpec& spec, const ParticleStore& p,
 }
 
 void check_walls(const ScenarioSpec& spec, const ParticleStore& p,
-                 std::span<const ParticleOrigin> origins) {
+                 std::span<const ParticleOrigin> origins, std::size_t first_checked) {
   for (const Wall& wall : spec.walls) {
-    for (std::size_t k = 0; k < p.size(); ++k) {
+    for (std::size_t k = first_checked; k < p.size(); ++k) {
       const auto contact = wall_contact(wall.shape, p.position[k], p.radius[k], 0.0);
       if (!contact || contact->gap >= -allowed_initial_overlap * p.radius[k]) continue;
       const bool behind = contact->gap < -p.radius[k];
@@ -247,6 +251,8 @@ bool stops_a_fall(const Wall& wall, const Vec3& down) {
   return cylinder.inside && std::abs(dot(cylinder.axis, down)) < 1.0 - 1e-9;
 }
 
+}  // namespace
+
 void check_confinement(const ScenarioSpec& spec) {
   const double g = norm(spec.gravity);
   if (g == 0.0 || spec.allow_unconfined_fall) return;
@@ -269,12 +275,10 @@ void check_confinement(const ScenarioSpec& spec) {
       spec.source.string(), spec.gravity.x, spec.gravity.y, spec.gravity.z));
 }
 
-}  // namespace
-
 void check_initial_state(const ScenarioSpec& spec, const ParticleStore& particles,
-                         std::span<const ParticleOrigin> origins) {
-  check_overlaps(spec, particles, origins);
-  check_walls(spec, particles, origins);
+                         std::span<const ParticleOrigin> origins, std::size_t first_checked) {
+  check_overlaps(spec, particles, origins, first_checked);
+  check_walls(spec, particles, origins, first_checked);
   check_confinement(spec);
 }
 

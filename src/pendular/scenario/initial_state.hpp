@@ -20,6 +20,8 @@ namespace pendular {
 
 /// Where an inserted particle came from, for messages.
 struct ParticleOrigin {
+  /// `group` of a particle already in the run when a stage inserts others.
+  static constexpr std::size_t in_the_run = static_cast<std::size_t>(-1);
   std::size_t group = 0;  ///< index of its [[insert]] group
   std::size_t index = 0;  ///< within the group (a sphere file's data row, from 0)
 };
@@ -29,11 +31,16 @@ struct ParticleOrigin {
 /// the scenario, the particle and the way out. `origins[id]` is where the particle with that id
 /// came from.
 void check_particles_as_inserted(const ScenarioSpec& spec, const ParticleStore& particles,
-                                 std::span<const ParticleOrigin> origins);
+                                 std::span<const ParticleOrigin> origins,
+                                 std::size_t first_checked = 0);
 
-/// Overlaps, walls and confinement; the same errors.
+/// Overlaps, walls and confinement; the same errors. Only the particles from slot
+/// `first_checked` on are checked (those a stage inserts; the run's own may overlap a little).
 void check_initial_state(const ScenarioSpec& spec, const ParticleStore& particles,
-                         std::span<const ParticleOrigin> origins);
+                         std::span<const ParticleOrigin> origins, std::size_t first_checked = 0);
+
+/// Gravity along a closed axis that no wall confines; the set-up of every stage is checked.
+void check_confinement(const ScenarioSpec& spec);
 
 /// An overlap deeper than this fraction of the smaller radius is refused.
 inline constexpr double allowed_initial_overlap = 0.01;

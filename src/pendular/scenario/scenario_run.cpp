@@ -20,6 +20,7 @@
 #include "pendular/scenario/analysis_table.hpp"
 #include "pendular/scenario/run_guard.hpp"
 #include "pendular/scenario/scenario_setup.hpp"
+#include "pendular/scenario/stage_change.hpp"
 
 namespace pendular {
 
@@ -60,18 +61,19 @@ std::size_t start_run_peak() {
 constexpr std::string_view series_header =
     "time,kinetic_energy,translational_energy,rotational_energy,potential_energy,max_speed,"
     "contacts,bridges,wall_contacts,film_liquid,bridge_liquid,total_liquid,mean_coordination,"
-    "wall_bridges,wall_bridge_liquid,wall_film_taken\n";
+    "wall_bridges,wall_bridge_liquid,wall_film_taken,removed_liquid\n";
 
 /// total_liquid counts films, pair bridges and wall bridges; minus wall_film_taken (what the
-/// walls' films gave, net) it is conserved.
+/// walls' films gave, net) plus removed_liquid (what left with deleted particles) it is
+/// conserved.
 std::string series_row(double t, const FlowStatistics& s) {
   return fmt::format(
       "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.12g},{:.12g},{:.15g},"
-      "{:.6g},{},{:.12g},{:.15g}\n",
+      "{:.6g},{},{:.12g},{:.15g},{:.15g}\n",
       t, s.translational_energy + s.rotational_energy, s.translational_energy, s.rotational_energy,
       s.potential_energy, s.max_speed, s.contacts, s.bridges, s.wall_contacts, s.film_liquid,
       s.bridge_liquid, s.film_liquid + s.bridge_liquid + s.wall_bridge_liquid, s.mean_coordination,
-      s.wall_bridges, s.wall_bridge_liquid, s.wall_film_taken);
+      s.wall_bridges, s.wall_bridge_liquid, s.wall_film_taken, s.removed_liquid);
 }
 
 /// The rows of an earlier run's series up to time t (a restart rewrites what came after).
@@ -215,10 +217,9 @@ void claim_for_a_new_run(const ScenarioSpec& spec, bool overwrite) {
 }
 
 OutputsAtCheckpoint outputs_now(const std::string& series, const AnalysisTable& analysis_rows,
-                                const PvdIndex& pvd, std::uint64_t series_every,
-                                std::uint64_t analysis_every) {
+                                const PvdIndex& pvd, std::uint64_t analysis_every) {
   OutputsAtCheckpoint o;
-  if (series_every > 0) o.series = xxh3_hex(std::string{series_header} + series);
+  if (!series.empty()) o.series = xxh3_hex(std::string{series_header} + series);
   if (analysis_every > 0) o.analysis = xxh3_hex(analysis_csv(analysis_rows));
   o.frames = pvd.size();
   return o;
@@ -273,6 +274,9 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   summary.directory = dir;
   // The set-up first: what it refuses (a time step, an overlap) leaves the directory alone.
   FlowSimulation sim = make_flow_simulation(spec, options.force, &summary.warnings);
+  // Every stage's set-up is checked now, so that a bad one fails before the run begins.
+  for (const StageSpec& stage : spec.stages) check_stage(spec, stage, sim, options.force);
+  std::size_t next_stage = 0;  // the first stage whose changes are still to come
   const OutputDirectoryLock lock(dir);
   remove_stale_temporaries(dir);
   if (!options.restart) claim_for_a_new_run(spec, options.overwrite);
@@ -294,6 +298,13 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
                       "instead to start again from t = 0)",
                       spec.source.string(), dir.string()));
     }
+    // The set-up of the stages the checkpoint had begun (its particles hold their insertions
+    // and deletions), before the state that fits it is loaded.
+    const std::uint64_t at = FlowSimulation::checkpoint_step(checkpoint);
+    for (; next_stage < spec.stages.size() && spec.stages[next_stage].first_step < at;
+         ++next_stage) {
+      apply_stage(sim, spec, spec.stages[next_stage], false);
+    }
     const auto [fingerprint, outputs] = parse_checkpoint_tag(sim.load_checkpoint(checkpoint));
     if (fingerprint != spec.fingerprint) {
       throw InputError(fmt::format(
@@ -313,9 +324,25 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   summary.rss_after_setup_bytes = resident_bytes();
 
   const double dt = spec.time_step;
-  const std::uint64_t vtk_every = steps_per(spec.output.vtk_interval, dt);
-  const std::uint64_t series_every = steps_per(spec.output.series_interval, dt);
-  const std::uint64_t checkpoint_every = steps_per(spec.output.checkpoint_interval, dt);
+  // The output intervals of the stage now running, counted from its first step.
+  std::uint64_t vtk_every = 0;
+  std::uint64_t series_every = 0;
+  std::uint64_t checkpoint_every = 0;
+  std::uint64_t output_origin = 0;
+  const auto use_intervals_of = [&](std::size_t stages_begun) {
+    OutputSpec o = spec.output;
+    for (std::size_t k = 0; k < stages_begun; ++k) {
+      const StageSpec& st = spec.stages[k];
+      o.vtk_interval = st.vtk_interval.value_or(o.vtk_interval);
+      o.series_interval = st.series_interval.value_or(o.series_interval);
+      o.checkpoint_interval = st.checkpoint_interval.value_or(o.checkpoint_interval);
+    }
+    vtk_every = steps_per(o.vtk_interval, dt);
+    series_every = steps_per(o.series_interval, dt);
+    checkpoint_every = steps_per(o.checkpoint_interval, dt);
+    output_origin = stages_begun == 0 ? 0 : spec.stages[stages_begun - 1].first_step;
+  };
+  use_intervals_of(next_stage);
   const std::uint64_t analysis_every =
       analysis != nullptr ? steps_per(spec.analysis_interval, dt) : 0;
   summary.particles = sim.particles().size();
@@ -326,10 +353,17 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   // Always on: a blow-up stops the run before it writes a NaN frame or a wrong summary; the
   // tables keep every row written so far (all from states that passed).
   const auto write_tables = [&] {
-    if (series_every > 0) write_file_atomically(series_file, std::string{series_header} + series);
+    if (!series.empty()) write_file_atomically(series_file, std::string{series_header} + series);
     if (analysis_every > 0) write_file_atomically(analysis_file, analysis_csv(analysis_rows));
   };
-  const RunGuard guard(spec, sim);
+  // The guard's speed bound follows the stage's walls and gravity.
+  const auto guard_for = [&](std::size_t stages_begun) {
+    if (stages_begun == 0) return RunGuard(spec, sim);
+    ScenarioSpec view = stage_view(spec, spec.stages[stages_begun - 1]);
+    view.steps = spec.steps;
+    return RunGuard(view, sim);
+  };
+  RunGuard guard = guard_for(next_stage);
   const auto check_state = [&] {
     try {
       guard.check(sim);
@@ -341,16 +375,19 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   auto output_seconds = Clock::duration::zero();
   // An interrupted run writes what an uninterrupted one would have written at this step plus
   // the checkpoint, so that its restart reproduces the uninterrupted outputs exactly.
-  enum class OutputPoint { regular, end_of_run, interrupted };
+  // The end of a stage writes what the end of a run does: the state just before the next
+  // stage's changes, and a checkpoint that a restart continues from with those changes.
+  enum class OutputPoint { regular, end_of_run, end_of_stage, interrupted };
   const auto write_outputs = [&](OutputPoint point) {
     const auto start = Clock::now();
     const std::uint64_t step = sim.step_count();
-    const bool end = point == OutputPoint::end_of_run;
+    const std::uint64_t into_stage = step - output_origin;
+    const bool end = point == OutputPoint::end_of_run || point == OutputPoint::end_of_stage;
     const bool stop = point != OutputPoint::regular;
-    const bool on_series = series_every > 0 && (step % series_every == 0 || end);
-    const bool on_frame = vtk_every > 0 && (step % vtk_every == 0 || end);
+    const bool on_series = series_every > 0 && (into_stage % series_every == 0 || end);
+    const bool on_frame = vtk_every > 0 && (into_stage % vtk_every == 0 || end);
     const bool on_checkpoint =
-        stop || (checkpoint_every > 0 && step % checkpoint_every == 0 && step > 0);
+        stop || (checkpoint_every > 0 && into_stage % checkpoint_every == 0 && step > 0);
     const bool on_analysis = analysis_every > 0 && (step % analysis_every == 0 || end);
     if (on_series || on_frame || on_checkpoint || on_analysis) check_state();
     if (on_series) series += series_row(sim.time(), sim.statistics());
@@ -365,9 +402,9 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     if (on_analysis) append_sample(analysis_rows, sim.time(), analysis->sample(sim));
     if (on_checkpoint) {
       write_tables();
-      sim.save_checkpoint(
-          checkpoint, checkpoint_tag(spec.fingerprint, outputs_now(series, analysis_rows, pvd,
-                                                                   series_every, analysis_every)));
+      sim.save_checkpoint(checkpoint,
+                          checkpoint_tag(spec.fingerprint,
+                                         outputs_now(series, analysis_rows, pvd, analysis_every)));
     }
     output_seconds += Clock::now() - start;
   };
@@ -375,16 +412,29 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   if (sim.step_count() == 0)
     write_outputs(total == 0 ? OutputPoint::end_of_run : OutputPoint::regular);
   auto loop_time = Clock::duration::zero();
+  const auto stage_starts_now = [&] {
+    return next_stage < spec.stages.size() &&
+           sim.step_count() == spec.stages[next_stage].first_step;
+  };
   while (sim.step_count() < total) {
+    if (stage_starts_now()) {
+      const StageSpec& stage = spec.stages[next_stage];
+      check_stage(spec, stage, sim, options.force);
+      const StageChange change = apply_stage(sim, spec, stage, true);
+      use_intervals_of(++next_stage);
+      guard = guard_for(next_stage);
+      if (options.stage_started) options.stage_started(stage, change.inserted, change.deleted);
+    }
     const auto start = Clock::now();
     sim.step();
     loop_time += Clock::now() - start;
     if (sim.step_count() % RunGuard::every == 0) check_state();
     const bool interrupted = options.interrupt != nullptr && options.interrupt->load();
     const bool end = sim.step_count() == total;
-    write_outputs(end           ? OutputPoint::end_of_run
-                  : interrupted ? OutputPoint::interrupted
-                                : OutputPoint::regular);
+    write_outputs(end                  ? OutputPoint::end_of_run
+                  : stage_starts_now() ? OutputPoint::end_of_stage
+                  : interrupted        ? OutputPoint::interrupted
+                                       : OutputPoint::regular);
     if (options.progress) options.progress(sim.step_count(), total, summary.first_step);
     if (interrupted && !end) {
       summary.interrupted = true;
@@ -432,6 +482,20 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
           ? static_cast<double>(summary.run_peak_rss_bytes) / static_cast<double>(summary.particles)
           : 0.0;
   j["interrupted"] = summary.interrupted;
+  if (!spec.stages.empty()) {
+    nlohmann::json stages = nlohmann::json::array();
+    stages.push_back({{"name", "initial"},
+                      {"first_step", 0},
+                      {"steps", spec.stages.front().first_step},
+                      {"start_time", 0.0}});
+    for (const StageSpec& st : spec.stages) {
+      stages.push_back({{"name", st.name},
+                        {"first_step", st.first_step},
+                        {"steps", st.steps},
+                        {"start_time", static_cast<double>(st.first_step) * dt}});
+    }
+    j["stages"] = stages;
+  }
   j["final"] = {{"kinetic_energy", s.translational_energy + s.rotational_energy},
                 {"contacts", s.contacts},
                 {"bridges", s.bridges},
@@ -441,7 +505,8 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
                 {"mean_coordination", s.mean_coordination},
                 {"wall_bridges", s.wall_bridges},
                 {"wall_bridge_liquid", s.wall_bridge_liquid},
-                {"wall_film_taken", s.wall_film_taken}};
+                {"wall_film_taken", s.wall_film_taken},
+                {"removed_liquid", s.removed_liquid}};
   if (analysis != nullptr && !summary.interrupted) {
     summary.results = analysis->results(analysis_rows, sim);
     j["analysis"] = {{"kind", analysis->kind()}, {"results", results_json(summary.results)}};

@@ -23,7 +23,10 @@ struct RunOptions {
   bool force = false;  ///< run with an unsafe time step
   std::function<void(std::uint64_t done, std::uint64_t total, std::uint64_t first)> progress;
   const std::atomic<bool>* interrupt = nullptr;  ///< once set, stop after a checkpoint
-  bool plot = true;                              ///< plot the analysis at the end (gnuplot)
+  /// Called as each [[stage]] begins, its changes made (particles inserted, deleted).
+  std::function<void(const StageSpec& stage, std::size_t inserted, std::size_t deleted)>
+      stage_started;
+  bool plot = true;  ///< plot the analysis at the end (gnuplot)
   /// The processes that share the work (a study's runs; nullptr: this one alone). One run is
   /// always one process's.
   const ProcessGroup* group = nullptr;

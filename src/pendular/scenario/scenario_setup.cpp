@@ -152,9 +152,7 @@ ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStor
   return {report, p.radius[smallest], pair.impact_speed};
 }
 
-namespace {
-
-void check_time_step(const ScenarioSpec& spec, const ParticleStore& p, bool force) {
+void check_scenario_time_step(const ScenarioSpec& spec, const ParticleStore& p, bool force) {
   const ScenarioTimeStep step = scenario_time_step(spec, p);
   if (const auto problem = step.report.problem(spec.time_step, "simulation.time_step");
       problem && !force) {
@@ -164,8 +162,6 @@ void check_time_step(const ScenarioSpec& spec, const ParticleStore& p, bool forc
         spec.source.string(), *problem, step.smallest_radius, step.speed));
   }
 }
-
-}  // namespace
 
 int scenario_threads(const ScenarioSpec& spec) {
   return spec.threads > 0 ? spec.threads : std::max(1, omp_get_max_threads());
@@ -201,6 +197,38 @@ ParticleStore insert_particles(const ScenarioSpec& spec, std::vector<ParticleOri
 }
 
 }  // namespace
+
+std::vector<ParticleInit> insert_into_run(const ScenarioSpec& spec, const ParticleStore& existing) {
+  std::vector<InsertedSphere> placed;
+  placed.reserve(existing.size());
+  for (std::size_t k = 0; k < existing.size(); ++k)
+    placed.push_back({existing.position[k], existing.radius[k]});
+  // The run's particles and the new ones in one store, the new ones named by their group.
+  ParticleStore all = existing;
+  std::vector<ParticleOrigin> origins(all.next_id(), ParticleOrigin{ParticleOrigin::in_the_run, 0});
+  std::vector<ParticleInit> added;
+  std::vector<Vec3> velocities;
+  std::vector<std::optional<double>> own_liquid;
+  for (const InsertionGroup& g : spec.groups) {
+    const std::vector<InsertedSphere> spheres = spheres_of(g, placed, velocities, own_liquid);
+    for (std::size_t k = 0; k < spheres.size(); ++k) {
+      ParticleInit init;
+      init.position = spheres[k].position;
+      init.velocity = velocities[k];
+      init.radius = spheres[k].radius;
+      init.density = spec.material.density;
+      init.liquid_volume = own_liquid[k] ? *own_liquid[k] * sphere_volume(spheres[k].radius)
+                                         : film_volume_of(g, spheres[k].radius);
+      all.add(init);
+      added.push_back(init);
+      origins.push_back({static_cast<std::size_t>(&g - spec.groups.data()), k});
+    }
+    placed.insert(placed.end(), spheres.begin(), spheres.end());
+  }
+  check_particles_as_inserted(spec, all, origins, existing.size());
+  check_initial_state(spec, all, origins, existing.size());
+  return added;
+}
 
 FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force,
                                     std::vector<std::string>* notes) {
@@ -246,7 +274,7 @@ FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force,
   settings.skin = spec.skin.value_or(0.2 * max_radius);
   settings.threads = scenario_threads(spec);
 
-  check_time_step(spec, particles, force || spec.allow_unsafe_time_step);
+  check_scenario_time_step(spec, particles, force || spec.allow_unsafe_time_step);
 
   FlowSimulation sim(std::move(particles), std::move(materials), make_contact_law(spec.models),
                      make_pair_model(spec.models), spec.walls, settings);

@@ -2,6 +2,7 @@
 // From a scenario spec to a running engine: insert the particle groups, give them their liquid,
 // mix the materials, and check what the engine needs (particles inside the box, periodic lengths
 // above twice the cut-off, a stable time step).
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,15 @@ struct ScenarioTimeStep {
   double speed = 0.0;            ///< m/s
 };
 ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStore& particles);
+
+/// InputError unless the scenario's time step is below its stable limit (or `force`).
+void check_scenario_time_step(const ScenarioSpec& spec, const ParticleStore& particles, bool force);
+
+/// The particles of `spec.groups` inserted into a run that holds `existing` (a stage's
+/// [[stage.insert]]): ids follow existing's, random groups avoid the existing spheres, and
+/// every new particle is checked as at set-up (inside the domain, clear of the others and of
+/// the walls). Throws InputError naming the particle and its group.
+std::vector<ParticleInit> insert_into_run(const ScenarioSpec& spec, const ParticleStore& existing);
 
 /// Threads the scenario runs on: simulation.threads, or all cores for 0.
 int scenario_threads(const ScenarioSpec& spec);

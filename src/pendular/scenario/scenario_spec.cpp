@@ -16,6 +16,8 @@
 #include "pendular/io/toml_guard.hpp"
 #include "pendular/io/toml_reader.hpp"
 #include "pendular/liquid/film.hpp"
+#include "pendular/scenario/scenario_tables.hpp"
+#include "pendular/scenario/stage_spec.hpp"
 
 namespace pendular {
 
@@ -121,10 +123,20 @@ void apply_override(toml::table& root, const std::string& assignment) {
 std::string fingerprint_of(toml::table root) {
   // The run length, threads and outputs may change between a checkpoint and its restart.
   root.erase("output");
+  // With stages, only the last one's length may change: the others place the stages' starts.
+  auto* stages = root.get_as<toml::array>("stage");
+  const bool staged = stages != nullptr && stages->is_array_of_tables() && !stages->empty();
   if (auto* sim = root.get_as<toml::table>("simulation")) {
     for (const char* key : {"steps", "duration", "threads", "allow_unsafe_time_step",
-                            "allow_initial_overlap", "allow_unconfined_fall"})
-      sim->erase(key);
+                            "allow_initial_overlap", "allow_unconfined_fall"}) {
+      if (!staged || (std::string_view{key} != "steps" && std::string_view{key} != "duration"))
+        sim->erase(key);
+    }
+  }
+  if (staged) {
+    for (toml::node& stage : *stages) stage.as_table()->erase("output");
+    stages->back().as_table()->erase("steps");
+    stages->back().as_table()->erase("duration");
   }
   std::ostringstream text;
   text << toml::toml_formatter{root};
@@ -135,6 +147,8 @@ std::string fingerprint_of(toml::table root) {
   }
   return fmt::format("{:016x}", h);
 }
+
+}  // namespace
 
 InsertionRegion read_region(TomlTableReader& r) {
   InsertionRegion region;
@@ -157,6 +171,8 @@ InsertionRegion read_region(TomlTableReader& r) {
   }
   return region;
 }
+
+namespace {
 
 RadiusDistribution read_radii(TomlTableReader& r) {
   RadiusDistribution d;
@@ -217,6 +233,8 @@ void read_few_body(TomlTableReader& r, const std::string& method, InsertionGroup
       r.real("impact_angle", 0.0, {0.0, 0.5 * 3.141592653589793, true, false}, "rad (0: head-on)");
   p.impact_speed = r.real("impact_speed", std::nullopt, positive, "m/s");
 }
+
+}  // namespace
 
 InsertionGroup read_group(TomlTableReader& r, const std::filesystem::path& base,
                           std::size_t index) {
@@ -298,6 +316,8 @@ Wall read_wall(TomlTableReader& r, std::size_t index, const ScenarioSpec& s) {
   r.finish();
   return w;
 }
+
+namespace {
 
 StudySpec read_study(TomlTableReader& r) {
   StudySpec study;
@@ -414,18 +434,6 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
   s.allow_unconfined_fall = sim.boolean("allow_unconfined_fall", false);
   sim.finish();
 
-  const double duration = static_cast<double>(s.steps) * s.time_step;
-  TomlTableReader out(root.get_as<toml::table>("output"), name, "output");
-  s.output.directory = out.text("directory", s.name + "-output");
-  if (const std::string problem = output_directory_problem(s.output.directory); !problem.empty())
-    out.fail("directory", fmt::format("the output directory cannot be made: {}", problem));
-  s.output.vtk_interval = out.real("vtk_interval", duration / 20.0, non_negative, "s");
-  s.output.series_interval = out.real("series_interval", duration / 200.0, non_negative, "s");
-  s.output.checkpoint_interval =
-      out.real("checkpoint_interval", duration / 10.0, non_negative, "s");
-  s.output.progress = out.boolean("progress", true);
-  out.finish();
-
   if (const toml::node* walls = root.get("wall")) {
     const auto* array = walls->as_array();
     if (array == nullptr || !array->is_array_of_tables())
@@ -446,6 +454,19 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
     }
   }
   if (s.groups.empty()) top.fail("insert", "a scenario needs at least one [[insert]] group");
+  read_stages(root, name, models, s);
+  const double duration = static_cast<double>(s.steps) * s.time_step;
+  TomlTableReader out(root.get_as<toml::table>("output"), name, "output");
+  s.output.directory = out.text("directory", s.name + "-output");
+  if (const std::string problem = output_directory_problem(s.output.directory); !problem.empty())
+    out.fail("directory", fmt::format("the output directory cannot be made: {}", problem));
+  s.output.vtk_interval = out.real("vtk_interval", duration / 20.0, non_negative, "s");
+  s.output.series_interval = out.real("series_interval", duration / 200.0, non_negative, "s");
+  s.output.checkpoint_interval =
+      out.real("checkpoint_interval", duration / 10.0, non_negative, "s");
+  s.output.progress = out.boolean("progress", true);
+  out.finish();
+
   if (const auto* table = root.get_as<toml::table>("analysis")) {
     TomlTableReader r(table, name, "analysis");
     s.analysis_interval = r.real(
@@ -462,16 +483,16 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
   } else if (root.contains("study")) {
     top.fail("study", "expected a [study] table");
   }
-  const std::vector<std::string> known{"name",   "domain", "particles", "simulation",
-                                       "output", "wall",   "insert",    "contact",
-                                       "model",  "liquid", "analysis",  "study"};
+  const std::vector<std::string> known{"name",     "domain", "particles", "simulation", "output",
+                                       "wall",     "insert", "contact",   "model",      "liquid",
+                                       "analysis", "study",  "stage"};
   for (const auto& [k, node] : root) {
     if (std::find(known.begin(), known.end(), k.str()) != known.end()) continue;
     throw InputError(fmt::format(
         "{}:{}:{}: error: key '{}': unknown key; a scenario has the tables {}", name,
         node.source().begin.line, node.source().begin.column, printable(k.str()),
         "domain, particles, contact, model, liquid, simulation, output, [[wall]], [[insert]], "
-        "analysis, study"));
+        "[[stage]], analysis, study"));
   }
 
   std::ostringstream effective;

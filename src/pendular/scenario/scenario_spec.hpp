@@ -38,6 +38,7 @@ struct InsertionGroup {
   double liquid_content = 0.0;  ///< liquid volume / solid volume of each particle's film
   double film_thickness = 0.0;  ///< m, alternative to liquid_content (one of them is zero)
   std::string where;            ///< file:line:col of the group, for messages
+  std::string label;            ///< "insert[k]" or "stage[s].insert[k]", for messages
 };
 
 struct OutputSpec {
@@ -61,6 +62,37 @@ struct StudySpec {
   std::string where;     ///< file:line:col of the key, for messages
 };
 
+/// A [[stage]] table (docs/scenarios.md "Stages"): after the scenario's own
+/// simulation.duration each stage runs for its own, with what changes at its start; everything
+/// else (bridges, histories, films, wall links) carries over untouched.
+struct StageWallMotion {
+  std::string wall;  ///< the wall's name
+  WallMotion motion;
+};
+
+struct StageSpec {
+  std::string name;              ///< "stage[k]" or the user's
+  std::string where;             ///< file:line:col of the table
+  std::uint64_t first_step = 0;  ///< the run's step at which the stage starts
+  std::uint64_t steps = 0;
+  // What changes at the stage's start, in this order: walls removed, walls moved, walls added,
+  // gravity, model, particles deleted, particles inserted, output intervals.
+  std::vector<std::string> removed_walls;
+  std::vector<StageWallMotion> motions;
+  std::vector<Wall> added_walls;
+  std::optional<Vec3> gravity;
+  std::optional<ModelSelection> models;  ///< set when the stage changes [model]/[liquid]/[contact]
+  std::vector<InsertionRegion> deletions;
+  std::vector<InsertionGroup> groups;
+  std::optional<double> vtk_interval;  ///< s
+  std::optional<double> series_interval;
+  std::optional<double> checkpoint_interval;
+  // The set-up in effect during the stage (after its changes), for its checks.
+  std::vector<Wall> walls;
+  Vec3 effective_gravity;
+  ModelSelection effective_models;
+};
+
 struct ScenarioSpec {
   std::string name;
   std::filesystem::path source;  ///< the scenario file
@@ -72,7 +104,10 @@ struct ScenarioSpec {
   ModelSelection models;
   Vec3 gravity{0.0, 0.0, -9.81};
   double time_step = 1e-6;
-  std::uint64_t steps = 0;     ///< steps to run (from simulation.steps or duration / dt)
+  /// Steps of the whole run: simulation.steps (or duration / dt) and every stage's.
+  std::uint64_t steps = 0;
+  /// The [[stage]] tables in order (empty: one stage, the scenario itself).
+  std::vector<StageSpec> stages;
   std::optional<double> skin;  ///< m; default 0.1 of the largest particle diameter
   int threads = 0;             ///< 0: all cores
   bool allow_unsafe_time_step = false;

@@ -63,6 +63,26 @@ std::optional<WallContactGeometry> cylinder_contact(const CylinderWall& w, const
 
 }  // namespace
 
+void change_motion(WallShape& wall, const WallMotion& motion, double since) noexcept {
+  // A point p(t) = p0 + v t continues as p0' + v' t with p0' = p0 + (v - v') since.
+  if (auto* plane = std::get_if<PlaneWall>(&wall)) {
+    if (motion.velocity) {
+      const Vec3 shift = (plane->velocity - *motion.velocity) * since;
+      plane->point += shift;
+      plane->hole_center += shift;
+      plane->velocity = *motion.velocity;
+    }
+    if (motion.plane_spin) plane->angular_velocity = *motion.plane_spin;
+    return;
+  }
+  auto& cylinder = std::get<CylinderWall>(wall);
+  if (motion.velocity) {
+    cylinder.axis_point += (cylinder.velocity - *motion.velocity) * since;
+    cylinder.velocity = *motion.velocity;
+  }
+  if (motion.cylinder_spin) cylinder.angular_velocity = *motion.cylinder_spin;
+}
+
 std::optional<WallContactGeometry> wall_contact(const WallShape& wall, const Vec3& x, double r,
                                                 double t) noexcept {
   if (const auto* p = std::get_if<PlaneWall>(&wall)) return plane_contact(*p, x, r, t);

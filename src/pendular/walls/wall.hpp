@@ -55,6 +55,17 @@ struct Wall {
   bool wettable = true;
 };
 
+/// A new motion for a wall from some time on (a stage of a run); what is not given is kept.
+struct WallMotion {
+  std::optional<Vec3> velocity;         ///< m/s, translation (planes and cylinders)
+  std::optional<Vec3> plane_spin;       ///< rad/s, a plane's surface spin about its point
+  std::optional<double> cylinder_spin;  ///< rad/s, a cylinder's spin about its axis
+};
+
+/// Gives the wall `motion` from time `since` (s) on. The wall's points are re-based so that
+/// its position is continuous at `since`: x(t) = x(since) + v_new (t - since).
+void change_motion(WallShape& wall, const WallMotion& motion, double since) noexcept;
+
 /// Where a particle meets a wall at time t.
 struct WallContactGeometry {
   double gap = 0.0;    ///< surface separation (negative in overlap), m

@@ -1,0 +1,92 @@
+#include "pendular/scenario/stage_change.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "pendular/core/error.hpp"
+#include "pendular/scenario/initial_state.hpp"
+#include "pendular/scenario/scenario_setup.hpp"
+#include "pendular/setup/model_setup.hpp"
+
+namespace pendular {
+
+namespace {
+
+std::size_t wall_index(const FlowSimulation& sim, const std::string& name) {
+  const std::vector<Wall>& walls = sim.walls();
+  const auto it =
+      std::find_if(walls.begin(), walls.end(), [&](const Wall& w) { return w.name == name; });
+  // The stage's reading checked every name against the walls there at its start.
+  if (it == walls.end()) throw std::logic_error("stage names a wall the run does not have");
+  return static_cast<std::size_t>(it - walls.begin());
+}
+
+bool inside(const InsertionRegion& region, const Vec3& x) noexcept {
+  return region.contains_sphere(x, 0.0);
+}
+
+}  // namespace
+
+ScenarioSpec stage_view(const ScenarioSpec& spec, const StageSpec& stage) {
+  ScenarioSpec view;
+  view.name = spec.name;
+  view.source = spec.source;
+  view.domain = spec.domain;
+  view.material = spec.material;
+  view.restitution = spec.restitution;
+  view.friction = spec.friction;
+  view.rolling_friction = spec.rolling_friction;
+  view.time_step = spec.time_step;
+  view.allow_unsafe_time_step = spec.allow_unsafe_time_step;
+  view.allow_initial_overlap = spec.allow_initial_overlap;
+  view.allow_unconfined_fall = spec.allow_unconfined_fall;
+  view.walls = stage.walls;
+  view.gravity = stage.effective_gravity;
+  view.models = stage.effective_models;
+  view.groups = stage.groups;
+  return view;
+}
+
+void check_stage(const ScenarioSpec& spec, const StageSpec& stage, const FlowSimulation& sim,
+                 bool force) {
+  const ScenarioSpec view = stage_view(spec, stage);
+  try {
+    check_scenario_time_step(view, sim.particles(), force || spec.allow_unsafe_time_step);
+    check_confinement(view);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: error: in the set-up of stage '{}': {}", stage.where,
+                                 stage.name, e.what()));
+  }
+}
+
+StageChange apply_stage(FlowSimulation& sim, const ScenarioSpec& spec, const StageSpec& stage,
+                        bool with_particles) {
+  StageChange change;
+  const double since = static_cast<double>(stage.first_step) * spec.time_step;
+  for (const std::string& name : stage.removed_walls) sim.remove_wall(wall_index(sim, name));
+  for (const StageWallMotion& m : stage.motions)
+    sim.change_wall_motion(wall_index(sim, m.wall), m.motion, since);
+  for (const Wall& w : stage.added_walls) sim.add_wall(w);
+  if (stage.gravity) sim.set_gravity(*stage.gravity);
+  if (stage.models) sim.set_models(make_contact_law(*stage.models), make_pair_model(*stage.models));
+  if (!with_particles) return change;
+  if (!stage.deletions.empty()) {
+    const ParticleStore& p = sim.particles();
+    std::vector<bool> remove(p.size(), false);
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      remove[k] = std::any_of(stage.deletions.begin(), stage.deletions.end(),
+                              [&](const InsertionRegion& r) { return inside(r, p.position[k]); });
+    }
+    change.deleted = sim.remove_particles(remove);
+  }
+  if (!stage.groups.empty()) {
+    const ScenarioSpec view = stage_view(spec, stage);
+    const std::vector<ParticleInit> added = insert_into_run(view, sim.particles());
+    sim.add_particles(added);
+    change.inserted = added.size();
+  }
+  return change;
+}
+
+}  // namespace pendular
