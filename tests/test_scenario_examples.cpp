@@ -128,5 +128,26 @@ TEST(ScenarioExamples, SmallHopperDischargesSteadily) {
   }
 }
 
+// The staged column collapse: a shorter, lower column (settle 0.06 s, collapse 0.15 s). The
+// dry column (liquid content 0) spreads farther than the wet one, whose bridges hold it; both
+// start as the same column (the gate is lifted at the stage's start, 0.06 s).
+TEST(ScenarioExamples, SmallWetColumnSpreadsLessThanTheDryOne) {
+  TempFile dir("x", "");
+  const auto out = dir.dir() / "column";
+  run_example(
+      "wet-column-collapse.toml", out,
+      {"insert[0].hi=[0.01, 0.004, 0.015]", "simulation.duration=0.06", "stage[0].duration=0.15"});
+  expect_study_files(out, "runout");
+  const Csv study = read_csv(out / "study.csv");
+  ASSERT_EQ(study.rows.size(), 2U);
+  const std::size_t runout = study.column("normalized_runout");
+  for (const auto& row : study.rows) {
+    EXPECT_NEAR(row[study.column("release_time_s")], 0.06, 1e-12);
+    EXPECT_NEAR(row[study.column("initial_length_m")], 0.01, 5e-4) << "the gate holds it";
+    EXPECT_GT(row[runout], 0.2) << "liquid content " << row[0];
+  }
+  EXPECT_GT(study.rows[0][runout], 1.3 * study.rows[1][runout]);
+}
+
 }  // namespace
 }  // namespace pendular

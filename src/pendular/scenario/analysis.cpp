@@ -6,6 +6,7 @@
 #include "pendular/scenario/analysis_discharge.hpp"
 #include "pendular/scenario/analysis_kinds.hpp"
 #include "pendular/scenario/analysis_repose_angle.hpp"
+#include "pendular/scenario/analysis_runout.hpp"
 
 namespace pendular {
 
@@ -23,6 +24,7 @@ const std::vector<AnalysisKind>& registry() {
       {"restitution", &read_restitution_analysis},
       {"discharge", read_discharge},
       {"repose_angle", read_repose_angle},
+      {"runout", read_runout},
   };
   return kinds;
 }

@@ -75,12 +75,13 @@ void change_motion(WallShape& wall, const WallMotion& motion, double since) noex
     if (motion.plane_spin) plane->angular_velocity = *motion.plane_spin;
     return;
   }
-  auto& cylinder = std::get<CylinderWall>(wall);
+  auto* cylinder = std::get_if<CylinderWall>(&wall);
+  if (cylinder == nullptr) return;
   if (motion.velocity) {
-    cylinder.axis_point += (cylinder.velocity - *motion.velocity) * since;
-    cylinder.velocity = *motion.velocity;
+    cylinder->axis_point += (cylinder->velocity - *motion.velocity) * since;
+    cylinder->velocity = *motion.velocity;
   }
-  if (motion.cylinder_spin) cylinder.angular_velocity = *motion.cylinder_spin;
+  if (motion.cylinder_spin) cylinder->angular_velocity = *motion.cylinder_spin;
 }
 
 std::optional<WallContactGeometry> wall_contact(const WallShape& wall, const Vec3& x, double r,
