@@ -14,6 +14,7 @@
 #include "pendular/experiments/sweep.hpp"
 #include "pendular/experiments/sweep_critical.hpp"
 #include "pendular/experiments/sweep_output.hpp"
+#include "pendular/liquid/viscous.hpp"
 #include "pendular/reports/collision_output.hpp"
 #include "pendular/reports/plot.hpp"
 #include "test_support.hpp"
@@ -362,6 +363,33 @@ TEST(SweepCritical, TheBracketHoldsTheOutcomeChangeWithinTheTolerance) {
   const std::string csv = critical_stokes_csv(found);
   EXPECT_NE(csv.find(fmt::format("ss-3000cp,easo,{:.9g},", found[0].critical())), std::string::npos)
       << csv;
+}
+
+// davis-og in closed form (docs/physics.md §5): the films slow the approach from H to
+// h_min = ratio H by u0 I/St with I = int_{h_min}^{H} (1 - h/H)^2/h dh, the rebound keeps
+// e_dry of what is left and the return loses u0 I/St again, so the spheres part for
+// St > St_c = I (1 + 1/e_dry). The bracket of `sweep --critical` (its default tolerance, 1e-3)
+// holds St_c to within the integrator's own error, 5e-4 relative (measured: 2e-4).
+TEST(SweepCritical, DavisOgFindsTheClosedFormCriticalStokes) {
+  const std::vector<SweepCase> cases = default_sweep_cases();
+  const std::vector<SweepJob> jobs =
+      sweep_jobs(cases, {"davis-og"}, {.speeds = {}, .stokes = stokes_values({0.3, 6.0, 6})});
+  const std::vector<SweepCriticalStokes> found =
+      find_critical_stokes(cases, run_sweep(jobs, 2), 1e-3, false, 2);
+  ASSERT_EQ(found.size(), cases.size());
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    const Config& config = cases[c].config;
+    const double film =
+        config.real("sphere1.film_thickness") + config.real("sphere2.film_thickness");
+    const double h_min = config.real("model.min_gap_ratio") * film;
+    const double e_dry = config.real("contact.restitution");
+    const double closed = davis_phi_integral(h_min, film, film) * (1.0 + 1.0 / e_dry);
+    SCOPED_TRACE(cases[c].name);
+    EXPECT_TRUE(found[c].note.empty()) << found[c].note;
+    EXPECT_LE(found[c].upper / found[c].lower - 1.0, 1e-3);
+    EXPECT_GE(closed, found[c].lower * (1.0 - 5e-4)) << "upper " << found[c].upper;
+    EXPECT_LE(closed, found[c].upper * (1.0 + 5e-4)) << "lower " << found[c].lower;
+  }
 }
 
 TEST(CliSweep, CriticalNeedsWetCases) {

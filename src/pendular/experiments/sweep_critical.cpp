@@ -41,11 +41,20 @@ SweepCriticalStokes bisect(const SweepCase& c, const std::string& model,
   }
   while (found.upper / found.lower - 1.0 > tolerance) {
     const double mid = std::sqrt(found.lower * found.upper);
-    std::vector<SweepJob> jobs = sweep_jobs({c}, {model}, {.speeds = {}, .stokes = {mid}}, force);
-    const SweepPoint p = run_sweep_job(jobs.at(0));
-    ++found.collisions;
+    // Close to the critical St the spheres part ever more slowly (e -> 0): a collision still
+    // undecided at run.max_time runs again with 10 times as long, up to the key's 1000 s.
+    SweepCase longer = c;
+    SweepPoint p;
+    for (double max_time = c.config.real("run.max_time");; max_time *= 10.0) {
+      longer.config.apply_override(fmt::format("run.max_time={:.17g}", max_time));
+      std::vector<SweepJob> jobs =
+          sweep_jobs({longer}, {model}, {.speeds = {}, .stokes = {mid}}, force);
+      p = run_sweep_job(jobs.at(0));
+      ++found.collisions;
+      if (p.outcome != CollisionOutcome::undecided || max_time * 10.0 > 1000.0) break;
+    }
     if (p.outcome == CollisionOutcome::undecided) {
-      found.note = fmt::format("St {:.6g} was undecided within run.max_time", mid);
+      found.note = fmt::format("St {:.6g} was undecided within run.max_time = 1000 s", mid);
       break;
     }
     (p.outcome == CollisionOutcome::rebound ? found.upper : found.lower) = mid;
