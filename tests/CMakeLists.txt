@@ -32,6 +32,7 @@ add_executable(pendular_tests
   test_scenario_examples.cpp
   test_wet_walls.cpp
   test_stages.cpp
+  test_materials.cpp
   test_bridge_cache.cpp
   test_dry_contact_simd.cpp
   test_thread_buffers.cpp

@@ -82,8 +82,18 @@ struct SmallFrame {
     }
   }
   [[nodiscard]] VtkFrame frame() const {
-    return {id,           position, velocity,      angular_velocity, radius, liquid_volume,
-            coordination, lines,    bridge_volume, normal_force};
+    VtkFrame f;
+    f.id = id;
+    f.position = position;
+    f.velocity = velocity;
+    f.angular_velocity = angular_velocity;
+    f.radius = radius;
+    f.liquid_volume = liquid_volume;
+    f.coordination = coordination;
+    f.lines = lines;
+    f.line_bridge_volume = bridge_volume;
+    f.line_normal_force = normal_force;
+    return f;
   }
 };
 

@@ -134,6 +134,9 @@ void check_lengths(const VtkFrame& f) {
   check(f.radius.size(), n, "radius");
   check(f.liquid_volume.size(), n, "liquid_volume");
   check(f.coordination.size(), n, "coordination");
+  if (!f.material.empty()) check(f.material.size(), n, "material");
+  if (!f.force.empty()) check(f.force.size(), n, "force");
+  if (!f.torque.empty()) check(f.torque.size(), n, "torque");
   check(f.line_bridge_volume.size(), f.lines.size(), "line_bridge_volume");
   check(f.line_normal_force.size(), f.lines.size(), "line_normal_force");
   for (std::size_t k = 0; k < f.lines.size(); ++k) {
@@ -181,6 +184,9 @@ void write_vtp(const std::filesystem::path& file, const VtkFrame& frame) {
   data_array(out, "diameter", diameter);
   data_array(out, "liquid_volume", 1, frame.liquid_volume);
   data_array(out, "coordination", 1, frame.coordination);
+  if (!frame.material.empty()) data_array(out, "material", 1, frame.material);
+  if (!frame.force.empty()) data_array(out, "force", flatten(frame.force), 3);
+  if (!frame.torque.empty()) data_array(out, "torque", flatten(frame.torque), 3);
   text("      </PointData>\n");
 
   // One value per cell, verts (0) first, then lines.

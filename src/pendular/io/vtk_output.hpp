@@ -44,12 +44,17 @@ struct VtkFrame {
   std::span<const VtkLine> lines;
   std::span<const double> line_bridge_volume;  ///< m^3 per line (0 for pure contacts)
   std::span<const double> line_normal_force;   ///< N per line
+  // Optional (written where given, with the length of `id`):
+  std::span<const MaterialIndex> material;  ///< index into the scenario's materials
+  std::span<const Vec3> force;              ///< N, the total force of the last evaluation
+  std::span<const Vec3> torque;             ///< N m
 };
 
 /// Writes `frame` as one VTK XML PolyData file, atomically (write_file_atomically). Point data:
 /// id (UInt64), velocity, angular_velocity, radius, diameter (the active scalars: a Glyph of the
 /// default sphere, radius 0.5, scaled by it has the particle's size), liquid_volume, coordination
-/// (UInt32). Cell data: kind (UInt8), bridge_volume, normal_force. Doubles are Float64, bit-exact.
+/// (UInt32), and where given material (UInt32), force, torque. Cell data: kind (UInt8),
+/// bridge_volume, normal_force. Doubles are Float64, bit-exact.
 /// Throws std::invalid_argument if the array lengths disagree or a line names a missing point,
 /// RuntimeFailure if the file cannot be written. An empty frame gives a valid, empty file.
 void write_vtp(const std::filesystem::path& file, const VtkFrame& frame);

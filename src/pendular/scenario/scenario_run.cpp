@@ -131,6 +131,9 @@ void write_frame(const FlowSimulation& sim, const fs::path& file) {
   f.radius = p.radius;
   f.liquid_volume = p.liquid_volume;
   f.coordination = z;
+  f.material = p.material;
+  f.force = p.force;
+  f.torque = p.torque;
   f.lines = lines;
   f.line_bridge_volume = bridge_volume;
   f.line_normal_force = normal_force;

@@ -95,14 +95,81 @@ std::vector<InsertedSphere> spheres_of(const InsertionGroup& g,
 
 }  // namespace
 
+MaterialPairTable material_table(const ScenarioSpec& spec) {
+  const std::vector<ScenarioMaterial>& m = spec.materials;
+  const std::size_t n = m.size();
+  const auto given = [&](std::size_t a, std::size_t b) -> const MaterialPairSpec* {
+    for (const MaterialPairSpec& p : spec.material_pairs)
+      if ((p.a == a && p.b == b) || (p.a == b && p.b == a)) return &p;
+    return nullptr;
+  };
+  std::vector<Material> solids;
+  std::vector<std::vector<double>> restitution(n, std::vector<double>(n));
+  for (std::size_t a = 0; a < n; ++a) {
+    solids.push_back(m[a].solid);
+    for (std::size_t b = 0; b < n; ++b) {
+      const MaterialPairSpec* p = given(a, b);
+      // Unlike solids mix to the geometric mean; a material against itself keeps its own.
+      restitution[a][b] = p != nullptr && p->restitution ? *p->restitution
+                          : a == b                       ? m[a].restitution
+                                   : std::sqrt(m[a].restitution * m[b].restitution);
+    }
+  }
+  MaterialPairTable table(solids, restitution);
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = a; b < n; ++b) {
+      const MaterialPairSpec* p = given(a, b);
+      // The smoother surface governs sliding and rolling (the smaller coefficient).
+      const double friction =
+          p != nullptr && p->friction ? *p->friction : std::min(m[a].friction, m[b].friction);
+      const double rolling = p != nullptr && p->rolling_friction
+                                 ? *p->rolling_friction
+                                 : std::min(m[a].rolling_friction, m[b].rolling_friction);
+      table.set_friction(static_cast<MaterialIndex>(a), static_cast<MaterialIndex>(b), friction,
+                         rolling);
+    }
+  }
+  return table;
+}
+
 ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStore& p) {
-  if (p.empty()) return {};
-  std::size_t smallest = 0;
+  if (spec.materials.size() <= 1) return scenario_time_step_of(spec, p, 0);
+  // Each material's own limits (its smallest particles, at its stiffness and density); a mixed
+  // pair's lie between its materials'.
+  ScenarioTimeStep all;
+  bool first = true;
+  for (std::size_t m = 0; m < spec.materials.size(); ++m) {
+    ScenarioTimeStep one = scenario_time_step_of(spec, p, static_cast<MaterialIndex>(m));
+    if (one.smallest_radius == 0.0) continue;  // no particle of the material
+    for (TimeStepLimit& limit : one.report.limits)
+      limit.name = fmt::format("{} [{}]", limit.name, spec.materials[m].name);
+    if (first) {
+      all = std::move(one);
+      first = false;
+      continue;
+    }
+    for (TimeStepLimit& limit : one.report.limits) all.report.limits.push_back(std::move(limit));
+    all.smallest_radius = std::min(all.smallest_radius, one.smallest_radius);
+    all.speed = std::max(all.speed, one.speed);
+  }
+  return all;
+}
+
+ScenarioTimeStep scenario_time_step_of(const ScenarioSpec& spec, const ParticleStore& p,
+                                       MaterialIndex material) {
+  const ScenarioMaterial& solid =
+      spec.materials.empty() ? ScenarioMaterial{"particles", spec.material, spec.restitution,
+                                                spec.friction, spec.rolling_friction}
+                             : spec.materials.at(material);
+  std::optional<std::size_t> found;
   double max_liquid = 0.0;
   for (std::size_t k = 0; k < p.size(); ++k) {
-    if (p.radius[k] < p.radius[smallest]) smallest = k;
+    if (p.material[k] != material) continue;
+    if (!found || p.radius[k] < p.radius[*found]) found = k;
     max_liquid = std::max(max_liquid, p.liquid_volume[k] / sphere_volume(p.radius[k]));
   }
+  if (!found) return {};
+  const std::size_t smallest = *found;
   double speed = std::sqrt(2.0 * norm(spec.gravity) * norm(spec.domain.length()));
   for (std::size_t k = 0; k < p.size(); ++k) speed = std::max(speed, norm(p.velocity[k]));
   for (const Wall& w : spec.walls) {
@@ -114,11 +181,11 @@ ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStor
   }
   CollisionSpec pair;
   pair.striker.radius = pair.target.radius = p.radius[smallest];
-  pair.striker.material = pair.target.material = spec.material;
+  pair.striker.material = pair.target.material = solid.solid;
   pair.striker.film_thickness = pair.target.film_thickness =
       film_thickness_from_liquid_content(p.radius[smallest], max_liquid);
   pair.impact_speed = std::max(speed, 0.01);
-  pair.restitution = spec.restitution;
+  pair.restitution = solid.restitution;
   pair.set_models(spec.models);
   TimeStepReport report = time_step_report(pair);
   // A wall acts as a sphere of infinite radius and mass (r_eff = r, m_eff = m). Its limits are
@@ -129,9 +196,9 @@ ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStor
   for (const Wall& w : spec.walls) {
     CollisionSpec wall_pair = pair;
     wall_pair.striker.radius = wall_pair.target.radius = 2.0 * p.radius[smallest];
-    wall_pair.striker.material.density = spec.material.density / 4.0;
+    wall_pair.striker.material.density = solid.solid.density / 4.0;
     wall_pair.target.material = w.material;
-    wall_pair.target.material.density = spec.material.density / 4.0;
+    wall_pair.target.material.density = solid.solid.density / 4.0;
     wall_pair.target.film_thickness = w.film_thickness;
     wall_pair.restitution = w.restitution;
     if (!w.wettable) {  // the liquid never acts there: only the solid contact's limits
@@ -185,7 +252,8 @@ ParticleStore insert_particles(const ScenarioSpec& spec, std::vector<ParticleOri
       init.position = spheres[k].position;
       init.velocity = velocities[k];
       init.radius = spheres[k].radius;
-      init.density = spec.material.density;
+      init.material = g.material;
+      init.density = spec.materials.at(g.material).solid.density;
       init.liquid_volume = own_liquid[k] ? *own_liquid[k] * sphere_volume(spheres[k].radius)
                                          : film_volume_of(g, spheres[k].radius);
       particles.add(init);
@@ -216,7 +284,8 @@ std::vector<ParticleInit> insert_into_run(const ScenarioSpec& spec, const Partic
       init.position = spheres[k].position;
       init.velocity = velocities[k];
       init.radius = spheres[k].radius;
-      init.density = spec.material.density;
+      init.material = g.material;
+      init.density = spec.materials.at(g.material).solid.density;
       init.liquid_volume = own_liquid[k] ? *own_liquid[k] * sphere_volume(spheres[k].radius)
                                          : film_volume_of(g, spheres[k].radius);
       all.add(init);
@@ -265,8 +334,7 @@ FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force,
     }
   }
 
-  MaterialPairTable materials({spec.material}, {{spec.restitution}});
-  materials.set_friction(0, 0, spec.friction, spec.rolling_friction);
+  MaterialPairTable materials = material_table(spec);
   FlowSettings settings;
   settings.domain = spec.domain;
   settings.gravity = spec.gravity;

@@ -21,6 +21,14 @@ struct ScenarioTimeStep {
   double speed = 0.0;            ///< m/s
 };
 ScenarioTimeStep scenario_time_step(const ScenarioSpec& spec, const ParticleStore& particles);
+/// The same for the particles of one material (zero where it has none).
+ScenarioTimeStep scenario_time_step_of(const ScenarioSpec& spec, const ParticleStore& particles,
+                                       MaterialIndex material);
+
+/// The pair properties of the scenario's materials: [[material_pair]] where given, else a
+/// material against itself its own, unlike ones the geometric mean of their restitutions and
+/// the smaller friction and rolling friction (docs/decisions.md "Mixing unlike materials").
+MaterialPairTable material_table(const ScenarioSpec& spec);
 
 /// InputError unless the scenario's time step is below its stable limit (or `force`).
 void check_scenario_time_step(const ScenarioSpec& spec, const ParticleStore& particles, bool force);

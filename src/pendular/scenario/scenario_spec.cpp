@@ -236,10 +236,17 @@ void read_few_body(TomlTableReader& r, const std::string& method, InsertionGroup
 
 }  // namespace
 
-InsertionGroup read_group(TomlTableReader& r, const std::filesystem::path& base,
-                          std::size_t index) {
+InsertionGroup read_group(TomlTableReader& r, const std::filesystem::path& base, std::size_t index,
+                          const ScenarioSpec& s) {
   InsertionGroup g;
   g.where = r.where("method");
+  if (r.has("material")) {
+    std::vector<std::string> names;
+    for (const ScenarioMaterial& m : s.materials) names.push_back(m.name);
+    const std::string name = r.text("material", std::nullopt, names);
+    g.material =
+        static_cast<MaterialIndex>(std::find(names.begin(), names.end(), name) - names.begin());
+  }
   const std::string method =
       r.text("method", std::nullopt, {"lattice", "random", "file", "chain", "pair"});
   if (method == "chain" || method == "pair") {
@@ -318,6 +325,77 @@ Wall read_wall(TomlTableReader& r, std::size_t index, const ScenarioSpec& s) {
 }
 
 namespace {
+
+/// The [[material]] and [[material_pair]] tables (after [particles], materials[0]).
+void read_materials(const toml::table& root, const std::string& file, ScenarioSpec& s) {
+  TomlTableReader top(&root, file, "");
+  const auto tables_of = [&](std::string_view key) {
+    std::vector<const toml::table*> tables;
+    if (const toml::node* node = root.get(key)) {
+      const auto* array = node->as_array();
+      if (array == nullptr || !array->is_array_of_tables())
+        top.fail(key, fmt::format("expected [[{}]] tables", key));
+      for (const toml::node& t : *array) tables.push_back(t.as_table());
+    }
+    return tables;
+  };
+  const std::vector<const toml::table*> materials = tables_of("material");
+  for (std::size_t k = 0; k < materials.size(); ++k) {
+    TomlTableReader r(materials[k], file, fmt::format("material[{}]", k));
+    ScenarioMaterial m;
+    m.name = r.text("name", std::nullopt);
+    for (const ScenarioMaterial& other : s.materials) {
+      if (other.name == m.name)
+        r.fail("name", fmt::format("a material named '{}' is already there", m.name),
+               "a name of its own (\"particles\" is [particles]')");
+    }
+    // What is not given is [particles]' own.
+    m.solid.density = r.real("density", s.material.density, {0.0, 1e5, false, true}, "kg/m^3");
+    m.solid.youngs_modulus =
+        r.real("youngs_modulus", s.material.youngs_modulus, {0.0, 1e13, false, true}, "Pa");
+    m.solid.poisson_ratio =
+        r.real("poisson_ratio", s.material.poisson_ratio, {0.0, 0.5, true, false}, "-");
+    m.restitution = r.real("restitution", s.restitution, {0.0, 1.0, false, true}, "-");
+    m.friction = r.real("friction", s.friction, {0.0, 10.0}, "-");
+    m.rolling_friction = r.real("rolling_friction", s.rolling_friction, {0.0, 1.0}, "-");
+    r.finish();
+    s.materials.push_back(m);
+  }
+  const std::vector<const toml::table*> pairs = tables_of("material_pair");
+  std::vector<std::string> names;
+  for (const ScenarioMaterial& m : s.materials) names.push_back(m.name);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    TomlTableReader r(pairs[k], file, fmt::format("material_pair[{}]", k));
+    std::vector<MaterialIndex> index;
+    for (const std::string& text : r.scalar_list("materials")) {
+      const std::string name = text.size() >= 2 && (text.front() == '"' || text.front() == '\'')
+                                   ? text.substr(1, text.size() - 2)
+                                   : text;
+      const auto at = std::find(names.begin(), names.end(), name);
+      if (at == names.end()) {
+        std::string valid;
+        for (const std::string& n : names) valid += (valid.empty() ? "'" : ", '") + n + "'";
+        r.fail("materials", fmt::format("no material named '{}'", name), "names among " + valid);
+      }
+      index.push_back(static_cast<MaterialIndex>(at - names.begin()));
+    }
+    if (index.size() != 2) r.fail("materials", "expected two material names");
+    MaterialPairSpec pair;
+    pair.a = index[0];
+    pair.b = index[1];
+    for (const MaterialPairSpec& other : s.material_pairs) {
+      if ((other.a == pair.a && other.b == pair.b) || (other.a == pair.b && other.b == pair.a))
+        r.fail("materials", "this pair of materials is given twice");
+    }
+    if (r.has("restitution"))
+      pair.restitution = r.real("restitution", std::nullopt, {0.0, 1.0, false, true}, "-");
+    if (r.has("friction")) pair.friction = r.real("friction", std::nullopt, {0.0, 10.0}, "-");
+    if (r.has("rolling_friction"))
+      pair.rolling_friction = r.real("rolling_friction", std::nullopt, {0.0, 1.0}, "-");
+    r.finish();
+    s.material_pairs.push_back(pair);
+  }
+}
 
 StudySpec read_study(TomlTableReader& r) {
   StudySpec study;
@@ -409,6 +487,8 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
   s.friction = par.real("friction", 0.0, {0.0, 10.0}, "-");
   s.rolling_friction = par.real("rolling_friction", 0.0, {0.0, 1.0}, "-");
   par.finish();
+  s.materials.push_back({"particles", s.material, s.restitution, s.friction, s.rolling_friction});
+  read_materials(root, name, s);
 
   TomlTableReader sim(root.get_as<toml::table>("simulation"), name, "simulation");
   s.time_step = sim.real("time_step", 1e-6, {0.0, 1.0, false, true}, "s");
@@ -449,7 +529,8 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
       top.fail("insert", "expected [[insert]] tables");
     for (std::size_t k = 0; k < array->size(); ++k) {
       TomlTableReader r(array->get(k)->as_table(), name, fmt::format("insert[{}]", k));
-      s.groups.push_back(read_group(r, base, k));
+      s.groups.push_back(read_group(r, base, k, s));
+      s.groups.back().label = fmt::format("insert[{}]", k);
       r.finish();
     }
   }
@@ -483,16 +564,16 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
   } else if (root.contains("study")) {
     top.fail("study", "expected a [study] table");
   }
-  const std::vector<std::string> known{"name",     "domain", "particles", "simulation", "output",
-                                       "wall",     "insert", "contact",   "model",      "liquid",
-                                       "analysis", "study",  "stage"};
+  const std::vector<std::string> known{
+      "name",  "domain", "particles", "simulation", "output", "wall",     "insert",       "contact",
+      "model", "liquid", "analysis",  "study",      "stage",  "material", "material_pair"};
   for (const auto& [k, node] : root) {
     if (std::find(known.begin(), known.end(), k.str()) != known.end()) continue;
     throw InputError(fmt::format(
         "{}:{}:{}: error: key '{}': unknown key; a scenario has the tables {}", name,
         node.source().begin.line, node.source().begin.column, printable(k.str()),
         "domain, particles, contact, model, liquid, simulation, output, [[wall]], [[insert]], "
-        "[[stage]], analysis, study"));
+        "[[stage]], [[material]], [[material_pair]], analysis, study"));
   }
 
   std::ostringstream effective;

@@ -20,8 +20,29 @@
 
 namespace pendular {
 
+/// A particle solid: [particles] (index 0) or a [[material]] table, with its dry contact
+/// properties against its own kind.
+struct ScenarioMaterial {
+  std::string name;  ///< "particles" for [particles], else the table's name
+  Material solid;
+  double restitution = 0.5;
+  double friction = 0.0;
+  double rolling_friction = 0.0;
+};
+
+/// A [[material_pair]] table: the dry contact of two materials, given where the mixing rule
+/// (restitution sqrt(e_a e_b), friction and rolling friction the smaller) would not do.
+struct MaterialPairSpec {
+  MaterialIndex a = 0;
+  MaterialIndex b = 0;
+  std::optional<double> restitution;
+  std::optional<double> friction;
+  std::optional<double> rolling_friction;
+};
+
 struct InsertionGroup {
   enum class Method { lattice, random, file, chain, pair };
+  MaterialIndex material = 0;  ///< index into ScenarioSpec::materials
   Method method = Method::lattice;
   InsertionRegion region;
   RadiusDistribution radii;
@@ -97,10 +118,13 @@ struct ScenarioSpec {
   std::string name;
   std::filesystem::path source;  ///< the scenario file
   Domain domain;
-  Material material;  ///< the particles' solid
+  Material material;  ///< [particles]' solid (materials[0]); walls default to it
   double restitution = 0.5;
   double friction = 0.0;
   double rolling_friction = 0.0;
+  /// [particles] then every [[material]], by index; [[material_pair]] overrides of the mixing.
+  std::vector<ScenarioMaterial> materials;
+  std::vector<MaterialPairSpec> material_pairs;
   ModelSelection models;
   Vec3 gravity{0.0, 0.0, -9.81};
   double time_step = 1e-6;

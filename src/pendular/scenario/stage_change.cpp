@@ -37,6 +37,8 @@ ScenarioSpec stage_view(const ScenarioSpec& spec, const StageSpec& stage) {
   view.restitution = spec.restitution;
   view.friction = spec.friction;
   view.rolling_friction = spec.rolling_friction;
+  view.materials = spec.materials;
+  view.material_pairs = spec.material_pairs;
   view.time_step = spec.time_step;
   view.allow_unsafe_time_step = spec.allow_unsafe_time_step;
   view.allow_initial_overlap = spec.allow_initial_overlap;

@@ -261,7 +261,7 @@ void read_stages(const toml::table& root, const std::string& file, const Config&
     const std::vector<const toml::table*> groups = tables_of(r, "insert");
     for (std::size_t g = 0; g < groups.size(); ++g) {
       TomlTableReader gr(groups[g], file, fmt::format("{}.insert[{}]", path, g));
-      st.groups.push_back(read_group(gr, base, group_seed_index++));
+      st.groups.push_back(read_group(gr, base, group_seed_index++, s));
       st.groups.back().label = fmt::format("{}.insert[{}]", path, g);
       gr.finish();
     }
