@@ -47,6 +47,15 @@ target_compile_options(pendular_warnings INTERFACE
 add_subdirectory(src)
 add_subdirectory(apps)
 
+# `cmake --install build/release --prefix PREFIX`: the program, its man page, the examples
+# and the documentation (the program needs nothing else at run time).
+include(GNUInstallDirs)
+install(TARGETS pendular RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES docs/man/pendular.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pendular/examples)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} PATTERN man EXCLUDE)
+install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
 if(PENDULAR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

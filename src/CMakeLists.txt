@@ -87,6 +87,7 @@ pendular_room_library(pendular_engine
 pendular_room_library(pendular_io
   SOURCES
     pendular/io/toml_reader.cpp
+    pendular/io/toml_text.cpp
     pendular/io/toml_guard.cpp
     pendular/io/options.cpp
     pendular/io/config.cpp

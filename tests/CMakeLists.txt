@@ -33,6 +33,7 @@ add_executable(pendular_tests
   test_wet_walls.cpp
   test_stages.cpp
   test_materials.cpp
+  test_toml_text.cpp
   test_bridge_cache.cpp
   test_dry_contact_simd.cpp
   test_thread_buffers.cpp
@@ -201,3 +202,10 @@ if(MPI_CXX_FOUND)
       LABELS "mpi;cli;slow" TIMEOUT 600)
   endforeach()
 endif()
+
+# `cmake --install` into a fresh prefix (docs/cli.md, "Installing").
+add_test(NAME Install.PutsTheProgramManPageExamplesAndDocsUnderThePrefix
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/install_tree.py
+    ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
+set_tests_properties(Install.PutsTheProgramManPageExamplesAndDocsUnderThePrefix PROPERTIES
+  LABELS "cli")

@@ -15,6 +15,7 @@
 #include "pendular/io/config.hpp"
 #include "pendular/io/toml_guard.hpp"
 #include "pendular/io/toml_reader.hpp"
+#include "pendular/io/toml_text.hpp"
 #include "pendular/liquid/film.hpp"
 #include "pendular/scenario/scenario_tables.hpp"
 #include "pendular/scenario/stage_spec.hpp"
@@ -578,7 +579,7 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
 
   std::ostringstream effective;
   effective << toml::toml_formatter{root};
-  s.effective_toml = effective.str();
+  s.effective_toml = with_shortest_floats(effective.str());
   s.fingerprint = fingerprint_of(root);
   // Every run of a study is read now, so that a bad key or value fails before the first run.
   if (s.study) {

@@ -1,0 +1,48 @@
+// Floats written as people read them (io/toml_text.hpp): the shortest text that reads back to
+// the same double, everything else untouched.
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+
+#include <random>
+#include <sstream>
+
+#include "pendular/io/toml_text.hpp"
+
+namespace pendular {
+namespace {
+
+TEST(TomlText, FloatsTakeTheirShortestRoundTripForm) {
+  EXPECT_EQ(with_shortest_floats("a = 0.34999999999999998\n"), "a = 0.35\n");
+  EXPECT_EQ(with_shortest_floats("hi = [ 0.029999999999999999, -3.9999999999999998e-06 ]\n"),
+            "hi = [ 0.03, -4e-06 ]\n");
+  EXPECT_EQ(with_shortest_floats("e = 10000000.0\n"), "e = 10000000.0\n");  // stays a float
+  EXPECT_EQ(with_shortest_floats("n = 3000\n"), "n = 3000\n");              // an integer
+  EXPECT_EQ(with_shortest_floats("s = '0.34999999999999998' # 0.10000000000000001\n"),
+            "s = '0.34999999999999998' # 0.10000000000000001\n");
+  EXPECT_EQ(with_shortest_floats("q = \"a \\\" 0.10000000000000001\"\n"),
+            "q = \"a \\\" 0.10000000000000001\"\n");
+  EXPECT_EQ(with_shortest_floats("x2 = 1.5\n"), "x2 = 1.5\n");
+}
+
+// Random doubles through toml++'s own writer and back: the same bits.
+TEST(TomlText, EveryFloatReadsBackToTheSameBits) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> mantissa(-10.0, 10.0);
+  std::uniform_int_distribution<int> exponent(-300, 300);
+  toml::table table;
+  toml::array values;
+  for (int k = 0; k < 2000; ++k) values.push_back(std::ldexp(mantissa(rng), exponent(rng) / 3));
+  table.insert("v", values);
+  std::ostringstream text;
+  text << toml::toml_formatter{table};
+  const toml::table back = toml::parse(with_shortest_floats(text.str()));
+  const toml::array& read = *back["v"].as_array();
+  ASSERT_EQ(read.size(), values.size());
+  for (std::size_t k = 0; k < read.size(); ++k) {
+    ASSERT_TRUE(read[k].is_floating_point()) << k;
+    EXPECT_EQ(read[k].as_floating_point()->get(), values[k].as_floating_point()->get()) << k;
+  }
+}
+
+}  // namespace
+}  // namespace pendular
