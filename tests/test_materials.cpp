@@ -9,11 +9,11 @@
 #include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/scenario/scenario_setup.hpp"
 #include "pendular/scenario/scenario_spec.hpp"
-#include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
 
@@ -171,9 +171,9 @@ TEST(Materials, FramesCarryTheMaterialForceAndTorque) {
       "run " + testing::quoted(pair.file.path()) + " --set 'output.directory=\"" + out.string() +
       "\"' --set simulation.steps=10 --set output.vtk_interval=1e-8");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto frame = testing::run_command(std::string{"python3 "} + PENDULAR_SOURCE_DIR +
-                                          "/tests/read_vtp.py " +
-                                          (out / "particles_0000000000.vtp").string());
+  const auto frame =
+      testing::run_command(std::string{"python3 "} + PENDULAR_SOURCE_DIR + "/tests/read_vtp.py " +
+                           (out / "particles_0000000000.vtp").string());
   ASSERT_EQ(frame.exit_code, 0) << frame.output;
   const auto j = nlohmann::json::parse(frame.output);
   const auto& data = j["point_data"];

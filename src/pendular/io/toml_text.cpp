@@ -55,10 +55,9 @@ std::string with_shortest_floats(std::string_view toml) {
     }
     if (c == '#') comment = true;
     // A value starts after '=', '[', ',' or a space; a key's digits follow a letter.
-    const bool starts = (std::isdigit(static_cast<unsigned char>(c)) != 0 || c == '-' ||
-                         c == '+') &&
-                        (k == 0 || std::string_view{" =[,\t"}.find(toml[k - 1]) !=
-                                       std::string_view::npos);
+    const bool starts =
+        (std::isdigit(static_cast<unsigned char>(c)) != 0 || c == '-' || c == '+') &&
+        (k == 0 || std::string_view{" =[,\t"}.find(toml[k - 1]) != std::string_view::npos);
     if (!starts) {
       out += c;
       ++k;
