@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -73,6 +74,36 @@ int run_run(const RunArgs& a) {
     bar.emplace("run", Clock::now());
     options.progress = [&bar](std::uint64_t done, std::uint64_t total, std::uint64_t first) {
       (*bar)(done, total, first);
+    };
+  }
+  if (!a.quiet) {
+    // LIGGGHTS' thermo lines on stdout; the bar (stderr, same terminal) is cleared first.
+    options.thermo = [&bar, header = true](const ThermoLine& line) mutable {
+      if (bar) std::cerr << "\r\033[2K" << std::flush;
+      if (header) {
+        std::cout << fmt::format("{:>12} {:>12} {:>9} {:>14} {:>9} {:>9} {:>9} {:>14} {:>10}\n",
+                                 "step", "time_s", "particles", "kinetic_J", "contacts", "bridges",
+                                 "wall_links", "liquid_m3", "steps/s");
+        header = false;
+      }
+      const FlowStatistics& s = line.statistics;
+      std::cout << fmt::format(
+                       "{:>12} {:>12.6g} {:>9} {:>14.6g} {:>9} {:>9} {:>9} {:>14.6g} {:>10}\n",
+                       line.step, line.time, line.particles,
+                       s.translational_energy + s.rotational_energy, s.contacts, s.bridges,
+                       s.wall_contacts + s.wall_bridges,
+                       s.film_liquid + s.bridge_liquid + s.wall_bridge_liquid,
+                       std::isnan(line.steps_per_second)
+                           ? std::string{"-"}
+                           : fmt::format("{:.4g}", line.steps_per_second))
+                << std::flush;
+    };
+    options.stage_started = [&bar](const StageSpec& stage, std::size_t inserted,
+                                   std::size_t deleted) {
+      if (bar) std::cerr << "\r\033[2K" << std::flush;
+      std::cout << fmt::format("stage '{}' from step {}: {} particles inserted, {} deleted\n",
+                               stage.name, stage.first_step, inserted, deleted)
+                << std::flush;
     };
   }
   interrupt_requested.store(false);

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "pendular/core/error.hpp"
@@ -319,6 +320,34 @@ TEST(Stages, OnlyTheLastStageMayBeLengthenedOnRestart) {
   const ScenarioSpec moved = load_scenario(file.path(), {"simulation.steps=2000"});
   EXPECT_EQ(spec.fingerprint, longer.fingerprint);
   EXPECT_NE(spec.fingerprint, moved.fingerprint);
+}
+
+// The console: a thermo line every output.thermo_interval (here 500 steps) from the start to
+// the end, the stage's start announced, in a run that has no terminal for its bar.
+TEST(Stages, TheConsoleShowsThermoLinesAndTheStagesStart) {
+  TempFile file("column.toml", column(lift_gate));
+  const auto r = testing::run_pendular(
+      "run " + testing::quoted(file.path()) + " --set 'output.directory=\"" +
+      (file.dir() / "out").string() + "\"' --set output.thermo_interval=0.002");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("step       time_s particles      kinetic_J  contacts   bridges"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("stage 'collapse' from step 3000: 0 particles inserted, 0 deleted"),
+            std::string::npos)
+      << r.output;
+  std::size_t lines = 0;
+  std::istringstream out(r.output);
+  for (std::string line; std::getline(out, line);) {
+    std::istringstream cells(line);
+    std::uint64_t step = 0;
+    if (cells >> step && step % 500 == 0) ++lines;
+  }
+  EXPECT_EQ(lines, 9000 / 500 + 1) << r.output;
+  const auto quiet = testing::run_pendular("run " + testing::quoted(file.path()) +
+                                           " --quiet --overwrite --set 'output.directory=\"" +
+                                           (file.dir() / "out").string() + "\"'");
+  EXPECT_EQ(quiet.output, "") << quiet.output;
 }
 
 std::string error_of(const std::string& stages) {

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <chrono>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -331,6 +332,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   std::uint64_t vtk_every = 0;
   std::uint64_t series_every = 0;
   std::uint64_t checkpoint_every = 0;
+  std::uint64_t thermo_every = 0;
   std::uint64_t output_origin = 0;
   const auto use_intervals_of = [&](std::size_t stages_begun) {
     OutputSpec o = spec.output;
@@ -339,10 +341,12 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
       o.vtk_interval = st.vtk_interval.value_or(o.vtk_interval);
       o.series_interval = st.series_interval.value_or(o.series_interval);
       o.checkpoint_interval = st.checkpoint_interval.value_or(o.checkpoint_interval);
+      o.thermo_interval = st.thermo_interval.value_or(o.thermo_interval);
     }
     vtk_every = steps_per(o.vtk_interval, dt);
     series_every = steps_per(o.series_interval, dt);
     checkpoint_every = steps_per(o.checkpoint_interval, dt);
+    thermo_every = steps_per(o.thermo_interval, dt);
     output_origin = stages_begun == 0 ? 0 : spec.stages[stages_begun - 1].first_step;
   };
   use_intervals_of(next_stage);
@@ -415,6 +419,26 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   if (sim.step_count() == 0)
     write_outputs(total == 0 ? OutputPoint::end_of_run : OutputPoint::regular);
   auto loop_time = Clock::duration::zero();
+  // The console's thermo lines: the state now, and the stepping rate since the last line.
+  std::uint64_t thermo_step = sim.step_count();
+  auto thermo_loop_time = loop_time;
+  const auto write_thermo = [&](bool end) {
+    const std::uint64_t step = sim.step_count();
+    const bool due = thermo_every > 0 && ((step - output_origin) % thermo_every == 0 || end);
+    if (!options.thermo || !due) return;
+    ThermoLine line;
+    line.step = step;
+    line.time = sim.time();
+    line.particles = sim.particles().size();
+    line.statistics = sim.statistics();
+    const double seconds = std::chrono::duration<double>(loop_time - thermo_loop_time).count();
+    line.steps_per_second = seconds > 0.0 ? static_cast<double>(step - thermo_step) / seconds
+                                          : std::numeric_limits<double>::quiet_NaN();
+    thermo_step = step;
+    thermo_loop_time = loop_time;
+    options.thermo(line);
+  };
+  write_thermo(true);  // the state the run starts from
   const auto stage_starts_now = [&] {
     return next_stage < spec.stages.size() &&
            sim.step_count() == spec.stages[next_stage].first_step;
@@ -438,6 +462,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
                   : stage_starts_now() ? OutputPoint::end_of_stage
                   : interrupted        ? OutputPoint::interrupted
                                        : OutputPoint::regular);
+    write_thermo(end || stage_starts_now());
     if (options.progress) options.progress(sim.step_count(), total, summary.first_step);
     if (interrupted && !end) {
       summary.interrupted = true;

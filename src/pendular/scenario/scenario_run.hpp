@@ -9,11 +9,21 @@
 #include <string>
 #include <vector>
 
+#include "pendular/engine/flow_simulation.hpp"
 #include "pendular/scenario/scenario_spec.hpp"
 
 namespace pendular {
 
 class ProcessGroup;
+
+/// One console line of a run (LIGGGHTS' thermo output), every output.thermo_interval.
+struct ThermoLine {
+  std::uint64_t step = 0;
+  double time = 0.0;  ///< s
+  std::size_t particles = 0;
+  FlowStatistics statistics;
+  double steps_per_second = 0.0;  ///< stepping rate since the previous line (NaN for the first)
+};
 
 struct RunOptions {
   bool restart = false;  ///< continue from OUTPUT/checkpoint.bin
@@ -26,6 +36,8 @@ struct RunOptions {
   /// Called as each [[stage]] begins, its changes made (particles inserted, deleted).
   std::function<void(const StageSpec& stage, std::size_t inserted, std::size_t deleted)>
       stage_started;
+  /// Called every output.thermo_interval (and at the start and end of the run).
+  std::function<void(const ThermoLine& line)> thermo;
   bool plot = true;  ///< plot the analysis at the end (gnuplot)
   /// The processes that share the work (a study's runs; nullptr: this one alone). One run is
   /// always one process's.

@@ -546,6 +546,7 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
   s.output.series_interval = out.real("series_interval", duration / 200.0, non_negative, "s");
   s.output.checkpoint_interval =
       out.real("checkpoint_interval", duration / 10.0, non_negative, "s");
+  s.output.thermo_interval = out.real("thermo_interval", duration / 10.0, non_negative, "s");
   s.output.progress = out.boolean("progress", true);
   out.finish();
 

@@ -67,6 +67,7 @@ struct OutputSpec {
   double vtk_interval = 0.0;         ///< s, 0: none
   double series_interval = 0.0;      ///< s, 0: none
   double checkpoint_interval = 0.0;  ///< s, 0: only at the end
+  double thermo_interval = 0.0;      ///< s between console lines (LIGGGHTS' thermo), 0: none
   bool progress = true;              ///< progress bar (on a terminal)
 };
 
@@ -108,6 +109,7 @@ struct StageSpec {
   std::optional<double> vtk_interval;  ///< s
   std::optional<double> series_interval;
   std::optional<double> checkpoint_interval;
+  std::optional<double> thermo_interval;
   // The set-up in effect during the stage (after its changes), for its checks.
   std::vector<Wall> walls;
   Vec3 effective_gravity;

@@ -274,6 +274,8 @@ void read_stages(const toml::table& root, const std::string& file, const Config&
         st.series_interval = o.real("series_interval", 0.0, non_negative, "s");
       if (o.has("checkpoint_interval"))
         st.checkpoint_interval = o.real("checkpoint_interval", 0.0, non_negative, "s");
+      if (o.has("thermo_interval"))
+        st.thermo_interval = o.real("thermo_interval", 0.0, non_negative, "s");
       o.finish();
     }
     r.finish();
