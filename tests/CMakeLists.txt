@@ -34,6 +34,7 @@ add_executable(pendular_tests
   test_stages.cpp
   test_materials.cpp
   test_toml_text.cpp
+  test_pour.cpp
   test_bridge_cache.cpp
   test_dry_contact_simd.cpp
   test_thread_buffers.cpp

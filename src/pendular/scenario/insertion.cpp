@@ -552,7 +552,8 @@ std::vector<InsertedSphere> insert_lattice(const InsertionRegion& region,
 std::vector<InsertedSphere> insert_random(const InsertionRegion& region,
                                           const RadiusDistribution& radii, std::size_t count,
                                           std::span<const InsertedSphere> existing,
-                                          std::uint64_t seed, std::size_t max_attempts_per_sphere) {
+                                          std::uint64_t seed, std::size_t max_attempts_per_sphere,
+                                          bool allow_fewer) {
   region.validate();
   radii.validate();
   if (max_attempts_per_sphere == 0)
@@ -617,6 +618,7 @@ std::vector<InsertedSphere> insert_random(const InsertionRegion& region,
       placed_volume += sphere_volume(r[i]);
       placed = true;
     }
+    if (!placed && allow_fewer) break;
     if (!placed) {
       const double v = region.volume();
       const std::string from_existing =

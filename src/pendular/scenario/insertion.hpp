@@ -98,14 +98,16 @@ std::vector<InsertedSphere> insert_lattice(const InsertionRegion& region,
 /// the order returned. Overlap tests use a uniform grid of cell size 2 * (largest new radius),
 /// O(1) per trial; existing spheres larger than that are tested one by one.
 /// Throws InputError when one sphere fails `max_attempts_per_sphere` trials: the message gives
-/// how many were placed and the volume fraction reached. Random addition jams near a volume
-/// fraction of 0.3-0.38; for denser packings use insert_lattice or a taller region and let the
-/// particles settle.
+/// how many were placed and the volume fraction reached; with `allow_fewer` the spheres placed
+/// until then are returned instead (a pour into a region that has filled up). Random addition jams
+/// near a volume fraction of 0.3-0.38; for denser packings use insert_lattice or a taller region
+/// and let the particles settle.
 std::vector<InsertedSphere> insert_random(const InsertionRegion& region,
                                           const RadiusDistribution& radii, std::size_t count,
                                           std::span<const InsertedSphere> existing,
                                           std::uint64_t seed,
-                                          std::size_t max_attempts_per_sphere = 1000);
+                                          std::size_t max_attempts_per_sphere = 1000,
+                                          bool allow_fewer = false);
 
 /// One sphere of a sphere file [m, m/s].
 struct SphereFileRow {

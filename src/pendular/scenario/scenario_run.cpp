@@ -19,6 +19,7 @@
 #include "pendular/io/plot_support.hpp"
 #include "pendular/io/vtk_output.hpp"
 #include "pendular/scenario/analysis_table.hpp"
+#include "pendular/scenario/pour.hpp"
 #include "pendular/scenario/run_guard.hpp"
 #include "pendular/scenario/scenario_setup.hpp"
 #include "pendular/scenario/stage_change.hpp"
@@ -356,6 +357,8 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   summary.threads = sim.settings().threads;
   summary.first_step = sim.step_count();
   const std::uint64_t total = spec.steps;
+  summary.pours.resize(spec.pours.size());
+  for (std::size_t k = 0; k < spec.pours.size(); ++k) summary.pours[k].name = spec.pours[k].name;
 
   // Always on: a blow-up stops the run before it writes a NaN frame or a wrong summary; the
   // tables keep every row written so far (all from states that passed).
@@ -419,6 +422,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   if (sim.step_count() == 0)
     write_outputs(total == 0 ? OutputPoint::end_of_run : OutputPoint::regular);
   auto loop_time = Clock::duration::zero();
+  double particle_steps = 0.0;
   // The console's thermo lines: the state now, and the stepping rate since the last line.
   std::uint64_t thermo_step = sim.step_count();
   auto thermo_loop_time = loop_time;
@@ -452,7 +456,19 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
       guard = guard_for(next_stage);
       if (options.stage_started) options.stage_started(stage, change.inserted, change.deleted);
     }
+    bool poured = false;
+    for (std::size_t k = 0; k < spec.pours.size(); ++k) {
+      const std::optional<std::uint64_t> batch = pour_batch_at(spec.pours[k], sim.step_count());
+      if (!batch) continue;
+      const PouredBatch b = pour_batch(spec, spec.pours[k], *batch, sim);
+      sim.add_particles(b.particles);
+      summary.pours[k].requested += b.requested;
+      summary.pours[k].inserted += b.particles.size();
+      poured = poured || !b.particles.empty();
+    }
+    if (poured) guard = guard_for(next_stage);  // the new particles' speeds
     const auto start = Clock::now();
+    particle_steps += static_cast<double>(sim.particles().size());
     sim.step();
     loop_time += Clock::now() - start;
     if (sim.step_count() % RunGuard::every == 0) check_state();
@@ -473,10 +489,10 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   summary.steps = sim.step_count() - summary.first_step;
   summary.wall_seconds = std::chrono::duration<double>(loop_time).count();
   summary.output_seconds = std::chrono::duration<double>(output_seconds).count();
+  // Stages and pours change the count: the rate counts each step's own particles.
+  summary.particles = sim.particles().size();
   summary.particle_steps_per_second =
-      summary.wall_seconds > 0.0 ? static_cast<double>(summary.steps) *
-                                       static_cast<double>(summary.particles) / summary.wall_seconds
-                                 : 0.0;
+      summary.wall_seconds > 0.0 ? particle_steps / summary.wall_seconds : 0.0;
   summary.neighbor_rebuilds = sim.neighbors().build_count();
   summary.dropped_states = sim.dropped_states();
   summary.run_peak_rss_bytes = high_water_resident_bytes();
@@ -510,6 +526,18 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
           ? static_cast<double>(summary.run_peak_rss_bytes) / static_cast<double>(summary.particles)
           : 0.0;
   j["interrupted"] = summary.interrupted;
+  if (!spec.pours.empty()) {
+    nlohmann::json pours = nlohmann::json::array();
+    for (const PourCount& c : summary.pours) {
+      pours.push_back({{"name", c.name}, {"requested", c.requested}, {"inserted", c.inserted}});
+      if (c.inserted < c.requested) {
+        summary.warnings.push_back(
+            fmt::format("{}: {} of the {} particles due were placed (the region had no more room)",
+                        c.name, c.inserted, c.requested));
+      }
+    }
+    j["pours"] = pours;  // by this run (a restart counts from its checkpoint)
+  }
   if (!spec.stages.empty()) {
     nlohmann::json stages = nlohmann::json::array();
     stages.push_back({{"name", "initial"},

@@ -44,6 +44,13 @@ struct RunOptions {
   const ProcessGroup* group = nullptr;
 };
 
+/// What a [[pour]] placed during this run (a restart counts from its checkpoint).
+struct PourCount {
+  std::string name;
+  std::size_t requested = 0;  ///< due at the pour's rate
+  std::size_t inserted = 0;   ///< placed (fewer where the region was full)
+};
+
 struct RunSummary {
   std::size_t particles = 0;
   std::uint64_t first_step = 0;  ///< step the run started from (0, or the checkpoint's)
@@ -63,6 +70,7 @@ struct RunSummary {
   std::filesystem::path directory;
   std::vector<AnalysisResult> results;  ///< the [analysis] results of a completed run
   std::vector<std::string> warnings;    ///< for the user (e.g. no gnuplot)
+  std::vector<PourCount> pours;
 };
 
 RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options);

@@ -32,12 +32,26 @@ double film_volume_of(const InsertionGroup& g, double radius) {
   return g.liquid_content * sphere_volume(radius);
 }
 
+/// The smallest radius the distribution can draw (m).
+double smallest_possible_radius(const RadiusDistribution& d) {
+  switch (d.kind) {
+    case RadiusDistribution::Kind::monodisperse:
+      return d.radius;
+    case RadiusDistribution::Kind::uniform:
+      return d.min_radius;
+    case RadiusDistribution::Kind::log_normal:
+      return d.min_radius > 0.0 ? d.min_radius : d.median_radius * std::exp(-4.0 * d.sigma);
+  }
+  return d.radius;
+}
+
 /// The group's spheres with their velocities and, from a sphere file with a liquid_content
 /// column, each particle's own liquid (else the group's).
 std::vector<InsertedSphere> spheres_of(const InsertionGroup& g,
                                        std::span<const InsertedSphere> existing,
                                        std::vector<Vec3>& velocities,
-                                       std::vector<std::optional<double>>& liquid) {
+                                       std::vector<std::optional<double>>& liquid,
+                                       bool allow_fewer = false) {
   velocities.clear();
   liquid.clear();
   std::vector<InsertedSphere> spheres;
@@ -58,7 +72,7 @@ std::vector<InsertedSphere> spheres_of(const InsertionGroup& g,
         break;
       }
       case InsertionGroup::Method::random:
-        spheres = insert_random(g.region, g.radii, g.count, existing, g.seed);
+        spheres = insert_random(g.region, g.radii, g.count, existing, g.seed, 1000, allow_fewer);
         break;
       case InsertionGroup::Method::chain:
       case InsertionGroup::Method::pair:
@@ -266,7 +280,8 @@ ParticleStore insert_particles(const ScenarioSpec& spec, std::vector<ParticleOri
 
 }  // namespace
 
-std::vector<ParticleInit> insert_into_run(const ScenarioSpec& spec, const ParticleStore& existing) {
+std::vector<ParticleInit> insert_into_run(const ScenarioSpec& spec, const ParticleStore& existing,
+                                          bool allow_fewer) {
   std::vector<InsertedSphere> placed;
   placed.reserve(existing.size());
   for (std::size_t k = 0; k < existing.size(); ++k)
@@ -278,7 +293,8 @@ std::vector<ParticleInit> insert_into_run(const ScenarioSpec& spec, const Partic
   std::vector<Vec3> velocities;
   std::vector<std::optional<double>> own_liquid;
   for (const InsertionGroup& g : spec.groups) {
-    const std::vector<InsertedSphere> spheres = spheres_of(g, placed, velocities, own_liquid);
+    const std::vector<InsertedSphere> spheres =
+        spheres_of(g, placed, velocities, own_liquid, allow_fewer);
     for (std::size_t k = 0; k < spheres.size(); ++k) {
       ParticleInit init;
       init.position = spheres[k].position;
@@ -315,7 +331,7 @@ FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force,
       }
     }
   }
-  if (particles.empty()) {
+  if (particles.empty() && spec.pours.empty()) {
     throw InputError(
         fmt::format("{}: error: the [[insert]] groups placed no particle", spec.source.string()));
   }
@@ -323,6 +339,8 @@ FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force,
   check_particles_as_inserted(spec, particles, origins);
   double max_radius = 0.0;
   for (const double r : particles.radius) max_radius = std::max(max_radius, r);
+  for (const PourSpec& pour : spec.pours)
+    max_radius = std::max(max_radius, pour.group.radii.max_possible_radius());
   if (traits_of(spec.models).gap_rebound) {
     for (std::size_t k = 0; k < particles.size(); ++k) {
       if (particles.liquid_volume[k] <= 0.0) {
@@ -342,7 +360,22 @@ FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force,
   settings.skin = spec.skin.value_or(0.2 * max_radius);
   settings.threads = scenario_threads(spec);
 
-  check_scenario_time_step(spec, particles, force || spec.allow_unsafe_time_step);
+  // The poured particles count too: one of each pour's smallest, with its speed and liquid.
+  if (spec.pours.empty()) {
+    check_scenario_time_step(spec, particles, force || spec.allow_unsafe_time_step);
+  } else {
+    ParticleStore probe = particles;
+    for (const PourSpec& pour : spec.pours) {
+      ParticleInit init;
+      init.radius = smallest_possible_radius(pour.group.radii);
+      init.velocity = pour.group.velocity;
+      init.material = pour.group.material;
+      init.density = spec.materials.at(pour.group.material).solid.density;
+      init.liquid_volume = film_volume_of(pour.group, init.radius);
+      probe.add(init);
+    }
+    check_scenario_time_step(spec, probe, force || spec.allow_unsafe_time_step);
+  }
 
   FlowSimulation sim(std::move(particles), std::move(materials), make_contact_law(spec.models),
                      make_pair_model(spec.models), spec.walls, settings);

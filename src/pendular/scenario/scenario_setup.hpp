@@ -36,8 +36,10 @@ void check_scenario_time_step(const ScenarioSpec& spec, const ParticleStore& par
 /// The particles of `spec.groups` inserted into a run that holds `existing` (a stage's
 /// [[stage.insert]]): ids follow existing's, random groups avoid the existing spheres, and
 /// every new particle is checked as at set-up (inside the domain, clear of the others and of
-/// the walls). Throws InputError naming the particle and its group.
-std::vector<ParticleInit> insert_into_run(const ScenarioSpec& spec, const ParticleStore& existing);
+/// the walls). Throws InputError naming the particle and its group. With `allow_fewer` a random
+/// group that finds no more room places what it could.
+std::vector<ParticleInit> insert_into_run(const ScenarioSpec& spec, const ParticleStore& existing,
+                                          bool allow_fewer = false);
 
 /// Threads the scenario runs on: simulation.threads, or all cores for 0.
 int scenario_threads(const ScenarioSpec& spec);

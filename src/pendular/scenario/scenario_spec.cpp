@@ -17,6 +17,7 @@
 #include "pendular/io/toml_reader.hpp"
 #include "pendular/io/toml_text.hpp"
 #include "pendular/liquid/film.hpp"
+#include "pendular/scenario/pour.hpp"
 #include "pendular/scenario/scenario_tables.hpp"
 #include "pendular/scenario/stage_spec.hpp"
 
@@ -535,8 +536,10 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
       r.finish();
     }
   }
-  if (s.groups.empty()) top.fail("insert", "a scenario needs at least one [[insert]] group");
   read_stages(root, name, models, s);
+  read_pours(root, name, s);
+  if (s.groups.empty() && s.pours.empty())
+    top.fail("insert", "a scenario needs at least one [[insert]] group or [[pour]]");
   const double duration = static_cast<double>(s.steps) * s.time_step;
   TomlTableReader out(root.get_as<toml::table>("output"), name, "output");
   s.output.directory = out.text("directory", s.name + "-output");
@@ -566,16 +569,17 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
   } else if (root.contains("study")) {
     top.fail("study", "expected a [study] table");
   }
-  const std::vector<std::string> known{
-      "name",  "domain", "particles", "simulation", "output", "wall",     "insert",       "contact",
-      "model", "liquid", "analysis",  "study",      "stage",  "material", "material_pair"};
+  const std::vector<std::string> known{"name",   "domain",   "particles",     "simulation",
+                                       "output", "wall",     "insert",        "contact",
+                                       "model",  "liquid",   "analysis",      "study",
+                                       "stage",  "material", "material_pair", "pour"};
   for (const auto& [k, node] : root) {
     if (std::find(known.begin(), known.end(), k.str()) != known.end()) continue;
     throw InputError(fmt::format(
         "{}:{}:{}: error: key '{}': unknown key; a scenario has the tables {}", name,
         node.source().begin.line, node.source().begin.column, printable(k.str()),
         "domain, particles, contact, model, liquid, simulation, output, [[wall]], [[insert]], "
-        "[[stage]], [[material]], [[material_pair]], analysis, study"));
+        "[[stage]], [[material]], [[material_pair]], [[pour]], analysis, study"));
   }
 
   std::ostringstream effective;

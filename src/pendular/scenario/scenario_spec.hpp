@@ -84,6 +84,21 @@ struct StudySpec {
   std::string where;     ///< file:line:col of the key, for messages
 };
 
+/// A [[pour]] table (docs/scenarios.md "Pouring"): particles inserted during the run at random
+/// places of a region, `rate` per second in batches every `every` steps from `first_step` to
+/// `end_step`, each batch clear of every particle there (as LIGGGHTS' fix pour).
+struct PourSpec {
+  InsertionGroup group;  ///< region, radii, velocity, liquid, material and seed (random)
+  double rate = 0.0;     ///< particles per second
+  std::uint64_t first_step = 0;
+  std::uint64_t end_step = 0;  ///< no batch at or after it
+  std::uint64_t every = 1;     ///< steps between batches
+  std::string name;            ///< "pour[k]"
+
+  /// Particles of batch k: the whole number due by its end, less those due before.
+  [[nodiscard]] std::size_t batch_size(std::uint64_t k, double time_step) const noexcept;
+};
+
 /// A [[stage]] table (docs/scenarios.md "Stages"): after the scenario's own
 /// simulation.duration each stage runs for its own, with what changes at its start; everything
 /// else (bridges, histories, films, wall links) carries over untouched.
@@ -141,6 +156,7 @@ struct ScenarioSpec {
   bool allow_unconfined_fall = false;  ///< run with gravity at a closed face no wall covers
   std::vector<Wall> walls;
   std::vector<InsertionGroup> groups;
+  std::vector<PourSpec> pours;
   OutputSpec output;
   std::shared_ptr<const ScenarioAnalysis> analysis;  ///< null without an [analysis] table
   double analysis_interval = 0.0;                    ///< s between analysis samples
