@@ -35,6 +35,7 @@ add_executable(pendular_tests
   test_materials.cpp
   test_toml_text.cpp
   test_pour.cpp
+  test_wall_motion.cpp
   test_bridge_cache.cpp
   test_dry_contact_simd.cpp
   test_thread_buffers.cpp

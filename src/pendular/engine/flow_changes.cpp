@@ -16,6 +16,7 @@ void FlowSimulation::add_wall(const Wall& wall) {
   wall_materials_.push_back(wall_materials_of(wall));
   wall_states_.emplace_back();
   wall_film_taken_.push_back(0.0);
+  place_walls();
 }
 
 void FlowSimulation::remove_wall(std::size_t index) {
@@ -40,10 +41,12 @@ void FlowSimulation::remove_wall(std::size_t index) {
   wall_materials_.erase(wall_materials_.begin() + at);
   wall_states_.erase(wall_states_.begin() + at);
   wall_film_taken_.erase(wall_film_taken_.begin() + at);
+  place_walls();
 }
 
 void FlowSimulation::change_wall_motion(std::size_t index, const WallMotion& motion, double since) {
-  change_motion(walls_.at(index).shape, motion, since);
+  change_motion(walls_.at(index), motion, since);
+  place_walls();
 }
 
 void FlowSimulation::set_models(AnyContactLaw law, AnyPairModel model) {

@@ -442,6 +442,7 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
   removed_liquid_ = removed_liquid;
   time_ = time;
   step_count_ = steps;
+  place_walls();  // where the walls are at the checkpoint's time
   reach_ = reach;
   dropped_states_ = dropped;
   return tag;

@@ -73,6 +73,11 @@ double FlowSimulation::compute_reach() const {
   return std::visit([&](const auto& m) { return m.reach(max_radius, max_film); }, model_);
 }
 
+void FlowSimulation::place_walls() {
+  walls_now_.resize(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) walls_now_[w] = shape_at(walls_[w], time_);
+}
+
 void FlowSimulation::rebuild() {
   // Films change as bridges form and rupture; the reach follows them.
   reach_ = compute_reach();
@@ -171,8 +176,8 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
     // Beyond the reach no link can exist (one that did ends in end_wall_links): no lookup, and
     // for most particles not even the full contact geometry.
     const double reach = wet_link ? wall_reach(model, p.radius[k], liquid) : 0.0;
-    if (wall_gap_lower_bound(walls_[w].shape, p.position[k], p.radius[k], time_) >= reach) continue;
-    const auto contact = wall_contact(walls_[w].shape, p.position[k], p.radius[k], time_);
+    if (wall_gap_lower_bound(walls_now_[w], p.position[k], p.radius[k], 0.0) >= reach) continue;
+    const auto contact = wall_contact(walls_now_[w], p.position[k], p.radius[k], 0.0);
     if (!contact) continue;  // on a cylinder's axis: a link there ends (end_wall_links)
     if (contact->gap >= reach) continue;
     const PairMaterial& m = wall_materials_[w][p.material[k]];
@@ -229,14 +234,14 @@ void FlowSimulation::update_wall_screens() {
   const double reach_per_radius =
       std::visit([](const auto& m) { return m.wall_reach_per_radius(); }, model_);
   if (reach_per_radius < 0.0) return;
-  for (const Wall& w : walls_) {
-    const auto* plane = std::get_if<PlaneWall>(&w.shape);
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const auto* plane = std::get_if<PlaneWall>(&walls_now_[w]);
     if (plane == nullptr || plane->hole_radius > 0.0) {
       wall_screens_.clear();
       return;
     }
     wall_screens_.push_back(
-        {plane_point_at(*plane, time_), plane->normal, w.wettable ? reach_per_radius : 0.0});
+        {plane_point_at(*plane, 0.0), plane->normal, walls_[w].wettable ? reach_per_radius : 0.0});
   }
 }
 
@@ -315,6 +320,7 @@ void FlowSimulation::compute_forces(bool closing_kick) {
   const std::size_t finish_blocks = (p.size() + finish_block - 1) / finish_block;
   wall_taken_change_.assign(walls_.empty() ? 0 : finish_blocks * walls_.size(), 0.0);
   wall_jumps_.resize(static_cast<std::size_t>(settings_.threads));
+  place_walls();
   update_wall_screens();
   std::visit(
       [&](const auto& model, const auto& law) {
@@ -418,7 +424,7 @@ double FlowSimulation::stored_elastic_energy_bound() const {
   }
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     for (std::size_t k = 0; k < p.size(); ++k) {
-      const auto contact = wall_contact(walls_[w].shape, p.position[k], p.radius[k], time_);
+      const auto contact = wall_contact(walls_now_[w], p.position[k], p.radius[k], 0.0);
       if (!contact || contact->gap >= 0.0) continue;
       const PairGeometry g =
           wall_pair_geometry(contact->normal, contact->gap, p.radius[k], p.mass[k]);

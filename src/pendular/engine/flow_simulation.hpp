@@ -139,6 +139,8 @@ class FlowSimulation {
     WallContactState state;
   };
   void rebuild();
+  /// walls_now_ at the time time_.
+  void place_walls();
   /// The wall's pair properties against each particle material.
   [[nodiscard]] std::vector<PairMaterial> wall_materials_of(const Wall& wall) const;
   void start_force_evaluation(std::size_t k) noexcept;
@@ -177,6 +179,9 @@ class FlowSimulation {
   AnyContactLaw law_;
   AnyPairModel model_;
   std::vector<Wall> walls_;
+  /// Each wall's shape at this force evaluation's time, evaluated at local time 0
+  /// (walls/wall.hpp shape_at): one profile evaluation per wall and step, not per particle.
+  std::vector<WallShape> walls_now_;
   std::vector<std::vector<PairMaterial>> wall_materials_;  ///< [wall][particle material]
   std::vector<std::unordered_map<ParticleId, WallContactState>> wall_states_;
   FlowSettings settings_;

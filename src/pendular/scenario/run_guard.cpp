@@ -14,21 +14,7 @@
 
 namespace pendular {
 
-namespace {
-
-double surface_speed(const Wall& wall, double lever) {
-  return std::visit(
-      [lever](const auto& w) {
-        if constexpr (std::is_same_v<std::decay_t<decltype(w)>, CylinderWall>) {
-          return norm(w.velocity) + std::abs(w.angular_velocity) * std::max(w.radius, lever);
-        } else {
-          return norm(w.velocity) + norm(w.angular_velocity) * lever;
-        }
-      },
-      wall.shape);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 double speed_bound(const ScenarioSpec& spec, const FlowSimulation& sim) {
   const ParticleStore& p = sim.particles();
@@ -51,7 +37,7 @@ double speed_bound(const ScenarioSpec& spec, const FlowSimulation& sim) {
   const double elastic =
       p.empty() ? 0.0 : std::sqrt(2.0 * sim.stored_elastic_energy_bound() / lightest);
   double walls = 0.0;
-  for (const Wall& w : spec.walls) walls = std::max(walls, surface_speed(w, diagonal));
+  for (const Wall& w : spec.walls) walls = std::max(walls, largest_surface_speed(w, diagonal));
   const double g = norm(spec.gravity);
   // Free fall for the rest of the run bounds the speed gravity gives; where the domain is closed
   // along gravity the fall through its extent bounds it too.

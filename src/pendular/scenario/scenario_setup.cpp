@@ -186,13 +186,9 @@ ScenarioTimeStep scenario_time_step_of(const ScenarioSpec& spec, const ParticleS
   const std::size_t smallest = *found;
   double speed = std::sqrt(2.0 * norm(spec.gravity) * norm(spec.domain.length()));
   for (std::size_t k = 0; k < p.size(); ++k) speed = std::max(speed, norm(p.velocity[k]));
-  for (const Wall& w : spec.walls) {
-    if (const auto* c = std::get_if<CylinderWall>(&w.shape)) {
-      speed = std::max(speed, std::abs(c->angular_velocity) * c->radius + norm(c->velocity));
-    } else {
-      speed = std::max(speed, norm(std::get<PlaneWall>(w.shape).velocity));
-    }
-  }
+  // A plane's surface spin does not count here (the lever is the contact's, unknown); a
+  // cylinder's rim does.
+  for (const Wall& w : spec.walls) speed = std::max(speed, largest_surface_speed(w, 0.0));
   CollisionSpec pair;
   pair.striker.radius = pair.target.radius = p.radius[smallest];
   pair.striker.material = pair.target.material = solid.solid;

@@ -282,6 +282,57 @@ InsertionGroup read_group(TomlTableReader& r, const std::filesystem::path& base,
   return g;
 }
 
+namespace {
+
+/// A [[wall]]'s velocity_table = [[t, vx, vy, vz], ...] or oscillation_amplitude (with
+/// oscillation_frequency and oscillation_phase); null for neither.
+std::shared_ptr<const TranslationProfile> read_translation(TomlTableReader& r) {
+  const bool table = r.has("velocity_table");
+  const bool oscillation = r.has("oscillation_amplitude") || r.has("oscillation_frequency");
+  if (!table && !oscillation) return nullptr;
+  if (table && oscillation)
+    r.fail("velocity_table", "given with an oscillation", "one of velocity_table, oscillation");
+  auto profile = std::make_shared<TranslationProfile>();
+  if (oscillation) {
+    profile->kind = TranslationProfile::Kind::oscillation;
+    profile->amplitude = r.vec3("oscillation_amplitude", std::nullopt, "m");
+    profile->frequency =
+        r.real("oscillation_frequency", std::nullopt, {0.0, 1e7, false, true}, "Hz");
+    profile->phase = r.real("oscillation_phase", 0.0, any_real, "rad");
+    return profile;
+  }
+  const toml::node* node = r.take("velocity_table");
+  const auto* rows = node->as_array();
+  const auto bad = [&](const std::string& what) {
+    r.fail("velocity_table", what, "rows [t, vx, vy, vz] (s, m/s) with t increasing");
+  };
+  if (rows == nullptr || rows->empty()) bad("expected an array of rows");
+  for (const toml::node& row : *rows) {
+    const auto* cells = row.as_array();
+    if (cells == nullptr || cells->size() != 4) bad("a row is not four numbers");
+    std::array<double, 4> v{};
+    for (std::size_t c = 0; c < 4; ++c) {
+      const toml::node& cell = *cells->get(c);
+      if (const auto* f = cell.as_floating_point()) {
+        v[c] = f->get();
+      } else if (const auto* i = cell.as_integer()) {
+        v[c] = static_cast<double>(i->get());
+      } else {
+        bad("a cell is not a number");
+      }
+      if (!std::isfinite(v[c])) bad("a cell is not a finite number");
+    }
+    if (!profile->times.empty() && !(v[0] > profile->times.back()))
+      bad(fmt::format("the times do not increase ({} after {})", v[0], profile->times.back()));
+    if (v[0] < 0.0) bad(fmt::format("a time is negative ({})", v[0]));
+    profile->times.push_back(v[0]);
+    profile->velocities.push_back({v[1], v[2], v[3]});
+  }
+  return profile;
+}
+
+}  // namespace
+
 Wall read_wall(TomlTableReader& r, std::size_t index, const ScenarioSpec& s) {
   Wall w;
   w.name = r.text("name", fmt::format("wall[{}]", index));
@@ -308,6 +359,11 @@ Wall read_wall(TomlTableReader& r, std::size_t index, const ScenarioSpec& s) {
     c.angular_velocity = r.real("angular_velocity", 0.0, any_real, "rad/s");
     c.velocity = r.vec3("velocity", Vec3{}, "m/s");
     w.shape = c;
+  }
+  w.translation = read_translation(r);
+  if (w.translation && r.has("velocity")) {
+    r.fail("velocity", "given with a velocity_table or an oscillation, which move the wall",
+           "one of them");
   }
   w.material.density = s.material.density;
   w.material.youngs_modulus =

@@ -181,7 +181,7 @@ void read_stages(const toml::table& root, const std::string& file, const Config&
       }
       const WallMotion motion = read_motion(mr, walls[w]);
       mr.finish();
-      change_motion(walls[w].shape, motion, since);
+      change_motion(walls[w], motion, since);
       st.motions.push_back({name, motion});
     }
     const std::vector<const toml::table*> added = tables_of(r, "wall");
@@ -194,8 +194,17 @@ void read_stages(const toml::table& root, const std::string& file, const Config&
         wr.fail("name", fmt::format("a wall named '{}' is already there", wall.name),
                 "a name no other wall has");
       }
-      // A wall's motion counts from t = 0: one added later starts where it is given.
-      if (auto* plane = std::get_if<PlaneWall>(&wall.shape)) {
+      // A wall's motion counts from t = 0: one added later starts where it is given (a
+      // translation profile keeps the run's clock).
+      if (wall.translation) {
+        const Vec3 d = wall.translation->displacement(since);
+        if (auto* plane = std::get_if<PlaneWall>(&wall.shape)) {
+          plane->point -= d;
+          plane->hole_center -= d;
+        } else {
+          std::get<CylinderWall>(wall.shape).axis_point -= d;
+        }
+      } else if (auto* plane = std::get_if<PlaneWall>(&wall.shape)) {
         plane->point -= plane->velocity * since;
         plane->hole_center -= plane->velocity * since;
       } else {

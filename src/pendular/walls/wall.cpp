@@ -1,6 +1,10 @@
 #include "pendular/walls/wall.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <type_traits>
+
+#include "pendular/core/constants.hpp"
 
 namespace pendular {
 
@@ -63,25 +67,111 @@ std::optional<WallContactGeometry> cylinder_contact(const CylinderWall& w, const
 
 }  // namespace
 
-void change_motion(WallShape& wall, const WallMotion& motion, double since) noexcept {
-  // A point p(t) = p0 + v t continues as p0' + v' t with p0' = p0 + (v - v') since.
-  if (auto* plane = std::get_if<PlaneWall>(&wall)) {
+Vec3 TranslationProfile::displacement(double t) const noexcept {
+  if (kind == Kind::oscillation) {
+    const double omega = 2.0 * pi * frequency;
+    return amplitude * (std::sin(omega * t + phase) - std::sin(phase));
+  }
+  // The integral of the piecewise-linear velocity from 0 to t (trapezoids; constant outside).
+  const auto integral_to = [&](double u) {
+    Vec3 x;
+    double t0 = 0.0;
+    Vec3 v0 = velocity(0.0);
+    for (std::size_t k = 0; k < times.size() && times[k] < u; ++k) {
+      if (times[k] <= t0) continue;
+      x += (v0 + velocities[k]) * (0.5 * (times[k] - t0));
+      t0 = times[k];
+      v0 = velocities[k];
+    }
+    return x + (v0 + velocity(u)) * (0.5 * (u - t0));
+  };
+  return integral_to(t);
+}
+
+Vec3 TranslationProfile::velocity(double t) const noexcept {
+  if (kind == Kind::oscillation) {
+    const double omega = 2.0 * pi * frequency;
+    return amplitude * (omega * std::cos(omega * t + phase));
+  }
+  if (times.empty()) return {};
+  if (t <= times.front()) return velocities.front();
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    if (t <= times[k]) {
+      const double f = (t - times[k - 1]) / (times[k] - times[k - 1]);
+      return velocities[k - 1] + (velocities[k] - velocities[k - 1]) * f;
+    }
+  }
+  return velocities.back();
+}
+
+double TranslationProfile::max_speed() const noexcept {
+  if (kind == Kind::oscillation) return norm(amplitude) * 2.0 * pi * frequency;
+  double fastest = 0.0;
+  for (const Vec3& v : velocities) fastest = std::max(fastest, norm(v));  // linear in between
+  return fastest;
+}
+
+void change_motion(Wall& w, const WallMotion& motion, double since) noexcept {
+  // A point p(t) = p0 + d(t) continues as p0' + v' t with p0' = p0 + d(since) - v' since.
+  const auto moved_by = [&](const Vec3& velocity) {
+    return w.translation ? w.translation->displacement(since) : velocity * since;
+  };
+  if (auto* plane = std::get_if<PlaneWall>(&w.shape)) {
     if (motion.velocity) {
-      const Vec3 shift = (plane->velocity - *motion.velocity) * since;
+      const Vec3 shift = moved_by(plane->velocity) - *motion.velocity * since;
       plane->point += shift;
       plane->hole_center += shift;
       plane->velocity = *motion.velocity;
+      w.translation = nullptr;
     }
     if (motion.plane_spin) plane->angular_velocity = *motion.plane_spin;
     return;
   }
-  auto* cylinder = std::get_if<CylinderWall>(&wall);
+  auto* cylinder = std::get_if<CylinderWall>(&w.shape);
   if (cylinder == nullptr) return;
   if (motion.velocity) {
-    cylinder->axis_point += (cylinder->velocity - *motion.velocity) * since;
+    cylinder->axis_point += moved_by(cylinder->velocity) - *motion.velocity * since;
     cylinder->velocity = *motion.velocity;
+    w.translation = nullptr;
   }
   if (motion.cylinder_spin) cylinder->angular_velocity = *motion.cylinder_spin;
+}
+
+WallShape shape_at(const Wall& wall, double t) noexcept {
+  WallShape now = wall.shape;
+  if (auto* plane = std::get_if<PlaneWall>(&now)) {
+    if (wall.translation) {
+      const Vec3 d = wall.translation->displacement(t);
+      plane->point += d;
+      plane->hole_center += d;
+      plane->velocity = wall.translation->velocity(t);
+    } else {
+      plane->point = plane->point + plane->velocity * t;
+      plane->hole_center = plane->hole_center + plane->velocity * t;
+    }
+  } else if (auto* cylinder = std::get_if<CylinderWall>(&now)) {
+    if (wall.translation) {
+      cylinder->axis_point += wall.translation->displacement(t);
+      cylinder->velocity = wall.translation->velocity(t);
+    } else {
+      cylinder->axis_point = cylinder->axis_point + cylinder->velocity * t;
+    }
+  }
+  return now;
+}
+
+double largest_surface_speed(const Wall& wall, double lever) noexcept {
+  return std::visit(
+      [&](const auto& w) {
+        const double translation =
+            wall.translation ? wall.translation->max_speed() : norm(w.velocity);
+        if constexpr (std::is_same_v<std::decay_t<decltype(w)>, CylinderWall>) {
+          return translation + std::abs(w.angular_velocity) * std::max(w.radius, lever);
+        } else {
+          return translation + norm(w.angular_velocity) * lever;
+        }
+      },
+      wall.shape);
 }
 
 std::optional<WallContactGeometry> wall_contact(const WallShape& wall, const Vec3& x, double r,

@@ -7,9 +7,11 @@
 // touched on either face, and a particle over the hole touches the nearest point of the rim.
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "pendular/contact/material.hpp"
 #include "pendular/core/vec3.hpp"
@@ -40,9 +42,31 @@ struct CylinderWall {
 
 using WallShape = std::variant<PlaneWall, CylinderWall>;
 
+/// A translation that varies in time, in place of a wall's constant `velocity` (LIGGGHTS'
+/// `fix move`): a piecewise-linear velocity through (time, velocity) points, constant before
+/// the first and after the last (a ramp, a stop, a reversal), or a sinusoidal oscillation about
+/// the wall's given position (a vibrated floor, a shaker).
+struct TranslationProfile {
+  enum class Kind { table, oscillation };
+  Kind kind = Kind::table;
+  std::vector<double> times;     ///< s, increasing (table)
+  std::vector<Vec3> velocities;  ///< m/s at `times` (table)
+  Vec3 amplitude;                ///< m (oscillation): x(t) = A sin(2 pi f t + phi) - A sin(phi)
+  double frequency = 0.0;        ///< Hz
+  double phase = 0.0;            ///< rad
+
+  /// Displacement from the given position at time t (m); zero at t = 0.
+  [[nodiscard]] Vec3 displacement(double t) const noexcept;
+  [[nodiscard]] Vec3 velocity(double t) const noexcept;
+  /// The largest speed it reaches (m/s), for the time-step check and the run's guard.
+  [[nodiscard]] double max_speed() const noexcept;
+};
+
 struct Wall {
   std::string name;  ///< for messages and outputs: "wall[0]" or the user's name
   WallShape shape;
+  /// Set: the wall translates by it (its shape's `velocity` is zero); null: at `velocity`.
+  std::shared_ptr<const TranslationProfile> translation;
   Material material;         ///< the wall's solid (E, nu; density unused)
   double restitution = 0.5;  ///< dry restitution against the particles
   double friction = 0.0;
@@ -63,8 +87,17 @@ struct WallMotion {
 };
 
 /// Gives the wall `motion` from time `since` (s) on. The wall's points are re-based so that
-/// its position is continuous at `since`: x(t) = x(since) + v_new (t - since).
-void change_motion(WallShape& wall, const WallMotion& motion, double since) noexcept;
+/// its position is continuous at `since`: x(t) = x(since) + v_new (t - since); a new velocity
+/// ends a translation profile.
+void change_motion(Wall& wall, const WallMotion& motion, double since) noexcept;
+
+/// The wall's shape at time t as a shape to evaluate at time 0: its points where they are at t,
+/// its velocity the one at t. For a wall at constant velocity the points are computed exactly
+/// as the functions below compute them at t, so either way gives the same bits.
+WallShape shape_at(const Wall& wall, double t) noexcept;
+
+/// The fastest its surface moves (m/s) within `lever` of its axis or point.
+double largest_surface_speed(const Wall& wall, double lever) noexcept;
 
 /// Where a particle meets a wall at time t.
 struct WallContactGeometry {
