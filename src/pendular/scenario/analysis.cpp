@@ -4,7 +4,9 @@
 
 #include "pendular/io/toml_reader.hpp"
 #include "pendular/scenario/analysis_discharge.hpp"
+#include "pendular/scenario/analysis_flux.hpp"
 #include "pendular/scenario/analysis_kinds.hpp"
+#include "pendular/scenario/analysis_profile.hpp"
 #include "pendular/scenario/analysis_repose_angle.hpp"
 #include "pendular/scenario/analysis_runout.hpp"
 
@@ -25,6 +27,8 @@ const std::vector<AnalysisKind>& registry() {
       {"discharge", read_discharge},
       {"repose_angle", read_repose_angle},
       {"runout", read_runout},
+      {"profile", read_profile},
+      {"flux", read_flux},
   };
   return kinds;
 }

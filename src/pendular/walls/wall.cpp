@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 
 #include "pendular/core/constants.hpp"
 
@@ -161,17 +160,14 @@ WallShape shape_at(const Wall& wall, double t) noexcept {
 }
 
 double largest_surface_speed(const Wall& wall, double lever) noexcept {
-  return std::visit(
-      [&](const auto& w) {
-        const double translation =
-            wall.translation ? wall.translation->max_speed() : norm(w.velocity);
-        if constexpr (std::is_same_v<std::decay_t<decltype(w)>, CylinderWall>) {
-          return translation + std::abs(w.angular_velocity) * std::max(w.radius, lever);
-        } else {
-          return translation + norm(w.angular_velocity) * lever;
-        }
-      },
-      wall.shape);
+  if (const auto* c = std::get_if<CylinderWall>(&wall.shape)) {
+    const double translation = wall.translation ? wall.translation->max_speed() : norm(c->velocity);
+    return translation + std::abs(c->angular_velocity) * std::max(c->radius, lever);
+  }
+  const auto* p = std::get_if<PlaneWall>(&wall.shape);
+  if (p == nullptr) return 0.0;
+  const double translation = wall.translation ? wall.translation->max_speed() : norm(p->velocity);
+  return translation + norm(p->angular_velocity) * lever;
 }
 
 std::optional<WallContactGeometry> wall_contact(const WallShape& wall, const Vec3& x, double r,
