@@ -68,7 +68,7 @@ pendular_room_library(pendular_neighbor
   PUBLIC pendular_force OpenMP::OpenMP_CXX)
 
 pendular_room_library(pendular_walls
-  SOURCES pendular/walls/wall.cpp
+  SOURCES pendular/walls/wall.cpp pendular/walls/wall_surface.cpp
   PUBLIC pendular_contact)
 
 pendular_room_library(pendular_integrate

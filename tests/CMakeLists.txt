@@ -37,6 +37,7 @@ add_executable(pendular_tests
   test_pour.cpp
   test_wall_motion.cpp
   test_profile_flux.cpp
+  test_wall_surface.cpp
   test_bridge_cache.cpp
   test_dry_contact_simd.cpp
   test_thread_buffers.cpp

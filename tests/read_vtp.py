@@ -2,7 +2,8 @@
 """Reads a .vtp (VTK XML PolyData) or a .pvd (ParaView collection) and prints what it holds as
 JSON, so that tests/test_vtk_output.cpp can compare it with what pendular wrote.
 
-usage: read_vtp.py FILE.vtp        {"readers", "points", "point_data", "verts", "lines", "cell_data"}
+usage: read_vtp.py FILE.vtp        {"readers", "points", "point_data", "verts", "lines", "polys",
+                                    "cell_data"}
        read_vtp.py --pvd FILE.pvd  {"entries": [[time, file], ...]}
 
 A .vtp is decoded by a strict reader written here from the VTK file-format documentation (the
@@ -86,11 +87,12 @@ class StrictReader:
         p = self.piece
         n = int(p.get("NumberOfPoints"))
         counts = {s: int(p.get(f"NumberOf{s}", "0")) for s in ("Verts", "Lines", "Strips", "Polys")}
-        check(counts["Strips"] == 0 and counts["Polys"] == 0, "strips or polys are not expected")
+        check(counts["Strips"] == 0, "strips are not expected")
         points = p.find("Points")
         check(points is not None and len(points.findall("DataArray")) == 1, "expected one Points array")
         out = {"points": self.array(points.find("DataArray"), n, 3)}
-        for section, tuples in (("PointData", n), ("CellData", counts["Verts"] + counts["Lines"])):
+        cells = counts["Verts"] + counts["Lines"] + counts["Polys"]
+        for section, tuples in (("PointData", n), ("CellData", cells)):
             element = p.find(section)
             data = {}
             for a in [] if element is None else element.findall("DataArray"):
@@ -102,8 +104,9 @@ class StrictReader:
             out[section] = data
         out["verts"] = self.cells("Verts", counts["Verts"], n)
         out["lines"] = self.cells("Lines", counts["Lines"], n)
+        out["polys"] = self.cells("Polys", counts["Polys"], n)
         return {"points": out["points"], "point_data": out["PointData"], "verts": out["verts"],
-                "lines": out["lines"], "cell_data": out["CellData"]}
+                "lines": out["lines"], "polys": out["polys"], "cell_data": out["CellData"]}
 
 
 def read_with_vtk(path):
@@ -144,6 +147,7 @@ def read_with_vtk(path):
         "point_data": data(pd.GetPointData(), n),
         "verts": cells(pd.GetVerts()),
         "lines": cells(pd.GetLines()),
+        "polys": cells(pd.GetPolys()),
         "cell_data": data(pd.GetCellData(), pd.GetNumberOfCells()),
     }
 

@@ -188,6 +188,16 @@ TEST(Materials, FramesCarryTheMaterialForceAndTorque) {
   EXPECT_GT(std::abs(force[0][0].get<double>()), 0.0);
   EXPECT_NEAR(force[0][0].get<double>() + force[1][0].get<double>(), 0.0,
               1e-9 * std::abs(force[0][0].get<double>()));
+  // The contact line with its force split: a dry pair has only the solid contact, whose
+  // elastic part is the normal_force and whose total magnitude the particles feel.
+  const auto& cells = j["cell_data"];
+  ASSERT_EQ(j["lines"].size(), 1U);
+  const std::size_t line = 2;  // after the two vertex cells
+  EXPECT_GT(cells["contact_force"][line].get<double>(), 0.0);
+  EXPECT_GT(cells["normal_force"][line].get<double>(), 0.0);
+  EXPECT_EQ(cells["viscous_force"][line].get<double>(), 0.0);
+  EXPECT_EQ(cells["capillary_force"][line].get<double>(), 0.0);
+  EXPECT_EQ(cells["tangential_force"][line].get<double>(), 0.0);  // head-on
 }
 
 std::string error_of(const std::string& extra, const std::vector<std::string>& set = {}) {

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -348,6 +350,45 @@ TEST(Stages, TheConsoleShowsThermoLinesAndTheStagesStart) {
                                            " --quiet --overwrite --set 'output.directory=\"" +
                                            (file.dir() / "out").string() + "\"'");
   EXPECT_EQ(quiet.output, "") << quiet.output;
+}
+
+// output.fields picks what the frames hold; by default the walls go beside them, as they are at
+// each frame (the gate gone after the stage's start).
+TEST(Stages, FramesHoldTheFieldsAskedForAndTheWallsAsTheyAre) {
+  TempFile file("column.toml", column(lift_gate));
+  const auto out = file.dir() / "out";
+  const auto all = testing::run_pendular("run " + testing::quoted(file.path()) + " --quiet" +
+                                         " --set 'output.directory=\"" + out.string() + "\"'");
+  ASSERT_EQ(all.exit_code, 0) << all.output;
+  const auto count_walls = [&](const std::string& frame) {
+    const auto r = testing::run_command(
+        "/usr/bin/python3 " PENDULAR_SOURCE_DIR "/tests/read_vtp.py " + (out / frame).string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    std::set<int> walls;
+    for (const auto& w : j["cell_data"]["wall"]) walls.insert(w.get<int>());
+    return walls.size();
+  };
+  EXPECT_EQ(count_walls("walls_0000000000.vtp"), 4U);
+  EXPECT_EQ(count_walls("walls_0000009000.vtp"), 3U);
+  const auto some = testing::run_pendular(
+      "run " + testing::quoted(file.path()) + " --quiet --overwrite --set 'output.directory=\"" +
+      out.string() + "\"' --set 'output.fields=[\"velocity\", \"capillary_force\"]'");
+  ASSERT_EQ(some.exit_code, 0) << some.output;
+  EXPECT_FALSE(std::filesystem::exists(out / "walls_0000000000.vtp"));
+  const auto frame =
+      testing::run_command("/usr/bin/python3 " PENDULAR_SOURCE_DIR "/tests/read_vtp.py " +
+                           (out / "particles_0000009000.vtp").string());
+  const auto j = nlohmann::json::parse(frame.output);
+  EXPECT_TRUE(j["point_data"].contains("velocity"));
+  EXPECT_FALSE(j["point_data"].contains("force"));
+  EXPECT_TRUE(j["cell_data"].contains("capillary_force"));
+  EXPECT_FALSE(j["cell_data"].contains("bridge_volume"));
+  const auto bad = testing::run_pendular("check " + testing::quoted(file.path()) +
+                                         " --set 'output.fields=[\"colour\"]'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("key 'output.fields': unknown field 'colour'"), std::string::npos)
+      << bad.output;
 }
 
 std::string error_of(const std::string& stages) {

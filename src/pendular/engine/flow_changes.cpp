@@ -7,6 +7,7 @@
 
 #include "pendular/core/error.hpp"
 #include "pendular/engine/flow_simulation.hpp"
+#include "pendular/force/pair_kernel.hpp"
 #include "pendular/liquid/dry_model.hpp"
 
 namespace pendular {
@@ -121,6 +122,29 @@ std::size_t FlowSimulation::remove_particles(const std::vector<bool>& remove) {
   if (list_.built_for(p.size())) list_.remove_slots(new_slot);
   p.compact(new_slot);
   return removed_ids.size();
+}
+
+FlowSimulation::PairForceParts FlowSimulation::pair_force_parts(std::size_t k) const {
+  const ParticleStore& p = particles_;
+  const std::uint32_t i = list_.first(k);
+  const std::uint32_t j = list_.second(k);
+  const PairGeometry g = make_pair_geometry(
+      p.position[i], p.position[j] + list_.shift(k), p.velocity[i], p.velocity[j],
+      p.angular_velocity[i], p.angular_velocity[j], p.radius[i], p.radius[j], p.mass[i], p.mass[j]);
+  PairState state = list_.state(k);
+  double film_i = p.liquid_volume[i];  // copies: the model may move liquid
+  double film_j = p.liquid_volume[j];
+  PairLiquid liquid{film_i, film_j};
+  const PairMaterial& m = materials_.of(p.material[i], p.material[j]);
+  Vec3 rolling;
+  const PairResponse r = std::visit(
+      [&](const auto& model, const auto& law) {
+        return evaluate_pair(model, law, g, m, state, liquid,
+                             p.angular_velocity[i] - p.angular_velocity[j], settings_.time_step,
+                             rolling);
+      },
+      model_, law_);
+  return {r.contact, r.viscous, r.capillary, norm(r.tangential)};
 }
 
 }  // namespace pendular

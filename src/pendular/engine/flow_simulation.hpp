@@ -91,6 +91,16 @@ class FlowSimulation {
   [[nodiscard]] const std::vector<double>& wall_film_taken() const noexcept {
     return wall_film_taken_;
   }
+  /// The forces of list pair k at the present state (N): its response as the next force
+  /// evaluation would compute it from the present positions and velocities, on a copy of its
+  /// history and films (the state is untouched). For frames: contact lines with the force split.
+  struct PairForceParts {
+    double contact = 0.0;     ///< solid normal (elastic and damping), repulsive positive
+    double viscous = 0.0;     ///< lubrication, repulsive positive
+    double capillary = 0.0;   ///< bridge, attractive negative
+    double tangential = 0.0;  ///< |tangential| (friction and tangential lubrication)
+  };
+  [[nodiscard]] PairForceParts pair_force_parts(std::size_t k) const;
   /// Elastic (spring) part of the solid normal force of list pair k now, N; 0 without overlap.
   [[nodiscard]] double elastic_contact_force(std::size_t k) const;
   /// A bound on the elastic energy stored in the overlaps now (J): the sum of each overlap's

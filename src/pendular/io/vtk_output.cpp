@@ -128,18 +128,27 @@ void check_lengths(const VtkFrame& f) {
           fmt::format("write_vtp: {} has {} entries, expected {}", what, size, expected));
     }
   };
+  // An optional array is either left out (empty) or complete.
+  const auto optional = [&](std::size_t size, std::size_t expected, const char* what) {
+    if (size != 0) check(size, expected, what);
+  };
   check(f.position.size(), n, "position");
-  check(f.velocity.size(), n, "velocity");
-  check(f.angular_velocity.size(), n, "angular_velocity");
   check(f.radius.size(), n, "radius");
-  check(f.liquid_volume.size(), n, "liquid_volume");
-  check(f.coordination.size(), n, "coordination");
-  if (!f.material.empty()) check(f.material.size(), n, "material");
-  if (!f.force.empty()) check(f.force.size(), n, "force");
-  if (!f.torque.empty()) check(f.torque.size(), n, "torque");
-  check(f.line_bridge_volume.size(), f.lines.size(), "line_bridge_volume");
-  check(f.line_normal_force.size(), f.lines.size(), "line_normal_force");
-  for (std::size_t k = 0; k < f.lines.size(); ++k) {
+  optional(f.velocity.size(), n, "velocity");
+  optional(f.angular_velocity.size(), n, "angular_velocity");
+  optional(f.liquid_volume.size(), n, "liquid_volume");
+  optional(f.coordination.size(), n, "coordination");
+  optional(f.material.size(), n, "material");
+  optional(f.force.size(), n, "force");
+  optional(f.torque.size(), n, "torque");
+  const std::size_t lines = f.lines.size();
+  optional(f.line_bridge_volume.size(), lines, "line_bridge_volume");
+  optional(f.line_normal_force.size(), lines, "line_normal_force");
+  optional(f.line_contact_force.size(), lines, "line_contact_force");
+  optional(f.line_viscous_force.size(), lines, "line_viscous_force");
+  optional(f.line_capillary_force.size(), lines, "line_capillary_force");
+  optional(f.line_tangential_force.size(), lines, "line_tangential_force");
+  for (std::size_t k = 0; k < lines; ++k) {
     const VtkLine& line = f.lines[k];
     if (line.a >= n || line.b >= n) {
       throw std::invalid_argument(
@@ -174,34 +183,45 @@ void write_vtp(const std::filesystem::path& file, const VtkFrame& frame) {
                  "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
                  n, lines);
 
-  text("      <PointData Scalars=\"diameter\" Vectors=\"velocity\">\n");
+  // An optional array is left out where its view is empty; a frame without particles (or
+  // lines) writes them all, empty, so that every frame of a run has the arrays asked for.
+  const auto has = [n](std::size_t size) { return size != 0 || n == 0; };
+  const auto line_has = [lines](std::size_t size) { return size != 0 || lines == 0; };
+  text(!has(frame.velocity.size())
+           ? "      <PointData Scalars=\"diameter\">\n"
+           : "      <PointData Scalars=\"diameter\" Vectors=\"velocity\">\n");
   data_array(out, "id", 1, frame.id);
-  data_array(out, "velocity", flatten(frame.velocity), 3);
-  data_array(out, "angular_velocity", flatten(frame.angular_velocity), 3);
+  if (has(frame.velocity.size())) data_array(out, "velocity", flatten(frame.velocity), 3);
+  if (has(frame.angular_velocity.size()))
+    data_array(out, "angular_velocity", flatten(frame.angular_velocity), 3);
   data_array(out, "radius", 1, frame.radius);
   std::vector<double> diameter(frame.radius.begin(), frame.radius.end());
   for (double& d : diameter) d *= 2.0;
   data_array(out, "diameter", diameter);
-  data_array(out, "liquid_volume", 1, frame.liquid_volume);
-  data_array(out, "coordination", 1, frame.coordination);
-  if (!frame.material.empty()) data_array(out, "material", 1, frame.material);
-  if (!frame.force.empty()) data_array(out, "force", flatten(frame.force), 3);
-  if (!frame.torque.empty()) data_array(out, "torque", flatten(frame.torque), 3);
+  if (has(frame.liquid_volume.size())) data_array(out, "liquid_volume", 1, frame.liquid_volume);
+  if (has(frame.coordination.size())) data_array(out, "coordination", 1, frame.coordination);
+  if (has(frame.material.size())) data_array(out, "material", 1, frame.material);
+  if (has(frame.force.size())) data_array(out, "force", flatten(frame.force), 3);
+  if (has(frame.torque.size())) data_array(out, "torque", flatten(frame.torque), 3);
   text("      </PointData>\n");
 
   // One value per cell, verts (0) first, then lines.
   std::vector<std::uint8_t> kind(n + lines, 0);
-  std::vector<double> bridge_volume(n + lines, 0.0);
-  std::vector<double> normal_force(n + lines, 0.0);
-  for (std::size_t k = 0; k < lines; ++k) {
-    kind[n + k] = frame.lines[k].kind;
-    bridge_volume[n + k] = frame.line_bridge_volume[k];
-    normal_force[n + k] = frame.line_normal_force[k];
-  }
+  for (std::size_t k = 0; k < lines; ++k) kind[n + k] = frame.lines[k].kind;
   text("      <CellData>\n");
   data_array(out, "kind", kind);
-  data_array(out, "bridge_volume", bridge_volume);
-  data_array(out, "normal_force", normal_force);
+  std::vector<double> cells(n + lines, 0.0);
+  const auto line_array = [&](std::string_view name, std::span<const double> values) {
+    if (!line_has(values.size())) return;
+    std::copy(values.begin(), values.end(), cells.begin() + static_cast<std::ptrdiff_t>(n));
+    data_array(out, name, cells);
+  };
+  line_array("bridge_volume", frame.line_bridge_volume);
+  line_array("normal_force", frame.line_normal_force);
+  line_array("contact_force", frame.line_contact_force);
+  line_array("viscous_force", frame.line_viscous_force);
+  line_array("capillary_force", frame.line_capillary_force);
+  line_array("tangential_force", frame.line_tangential_force);
   text("      </CellData>\n");
 
   text("      <Points>\n");
@@ -233,6 +253,43 @@ void write_vtp(const std::filesystem::path& file, const VtkFrame& frame) {
   text("      </Lines>\n");
 
   text("    </Piece>\n  </PolyData>\n</VTKFile>\n");
+  write_file_atomically(file, std::string_view(out.data(), out.size()));
+}
+
+void write_walls_vtp(const std::filesystem::path& file, const std::vector<WallSurface>& walls) {
+  std::vector<double> points;
+  std::vector<std::int64_t> connectivity;
+  std::vector<std::int64_t> offsets;
+  std::vector<std::uint32_t> index;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const WallSurface& s = walls[w];
+    const auto base = static_cast<std::int64_t>(points.size() / 3);
+    const auto start = static_cast<std::int64_t>(connectivity.size());
+    for (const Vec3& x : s.points) points.insert(points.end(), {x.x, x.y, x.z});
+    for (const std::uint32_t c : s.connectivity) connectivity.push_back(base + c);
+    for (const std::uint32_t o : s.offsets) offsets.push_back(start + o);
+    index.insert(index.end(), s.polygons(), static_cast<std::uint32_t>(w));
+  }
+  fmt::memory_buffer out;
+  const auto text = [&out](std::string_view s) { out.append(s.data(), s.data() + s.size()); };
+  text("<?xml version=\"1.0\"?>\n");
+  fmt::format_to(std::back_inserter(out),
+                 "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"{}\" "
+                 "header_type=\"UInt64\">\n",
+                 byte_order);
+  text("  <PolyData>\n");
+  fmt::format_to(std::back_inserter(out),
+                 "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" "
+                 "NumberOfStrips=\"0\" NumberOfPolys=\"{}\">\n",
+                 points.size() / 3, offsets.size());
+  text("      <CellData Scalars=\"wall\">\n");
+  data_array(out, "wall", index);
+  text("      </CellData>\n      <Points>\n");
+  data_array(out, "Points", points, 3);
+  text("      </Points>\n      <Polys>\n");
+  data_array(out, "connectivity", connectivity);
+  data_array(out, "offsets", offsets);
+  text("      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
   write_file_atomically(file, std::string_view(out.data(), out.size()));
 }
 

@@ -17,6 +17,7 @@
 
 #include "pendular/core/particle_store.hpp"
 #include "pendular/core/vec3.hpp"
+#include "pendular/walls/wall_surface.hpp"
 
 namespace pendular {
 
@@ -32,7 +33,8 @@ struct VtkLine {
 };
 
 /// One frame as views of the caller's arrays; every particle array has the length of `id`, and
-/// the two line arrays the length of `lines`.
+/// every line array the length of `lines`. `id`, `position` and `radius` are always written;
+/// an empty view of any other array leaves it out (output.fields).
 struct VtkFrame {
   std::span<const ParticleId> id;
   std::span<const Vec3> position;               ///< m
@@ -48,6 +50,12 @@ struct VtkFrame {
   std::span<const MaterialIndex> material;  ///< index into the scenario's materials
   std::span<const Vec3> force;              ///< N, the total force of the last evaluation
   std::span<const Vec3> torque;             ///< N m
+  // Optional per line: the pair's force split (N; contact and viscous repulsive positive,
+  // capillary attractive negative, tangential a magnitude).
+  std::span<const double> line_contact_force;
+  std::span<const double> line_viscous_force;
+  std::span<const double> line_capillary_force;
+  std::span<const double> line_tangential_force;
 };
 
 /// Writes `frame` as one VTK XML PolyData file, atomically (write_file_atomically). Point data:
@@ -58,6 +66,11 @@ struct VtkFrame {
 /// Throws std::invalid_argument if the array lengths disagree or a line names a missing point,
 /// RuntimeFailure if the file cannot be written. An empty frame gives a valid, empty file.
 void write_vtp(const std::filesystem::path& file, const VtkFrame& frame);
+
+/// The walls of one frame as VTK XML PolyData polygons, atomically: each wall's surface
+/// (walls/wall_surface.hpp), with the cell data `wall` (UInt32, the wall's index in the run's
+/// wall list at that time).
+void write_walls_vtp(const std::filesystem::path& file, const std::vector<WallSurface>& walls);
 
 /// One frame of a .pvd collection: its time and its file, relative to the .pvd's directory.
 struct PvdEntry {

@@ -108,12 +108,22 @@ std::string series_up_to(const fs::path& file, double t) {
   return rows;
 }
 
-void write_frame(const FlowSimulation& sim, const fs::path& file) {
+void write_frame(const FlowSimulation& sim, const fs::path& file,
+                 const std::vector<std::string>& fields) {
+  const auto wanted = [&](std::string_view name) {
+    return std::find(fields.begin(), fields.end(), name) != fields.end();
+  };
   const ParticleStore& p = sim.particles();
   const VerletList& list = sim.neighbors();
   std::vector<VtkLine> lines;
   std::vector<double> bridge_volume;
   std::vector<double> normal_force;
+  std::vector<double> contact;
+  std::vector<double> viscous;
+  std::vector<double> capillary;
+  std::vector<double> tangential;
+  const bool split = wanted("contact_force") || wanted("viscous_force") ||
+                     wanted("capillary_force") || wanted("tangential_force");
   for (std::size_t k = 0; k < list.pair_count(); ++k) {
     const PairState& s = list.state(k);
     if (!s.active || !(s.in_contact || s.bridge_formed)) continue;
@@ -123,22 +133,33 @@ void write_frame(const FlowSimulation& sim, const fs::path& file) {
     lines.push_back({list.first(k), list.second(k), kind});
     bridge_volume.push_back(s.bridge_volume);
     normal_force.push_back(sim.elastic_contact_force(k));
+    if (split) {
+      const FlowSimulation::PairForceParts f = sim.pair_force_parts(k);
+      contact.push_back(f.contact);
+      viscous.push_back(f.viscous);
+      capillary.push_back(f.capillary);
+      tangential.push_back(f.tangential);
+    }
   }
   const std::vector<std::uint32_t> z = sim.coordination();
   VtkFrame f;
   f.id = p.id;
   f.position = p.position;
-  f.velocity = p.velocity;
-  f.angular_velocity = p.angular_velocity;
   f.radius = p.radius;
-  f.liquid_volume = p.liquid_volume;
-  f.coordination = z;
-  f.material = p.material;
-  f.force = p.force;
-  f.torque = p.torque;
   f.lines = lines;
-  f.line_bridge_volume = bridge_volume;
-  f.line_normal_force = normal_force;
+  if (wanted("velocity")) f.velocity = p.velocity;
+  if (wanted("angular_velocity")) f.angular_velocity = p.angular_velocity;
+  if (wanted("liquid_volume")) f.liquid_volume = p.liquid_volume;
+  if (wanted("coordination")) f.coordination = z;
+  if (wanted("material")) f.material = p.material;
+  if (wanted("force")) f.force = p.force;
+  if (wanted("torque")) f.torque = p.torque;
+  if (wanted("bridge_volume")) f.line_bridge_volume = bridge_volume;
+  if (wanted("normal_force")) f.line_normal_force = normal_force;
+  if (wanted("contact_force")) f.line_contact_force = contact;
+  if (wanted("viscous_force")) f.line_viscous_force = viscous;
+  if (wanted("capillary_force")) f.line_capillary_force = capillary;
+  if (wanted("tangential_force")) f.line_tangential_force = tangential;
   write_vtp(file, f);
 }
 
@@ -210,12 +231,13 @@ void claim_for_a_new_run(const ScenarioSpec& spec, bool overwrite) {
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
-    const bool frame = name.rfind("particles_", 0) == 0 && entry.path().extension() == ".vtp";
+    const bool frame = (name.rfind("particles_", 0) == 0 || name.rfind("walls_", 0) == 0) &&
+                       entry.path().extension() == ".vtp";
     const bool table = entry.path().extension() == ".csv" || entry.path().extension() == ".png" ||
                        entry.path().extension() == ".svg" || entry.path().extension() == ".gp" ||
                        entry.path().extension() == ".dat";
     if (frame || table || name == checkpoint_file_name || name == pvd_file_name ||
-        name == "summary.json" || name == "scenario.toml") {
+        name == walls_pvd_file_name || name == "summary.json" || name == "scenario.toml") {
       fs::remove(entry.path(), ec);
     }
   }
@@ -295,6 +317,10 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   if (analysis != nullptr) analysis_rows.columns = analysis->columns();
   std::string series;
   PvdIndex pvd(dir / pvd_file_name);
+  // The walls' geometry beside each frame, with its own index (ParaView opens both).
+  const bool wall_frames = std::find(spec.output.fields.begin(), spec.output.fields.end(),
+                                     "walls") != spec.output.fields.end();
+  PvdIndex walls_pvd(dir / walls_pvd_file_name);
   if (options.restart) {
     std::error_code ec;
     if (!fs::exists(checkpoint, ec)) {
@@ -320,6 +346,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     }
     series = series_up_to(series_file, sim.time());
     pvd.load_existing(sim.time());
+    if (wall_frames) walls_pvd.load_existing(sim.time());
     if (analysis != nullptr && (outputs == std::nullopt || !outputs->analysis.empty()))
       analysis_rows = read_analysis_rows(analysis_file, analysis->columns(), sim.time());
     if (outputs) verify_outputs(spec, *outputs, series, analysis_rows, pvd, sim.time());
@@ -403,8 +430,16 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     if (on_series) series += series_row(sim.time(), sim.statistics());
     if (on_frame) {
       const std::string name = fmt::format("particles_{:010}.vtp", step);
-      write_frame(sim, dir / name);
+      write_frame(sim, dir / name, spec.output.fields);
       pvd.add(sim.time(), name);
+      if (wall_frames && !sim.walls().empty()) {
+        std::vector<WallSurface> surfaces;
+        for (const Wall& w : sim.walls())
+          surfaces.push_back(wall_surface(shape_at(w, sim.time()), spec.domain));
+        const std::string walls_name = fmt::format("walls_{:010}.vtp", step);
+        write_walls_vtp(dir / walls_name, surfaces);
+        walls_pvd.add(sim.time(), walls_name);
+      }
     }
     // The tables are rewritten with each checkpoint (and at the end), not with every row: a
     // restart re-reads them up to its checkpoint, so no row is lost, and writing them per row

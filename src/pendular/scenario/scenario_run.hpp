@@ -79,6 +79,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options);
 inline constexpr const char* checkpoint_file_name = "checkpoint.bin";
 inline constexpr const char* series_file_name = "series.csv";
 inline constexpr const char* pvd_file_name = "particles.pvd";
+inline constexpr const char* walls_pvd_file_name = "walls.pvd";
 inline constexpr const char* summary_file_name = "summary.json";
 
 }  // namespace pendular

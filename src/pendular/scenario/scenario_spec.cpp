@@ -606,6 +606,22 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
   s.output.checkpoint_interval =
       out.real("checkpoint_interval", duration / 10.0, non_negative, "s");
   s.output.thermo_interval = out.real("thermo_interval", duration / 10.0, non_negative, "s");
+  s.output.fields = vtk_fields();
+  if (out.has("fields")) {
+    s.output.fields.clear();
+    for (const std::string& given : out.scalar_list("fields")) {
+      const std::string field = given.size() >= 2 && (given.front() == '"' || given.front() == '\'')
+                                    ? given.substr(1, given.size() - 2)
+                                    : given;
+      const std::vector<std::string>& known = vtk_fields();
+      if (std::find(known.begin(), known.end(), field) == known.end()) {
+        std::string valid;
+        for (const std::string& k : known) valid += (valid.empty() ? "" : ", ") + k;
+        out.fail("fields", fmt::format("unknown field '{}'", printable(field)), valid);
+      }
+      s.output.fields.push_back(field);
+    }
+  }
   s.output.progress = out.boolean("progress", true);
   out.finish();
 
@@ -653,6 +669,14 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
 }
 
 }  // namespace
+
+const std::vector<std::string>& vtk_fields() {
+  static const std::vector<std::string> fields{
+      "velocity",      "angular_velocity", "liquid_volume",    "coordination", "material",
+      "force",         "torque",           "bridge_volume",    "normal_force", "contact_force",
+      "viscous_force", "capillary_force",  "tangential_force", "walls"};
+  return fields;
+}
 
 ScenarioSpec parse_scenario(std::string_view text, const std::string& name,
                             const std::vector<std::string>& overrides) {

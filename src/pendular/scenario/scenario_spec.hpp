@@ -68,7 +68,10 @@ struct OutputSpec {
   double series_interval = 0.0;      ///< s, 0: none
   double checkpoint_interval = 0.0;  ///< s, 0: only at the end
   double thermo_interval = 0.0;      ///< s between console lines (LIGGGHTS' thermo), 0: none
-  bool progress = true;              ///< progress bar (on a terminal)
+  /// The VTK fields written (output.fields; vtk_fields() lists them); id, radius, diameter and
+  /// the lines' kind always are.
+  std::vector<std::string> fields;
+  bool progress = true;  ///< progress bar (on a terminal)
 };
 
 /// [study]: the scenario run once per value of one key (an --set key such as
@@ -171,6 +174,10 @@ struct ScenarioSpec {
   /// The effective scenario (file plus --set overrides), TOML, stored with the outputs.
   std::string effective_toml;
 };
+
+/// Every name output.fields accepts, the default set: point data, line data, then "walls" (the
+/// walls' geometry, walls_<step>.vtp).
+const std::vector<std::string>& vtk_fields();
 
 /// Reads a scenario file; `overrides` are KEY=VALUE (TOML value) assignments like
 /// simulation.steps=100 applied before validation.
