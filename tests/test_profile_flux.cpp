@@ -68,7 +68,7 @@ TEST(ProfileAnalysis, ALatticeAtRestHasItsPackingFractionVelocityAndLiquid) {
   const FlowSimulation sim = make_flow_simulation(spec);
   const std::vector<double> row = spec.analysis->sample(sim);
   ASSERT_EQ(row.size(), 4U * 6U);
-  const double n = static_cast<double>(sim.particles().size());
+  const auto n = static_cast<double>(sim.particles().size());
   const double expected = n * sphere_volume(0.0005) / (0.012 * 0.012 * 0.012);
   double mean = 0.0;
   for (int b = 0; b < 4; ++b) {

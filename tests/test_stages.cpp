@@ -373,7 +373,7 @@ TEST(Stages, FramesHoldTheFieldsAskedForAndTheWallsAsTheyAre) {
   EXPECT_EQ(count_walls("walls_0000009000.vtp"), 3U);
   const auto some = testing::run_pendular(
       "run " + testing::quoted(file.path()) + " --quiet --overwrite --set 'output.directory=\"" +
-      out.string() + "\"' --set 'output.fields=[\"velocity\", \"capillary_force\"]'");
+      out.string() + R"("' --set 'output.fields=["velocity", "capillary_force"]')");
   ASSERT_EQ(some.exit_code, 0) << some.output;
   EXPECT_FALSE(std::filesystem::exists(out / "walls_0000000000.vtp"));
   const auto frame =

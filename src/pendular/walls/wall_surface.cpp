@@ -106,7 +106,7 @@ WallSurface plane_surface(const PlaneWall& w, const Domain& box) {
     }
     return true;
   };
-  const auto at = [&](double a, double b) { return w.hole_center + u * a + v * b; };
+  const auto at = [&, u = u, v = v](double a, double b) { return w.hole_center + u * a + v * b; };
   for (int i = 0; i < cells; ++i) {
     for (int j = 0; j < cells; ++j) {
       const double a = u_lo + du * i;
