@@ -14,6 +14,7 @@
 #include "pendular/liquid/pair_model.hpp"
 #include "pendular/reports/collision_output.hpp"
 #include "pendular/reports/plot.hpp"
+#include "plot_args.hpp"
 
 namespace pendular::cli {
 
@@ -24,6 +25,7 @@ struct CollideArgs {
   bool json = false;
   std::string trajectory;
   std::string plot;
+  PlotSizeArgs plot_size;
   std::string models;  ///< comma-separated model.name values; empty: the config's own
   bool force = false;
   CheckOptions check;
@@ -104,7 +106,16 @@ int run_collide(const CollideArgs& a) {
     for (const Run& r : runs) series.push_back({r.trajectory, r.config.text("model.name")});
     std::filesystem::path svg = plot_png;
     svg.replace_extension(".svg");
-    const PlotFiles files = plot_trajectories(series, plot_png, svg);
+    // The case and its St (the same for every model: one case, one speed).
+    const Run& first = runs.front();
+    const std::string caption =
+        first.result.stokes
+            ? fmt::format("{}: St = {:.3g}, impact speed {:g} m/s", first.config.case_name(),
+                          *first.result.stokes, first.result.v1_initial)
+            : fmt::format("{}: impact speed {:g} m/s (dry)", first.config.case_name(),
+                          first.result.v1_initial);
+    const PlotFiles files =
+        plot_trajectories(series, plot_png, svg, a.plot_size.options(), caption);
     written = {files.png, files.svg, files.script};
   }
 
@@ -147,6 +158,7 @@ Command add_collide(CLI::App& app) {
   sub->add_option("--plot", args->plot,
                   "draw the paper's Fig. 3 (displacements vs time since the films touched) to "
                   "FILE.png and FILE.svg");
+  args->plot_size.add_to(*sub);
   sub->add_option("--models", args->models,
                   "comma-separated models to run the same case with, overlaid by --plot");
   sub->add_flag("--force", args->force, "run even if run.time_step is above the stable limit");

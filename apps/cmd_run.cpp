@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "pendular/core/process_group.hpp"
+#include "pendular/scenario/scenario_keys.hpp"
 #include "pendular/scenario/scenario_run.hpp"
 #include "pendular/scenario/study_run.hpp"
 #include "run_control.hpp"
@@ -158,6 +159,7 @@ Command add_run(CLI::App& app) {
       ->excludes(restart);
   sub->add_flag("--force", args->force, "accept a time step above the stable limit");
   sub->add_flag("--quiet", args->quiet, "no progress bar or summary line");
+  sub->footer([] { return scenario_keys_help(); });
   return [args] { return run_run(*args); };
 }
 

@@ -27,6 +27,7 @@
 #include "pendular/io/options.hpp"
 #include "pendular/reports/plot.hpp"
 #include "pendular/setup/collision_spec.hpp"
+#include "plot_args.hpp"
 #include "run_control.hpp"
 
 namespace pendular::cli {
@@ -45,6 +46,7 @@ struct SweepArgs {
   std::vector<std::string> overrides;
   unsigned threads = 0;
   bool no_plot = false;
+  PlotSizeArgs plot_size;
   bool fresh = false;
   bool force = false;
   bool critical = false;
@@ -299,7 +301,8 @@ int report_sweep(const SweepArgs& a, const std::vector<SweepCase>& cases,
   if (a.critical)
     std::cout << fmt::format("  critical St     {}\n", (dir / "critical.csv").string());
   if (!a.no_plot) {
-    const PlotFiles fig = plot_sweep(csv, dir / "fig4.png", dir / "fig4.svg", {}, critical);
+    const PlotFiles fig =
+        plot_sweep(csv, dir / "fig4.png", dir / "fig4.svg", a.plot_size.options(), critical);
     std::cout << fmt::format("  figure          {}, {}\n", fig.png.string(), fig.svg.string());
     std::cout << fmt::format("  gnuplot script  {} (data {})\n", fig.script.string(),
                              fig.data.string());
@@ -347,6 +350,7 @@ Command add_sweep(CLI::App& app) {
       ->allow_extra_args(false);
   sub->add_option("--threads", args->threads, "worker threads (default 0: all cores)");
   sub->add_flag("--no-plot", args->no_plot, "write sweep.csv only, do not run gnuplot");
+  args->plot_size.add_to(*sub);
   args->check.add_to(*sub);
   sub->add_flag("--force", args->force, "run even if run.time_step is above the stable limit");
   sub->add_flag("--critical", args->critical,

@@ -126,6 +126,7 @@ pendular_room_library(pendular_scenario
     pendular/scenario/stage_spec.cpp
     pendular/scenario/stage_change.cpp
     pendular/scenario/pour.cpp
+    pendular/scenario/scenario_keys.cpp
     pendular/scenario/scenario_setup.cpp
     pendular/scenario/initial_state.cpp
     pendular/scenario/run_guard.cpp

@@ -391,6 +391,23 @@ TEST(Stages, FramesHoldTheFieldsAskedForAndTheWallsAsTheyAre) {
       << bad.output;
 }
 
+// `run --help` lists the scenario keys as the readers ask for them, stages and pours included.
+TEST(Stages, RunHelpListsTheScenarioKeys) {
+  const auto r = testing::run_pendular("run --help");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* key : {"domain.periodic", "stage[].remove_walls", "stage[].move[].velocity",
+                          "pour[].rate", "material_pair[].restitution", "wall[].velocity_table",
+                          "wall[].oscillation_frequency", "output.fields", "output.thermo_interval",
+                          "analysis.front_quantile", "insert[].striker_speed", "study.values"}) {
+    EXPECT_NE(r.output.find(std::string{"  "} + key + " "), std::string::npos) << key;
+  }
+  EXPECT_NE(r.output.find("simulation.time_step                     real     default 1e-06        "
+                          "valid (0, 1] s"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("pour[].method"), std::string::npos);
+}
+
 std::string error_of(const std::string& stages) {
   TempFile file("column.toml", column(stages));
   try {

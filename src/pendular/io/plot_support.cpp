@@ -49,6 +49,15 @@ std::string gp_quote(std::string_view s) {
   return out + "'";
 }
 
+std::string gp_text(std::string_view s) {
+  std::string escaped;
+  for (const char ch : s) {
+    if (std::string_view{"\\_^{}@&~"}.find(ch) != std::string_view::npos) escaped += '\\';
+    escaped += ch;
+  }
+  return gp_quote(escaped);
+}
+
 }  // namespace plot_support
 
 namespace {
@@ -91,19 +100,25 @@ std::string open_outputs(std::string_view what, const fs::path& script, const fs
   s += "# pngcairo (anti-aliased) where this gnuplot has it, else libgd's png terminal\n";
   s += "# (gnuplot -e 'has_cairo = 0' forces the latter).\n";
   s += "if (!exists('has_cairo')) has_cairo = strstrt(' '.GPVAL_TERMINALS.' ', ' pngcairo ') > 0\n";
+  // The size (px) and scale (fonts, lines and size together, as a higher DPI would) are
+  // variables that `gnuplot -e` may set: pendular does for --plot-size and --plot-scale.
+  s += fmt::format("if (!exists('plot_width')) plot_width = {}\n", width);
+  s += fmt::format("if (!exists('plot_height')) plot_height = {}\n", height);
+  s += "if (!exists('plot_scale')) plot_scale = 1.0\n";
+  s += "plot_size = sprintf('size %d,%d', int(plot_width * plot_scale), "
+       "int(plot_height * plot_scale))\n";
+  s += "plot_font = sprintf(\"font 'Sans,%g'\", 11 * plot_scale)\n";
   s += "do for [pass = 1:2] {\n";
   s += "if (pass == 1) {\n";
   s += "  if (has_cairo) {\n";
-  s += fmt::format("    set terminal pngcairo size {},{} font 'Sans,11' noenhanced\n", width,
-                   height);
+  s += "    set terminal pngcairo @plot_size @plot_font enhanced linewidth plot_scale\n";
   s += "  } else {\n";
-  s += fmt::format("    set terminal png size {},{} font 'Sans,11' noenhanced\n", width, height);
+  s += "    set terminal png @plot_size @plot_font enhanced linewidth plot_scale\n";
   s += "  }\n";
   s += "  set output png_out\n";
   s += "} else {\n";
-  s += fmt::format(
-      "  set terminal svg size {},{} font 'Sans,11' noenhanced background rgb 'white'\n", width,
-      height);
+  s += "  set terminal svg @plot_size @plot_font enhanced linewidth plot_scale background rgb "
+       "'white'\n";
   s += "  set output svg_out\n";
   s += "}\n";
   return s;
@@ -230,9 +245,13 @@ void render(const PlotOptions& options, const PlotFiles& files, const std::strin
     fs::remove(svg_tmp, ec);
   };
   try {
-    run_gnuplot(options, files.script,
-                fmt::format("png_out = {}; svg_out = {}", gp_quote(relative_to(png_tmp, dir)),
-                            gp_quote(relative_to(svg_tmp, dir))));
+    std::string settings =
+        fmt::format("png_out = {}; svg_out = {}", gp_quote(relative_to(png_tmp, dir)),
+                    gp_quote(relative_to(svg_tmp, dir)));
+    if (options.width > 0 && options.height > 0)
+      settings += fmt::format("; plot_width = {}; plot_height = {}", options.width, options.height);
+    if (options.scale != 1.0) settings += fmt::format("; plot_scale = {}", options.scale);
+    run_gnuplot(options, files.script, settings);
     const std::array<std::pair<fs::path, fs::path>, 2> outputs = {std::pair{png_tmp, files.png},
                                                                   std::pair{svg_tmp, files.svg}};
     for (const auto& [tmp, final_path] : outputs) {

@@ -14,6 +14,9 @@ namespace pendular {
 
 struct PlotOptions {
   std::string gnuplot = "gnuplot";  ///< program to run: a name looked up on PATH, or a path
+  int width = 0;                    ///< px, with `height`; 0: the figure's own size
+  int height = 0;                   ///< px
+  double scale = 1.0;  ///< size, fonts and lines together (2: a figure for print, as 2x DPI)
 };
 
 /// What a plot wrote.
@@ -34,8 +37,12 @@ namespace pendular::plot_support {
 /// The i-th colour of the (colour-blind safe) palette, "#RRGGBB", cycling.
 std::string_view palette_colour(std::size_t i);
 
-/// A gnuplot single-quoted string literal.
+/// A gnuplot single-quoted string literal (file names; text is gp_text's).
 std::string gp_quote(std::string_view s);
+/// Text for a title, label, legend entry or tic as it reads: the terminals use enhanced text
+/// (subscripts, Greek letters in the figures' own labels), so its control characters
+/// (_ ^ { } @ & ~ and the backslash) are escaped.
+std::string gp_text(std::string_view s);
 
 /// `set style line 1..n` in the palette's colours and point types.
 std::string line_styles(std::size_t n);

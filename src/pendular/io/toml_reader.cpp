@@ -59,9 +59,31 @@ void TomlTableReader::fail(std::string_view key, std::string_view what,
   throw InputError(message);
 }
 
+namespace {
+
+thread_local std::vector<ReadKey>* key_log = nullptr;
+
+template <class T>
+std::string fallback_text(const std::optional<T>& fallback) {
+  return fallback ? fmt::format("{}", *fallback) : std::string{"required"};
+}
+
+}  // namespace
+
+void TomlTableReader::log_keys_to(std::vector<ReadKey>* log) noexcept {
+  key_log = log;
+}
+
+void TomlTableReader::note(std::string_view key, std::string_view type, std::string fallback,
+                           std::string_view valid) const {
+  if (key_log != nullptr)
+    key_log->push_back({full_key(key), std::string{type}, std::move(fallback), std::string{valid}});
+}
+
 double TomlTableReader::real(std::string_view key, std::optional<double> fallback,
                              const Range& range, std::string_view unit) {
   const std::string valid = fmt::format("{} {}", range.describe(), unit);
+  note(key, "real", fallback_text(fallback), valid);
   const toml::node* n = node(key);
   if (n == nullptr) {
     if (!fallback) fail(key, "is missing", valid);
@@ -77,6 +99,7 @@ double TomlTableReader::real(std::string_view key, std::optional<double> fallbac
 std::int64_t TomlTableReader::integer(std::string_view key, std::optional<std::int64_t> fallback,
                                       const Range& range) {
   const std::string valid = fmt::format("integer in {}", range.describe());
+  note(key, "integer", fallback_text(fallback), valid);
   const toml::node* n = node(key);
   if (n == nullptr) {
     if (!fallback) fail(key, "is missing", valid);
@@ -90,6 +113,7 @@ std::int64_t TomlTableReader::integer(std::string_view key, std::optional<std::i
 }
 
 bool TomlTableReader::boolean(std::string_view key, std::optional<bool> fallback) {
+  note(key, "boolean", fallback ? (*fallback ? "true" : "false") : "required", "true or false");
   const toml::node* n = node(key);
   if (n == nullptr) {
     if (!fallback) fail(key, "is missing", "true or false");
@@ -104,6 +128,7 @@ std::string TomlTableReader::text(std::string_view key, std::optional<std::strin
                                   const std::vector<std::string>& choices) {
   const std::string valid = choices.empty() ? std::string{"a string"}
                                             : fmt::format("one of {}", fmt::join(choices, ", "));
+  note(key, "text", fallback ? fmt::format("\"{}\"", *fallback) : "required", valid);
   const toml::node* n = node(key);
   if (n == nullptr) {
     if (!fallback) fail(key, "is missing", valid);
@@ -120,6 +145,9 @@ std::string TomlTableReader::text(std::string_view key, std::optional<std::strin
 Vec3 TomlTableReader::vec3(std::string_view key, std::optional<Vec3> fallback,
                            std::string_view unit) {
   const std::string valid = fmt::format("an array of 3 finite numbers [x, y, z] in {}", unit);
+  note(key, "vector",
+       fallback ? fmt::format("[{}, {}, {}]", fallback->x, fallback->y, fallback->z) : "required",
+       valid);
   const toml::node* n = node(key);
   if (n == nullptr) {
     if (!fallback) fail(key, "is missing", valid);
@@ -145,6 +173,8 @@ Vec3 TomlTableReader::direction(std::string_view key, std::optional<Vec3> fallba
 }
 
 std::array<bool, 3> TomlTableReader::bool3(std::string_view key, std::array<bool, 3> fallback) {
+  note(key, "booleans", fmt::format("[{}, {}, {}]", fallback[0], fallback[1], fallback[2]),
+       "an array of 3 booleans [x, y, z]");
   const toml::node* n = node(key);
   if (n == nullptr) return fallback;
   const auto* a = n->as_array();
@@ -161,6 +191,7 @@ std::array<bool, 3> TomlTableReader::bool3(std::string_view key, std::array<bool
 
 std::vector<std::string> TomlTableReader::scalar_list(std::string_view key) {
   constexpr std::string_view valid = "a non-empty array of numbers, strings or booleans";
+  note(key, "list", "-", valid);
   const toml::node* n = node(key);
   if (n == nullptr) fail(key, "is missing", valid);
   const auto* a = n->as_array();

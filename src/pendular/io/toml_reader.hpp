@@ -21,8 +21,20 @@ namespace pendular {
 /// "file:line:col" of a node's source, or the --set argument that gave it.
 std::string toml_location(const toml::source_region& s, const std::string& file);
 
+/// A key as a scenario's reader asks for it (for `run --help`, scenario/scenario_keys.hpp):
+/// its dotted name, its type, its default ("required" where it has none) and its valid values.
+struct ReadKey {
+  std::string key;
+  std::string type;
+  std::string fallback;
+  std::string valid;
+};
+
 class TomlTableReader {
  public:
+  /// While set (one thread), every typed read appends its key here, read or defaulted.
+  static void log_keys_to(std::vector<ReadKey>* log) noexcept;
+
   /// `path` names the table in messages: "simulation", "wall[2]". `table` may be null (absent).
   TomlTableReader(const toml::table* table, std::string file, std::string path);
 
@@ -45,6 +57,10 @@ class TomlTableReader {
   /// The key's node, marked as read (null if absent): for a sub-table or an array of tables
   /// that another reader reads.
   const toml::node* take(std::string_view key) { return node(key); }
+
+  /// Logs a key that its caller reads by hand (take()), for the key log.
+  void note(std::string_view key, std::string_view type, std::string fallback,
+            std::string_view valid) const;
 
   /// Throws InputError for every key of the table that no read asked for.
   void finish() const;

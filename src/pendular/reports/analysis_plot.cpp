@@ -16,6 +16,7 @@ namespace fs = std::filesystem;
 using plot_support::close_outputs;
 using plot_support::files_for;
 using plot_support::gp_quote;
+using plot_support::gp_text;
 using plot_support::grid_style;
 using plot_support::log_tics;
 using plot_support::open_outputs;
@@ -101,7 +102,7 @@ PlotFiles plot_track_analysis(const Tracks& tr, const TrackAnalysis& a, const fs
                   a.restitution.value, a.restitution.error);
   if (a.stokes) title += fmt::format(", St = {:.3g} +- {:.2g}", a.stokes->value, a.stokes->error);
   title += fmt::format(", {}", to_string(a.outcome));
-  s += fmt::format("set title {}\n", gp_quote(title));
+  s += fmt::format("set title {}\n", gp_text(title));
   s += "# the fit windows (grey) and the collision instant (dashed)\n";
   s += fmt::format(
       "set object 1 rect from {:.6g}, graph 0 to {:.6g}, graph 1 fc rgb '#eeeeee' fs solid "
@@ -184,7 +185,7 @@ PlotFiles plot_measurements(const std::vector<TrackAnalysis>& analyses, const fs
   s += "set ylabel 'coefficient of restitution e'\n";
   s += fmt::format(
       "set title {}\n",
-      gp_quote(fmt::format("pendular analyze: measured e ({} records)", analyses.size())));
+      gp_text(fmt::format("pendular analyze: measured e ({} records)", analyses.size())));
   const std::string d = gp_quote(files.data.filename().string());
   s += fmt::format(
       "plot {} index 0 using 1:3:2:4 with xyerrorbars pt 7 ps 1.2 lc rgb '{}' title 'rebound', "
@@ -234,9 +235,9 @@ PlotFiles plot_fit(const std::vector<Measurement>& points, const std::vector<Mod
   s += "set xlabel 'Stokes number St = m_eff u0 / (6 pi mu r_eff^2)'\n";
   s += "set ylabel 'coefficient of restitution e'\n";
   s += fmt::format("set title {}\n",
-                   gp_quote(fits.size() == 1 ? fmt::format("pendular fit: {}", fits.front().model)
-                                             : fmt::format("pendular fit: {} models, ranked by AIC",
-                                                           fits.size())));
+                   gp_text(fits.size() == 1 ? fmt::format("pendular fit: {}", fits.front().model)
+                                            : fmt::format("pendular fit: {} models, ranked by AIC",
+                                                          fits.size())));
   const std::string d = gp_quote(files.data.filename().string());
   std::vector<std::string> curves;
   for (std::size_t i = 0; i < fits.size(); ++i) {
@@ -250,7 +251,7 @@ PlotFiles plot_fit(const std::vector<Measurement>& points, const std::vector<Mod
         fmt::format("{}: {}, chi2 = {:.3g}", f.model, fmt::join(labels, ", "), f.chi2);
     curves.push_back(
         fmt::format("{} index {} using 1:2 with lines lw {} lc rgb '{}' dt {} title {}", d, i + 1,
-                    i == 0 ? 2.5 : 1.8, palette_colour(i), i == 0 ? 1 : 2, gp_quote(title)));
+                    i == 0 ? 2.5 : 1.8, palette_colour(i), i == 0 ? 1 : 2, gp_text(title)));
   }
   curves.push_back(fmt::format(
       "{} index 0 using 1:2:4:3 with xyerrorbars pt 7 ps 1.1 lc rgb 'black' title 'measured'", d));

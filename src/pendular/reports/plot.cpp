@@ -24,6 +24,7 @@ using plot_support::close_outputs;
 using plot_support::decimate;
 using plot_support::files_for;
 using plot_support::gp_quote;
+using plot_support::gp_text;
 using plot_support::grid_style;
 using plot_support::line_styles;
 using plot_support::log_tics;
@@ -124,6 +125,19 @@ double at_time_zero(const std::vector<double>& t, const std::vector<double>& x) 
   return x[j - 1] + w * (x[j] - x[j - 1]);
 }
 
+/// A panel's title: the case and its liquid, from its rows ("ss-3000cp: oil 3 Pa s, films 0 and
+/// 0.2 mm"; a dry case says so). Text for gp_text: the symbols are spelt out.
+std::string case_title(const std::string& name, const std::vector<SweepPoint>& points) {
+  for (const SweepPoint& p : points) {
+    if (p.case_name != name) continue;
+    const bool wet = p.viscosity > 0.0 && (p.film_thickness1 > 0.0 || p.film_thickness2 > 0.0);
+    if (!wet) return fmt::format("{}: dry", name);
+    return fmt::format("{}: liquid of {:g} Pa s, films {:g} and {:g} mm", name, p.viscosity,
+                       1e3 * p.film_thickness1, 1e3 * p.film_thickness2);
+  }
+  return name;
+}
+
 }  // namespace
 
 PlotFiles plot_sweep(const fs::path& csv, const fs::path& png, const fs::path& svg,
@@ -214,25 +228,27 @@ PlotFiles plot_sweep(const fs::path& csv, const fs::path& png, const fs::path& s
   if (by_stokes) {
     s += "set logscale x\nset format x '%g'\n";
     s += fmt::format("set xtics ({})\n", fmt::join(log_tics(x_min / 1.25, x_max * 1.25), ", "));
-    s += "set xlabel 'Stokes number St = m_eff u0 / (6 pi mu r_eff^2)'\n";
+    s += "set xlabel 'Stokes number St = m_{eff} u_0 / (6{/Symbol p}{/Symbol m} r_{eff}^2)'\n";
   } else {
     s += "unset logscale x\nset format x '%g'\n";
-    s += "set xlabel 'impact speed u0 (m/s)'\n";
+    s += "set xlabel 'impact speed u_0 (m/s)'\n";
   }
-  s += "set ylabel 'coefficient of restitution e'\n";
+  s += "set ylabel 'effective restitution e = (v_{2f} - v_{1f}) / v_{1i}'\n";
   if (undecided > 0) s += fmt::format("# {} undecided runs are left out\n", undecided);
-  s += fmt::format("set multiplot layout {},{} title 'pendular: e against {}'\n", rows, cols,
-                   by_stokes ? "St" : "impact speed");
+  s += fmt::format("set multiplot layout {},{} title '{}'\n", rows, cols,
+                   by_stokes ? "effective restitution e against the Stokes number St (head-on "
+                               "collisions of two spheres through their films)"
+                             : "effective restitution e against the impact speed u_0");
   const std::string data_name = gp_quote(files.data.filename().string());
   for (std::size_t c = 0; c < cases.size(); ++c) {
     s += fmt::format("# panel {}: case '{}'\n", c + 1, cases[c]);
-    s += fmt::format("set title {}\n", gp_quote(cases[c]));
+    s += fmt::format("set title {}\n", gp_text(case_title(cases[c], points)));
     std::vector<std::string> curves;
     for (std::size_t m = 0; m < models.size(); ++m) {
       const auto it = block_of.find({c, m});
       if (it == block_of.end()) continue;
       curves.push_back(fmt::format("{} index {} using 1:2 with linespoints ls {} title {}",
-                                   data_name, it->second, m + 1, gp_quote(models[m])));
+                                   data_name, it->second, m + 1, gp_text(models[m])));
     }
     if (curves.empty()) curves.emplace_back("NaN notitle");
     // The critical St of each model, where found, as a dashed line in the model's colour.
@@ -257,7 +273,8 @@ PlotFiles plot_sweep(const fs::path& csv, const fs::path& png, const fs::path& s
 }
 
 PlotFiles plot_trajectories(const std::vector<TrajectorySeries>& series, const fs::path& png,
-                            const fs::path& svg, const PlotOptions& options) {
+                            const fs::path& svg, const PlotOptions& options,
+                            const std::string& caption) {
   if (series.empty()) throw InputError("error: no trajectory files to plot");
   PlotFiles files = files_for(png, svg);
   std::string data = fmt::format(
@@ -316,12 +333,16 @@ PlotFiles plot_trajectories(const std::vector<TrajectorySeries>& series, const f
   s += fmt::format("set xrange [0:{:.6g}]\n", t_max * 1e3);
   s += "set xlabel 'time since the films touched t (ms)'\n";
   s += "set ylabel 'displacement x - x(t = 0) (mm)'\n";
-  s += "set title 'pendular: sphere 1 (striker) solid, sphere 2 (target) dashed'\n";
+  s += fmt::format("set title {}\n",
+                   gp_text(caption.empty() ? std::string{"sphere 1 (striker) solid, sphere 2 "
+                                                         "(target) dashed"}
+                                           : caption + "; sphere 1 (striker) solid, sphere 2 "
+                                                       "(target) dashed"));
   const std::string data_name = gp_quote(files.data.filename().string());
   std::vector<std::string> curves;
   for (std::size_t i = 0; i < series.size(); ++i) {
     curves.push_back(fmt::format("{} index {} using 1:2 with lines ls {} dt 1 title {}", data_name,
-                                 i, i + 1, gp_quote(trajectories[i].label)));
+                                 i, i + 1, gp_text(trajectories[i].label)));
     curves.push_back(
         fmt::format("{} index {} using 1:3 with lines ls {} dt 2 notitle", data_name, i, i + 1));
   }

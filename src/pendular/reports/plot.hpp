@@ -32,8 +32,9 @@ struct TrajectorySeries {
 
 /// The paper's Fig. 3: displacement x - x(t = 0) of both spheres (mm) against the time since the
 /// films touched (ms); sphere 1 solid, sphere 2 dashed, one colour per series.
+/// `caption` names the case and its St in the title (empty: a generic title).
 PlotFiles plot_trajectories(const std::vector<TrajectorySeries>& series,
                             const std::filesystem::path& png, const std::filesystem::path& svg,
-                            const PlotOptions& options = {});
+                            const PlotOptions& options = {}, const std::string& caption = {});
 
 }  // namespace pendular

@@ -100,7 +100,7 @@ void DischargeAnalysis::plot(const AnalysisTable& table, const std::vector<Analy
   s += fmt::format("set xrange [0:{:.6g}]\n", t_end);
   s += fmt::format(
       "set title {}\n",
-      plot_support::gp_quote(fmt::format(
+      plot_support::gp_text(fmt::format(
           "mass flow rate W = {:.4g} g/s (fit from {:.3g} to {:.3g} s)", rate * 1e3, from, to)));
   const std::string d = plot_support::gp_quote(files.data.filename().string());
   s += fmt::format(

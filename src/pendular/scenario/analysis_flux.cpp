@@ -79,7 +79,7 @@ void FluxAnalysis::plot(const AnalysisTable& table, const std::vector<AnalysisRe
   s += "set key top right box opaque\n";
   s += "set xlabel 'time t (s)'\nset ylabel 'mass flux through the plane (g/s)'\n";
   s += fmt::format("set title {}\n",
-                   plot_support::gp_quote(fmt::format(
+                   plot_support::gp_text(fmt::format(
                        "mean mass flux {:.4g} +- {:.2g} g/s (t >= {:.3g} s)", 1e3 * mean,
                        1e3 * value("mass_flux_std"), value("average_from"))));
   const std::string d = plot_support::gp_quote(files.data.filename().string());

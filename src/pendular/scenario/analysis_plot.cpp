@@ -17,6 +17,7 @@ namespace fs = std::filesystem;
 using plot_support::close_outputs;
 using plot_support::files_for;
 using plot_support::gp_quote;
+using plot_support::gp_text;
 using plot_support::grid_style;
 using plot_support::open_outputs;
 using plot_support::palette_colour;
@@ -57,14 +58,14 @@ void plot_time_series(const AnalysisTable& table, const std::vector<SeriesCurve>
   s += grid_style("xtics ytics");
   s += "set key top left box opaque\n";
   s += "set xlabel 'time t (s)'\n";
-  s += fmt::format("set ylabel {}\n", gp_quote(ylabel));
-  s += fmt::format("set title {}\n", gp_quote(title));
+  s += fmt::format("set ylabel {}\n", gp_text(ylabel));
+  s += fmt::format("set title {}\n", gp_text(title));
   std::vector<std::string> plots;
   const std::string d = gp_quote(files.data.filename().string());
   for (std::size_t c = 0; c < curves.size(); ++c) {
     plots.push_back(fmt::format("{} using 1:(${}*{:.9g}) with lines lw 2 lc rgb '{}' title {}", d,
                                 curves[c].column + 2, curves[c].scale, palette_colour(c),
-                                gp_quote(curves[c].title)));
+                                gp_text(curves[c].title)));
   }
   s += fmt::format("plot {}\n", fmt::join(plots, ", \\\n     "));
   s += close_outputs();
@@ -122,15 +123,28 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
   s += grid_style("xtics ytics");
   s += "set key off\n";
   s += fmt::format("set multiplot layout {},1\n", panels);
-  // The same plot area in every panel, whatever the width of its tic labels.
-  s += "set lmargin at screen 0.2\nset rmargin at screen 0.96\n";
+  // The same plot area in every panel, wide enough on the left for the longest category label
+  // (about 7.5 px a character at the 11 pt font, and the axis label beside it).
+  std::size_t longest = 0;
+  for (const StudyPoint& p : points)
+    for (const AnalysisResult& res : p.results) longest = std::max(longest, res.text.size());
+  const double left = std::clamp((7.5 * static_cast<double>(longest) + 75.0) / 900.0, 0.2, 0.5);
+  s += fmt::format("set lmargin at screen {:.3f}\nset rmargin at screen 0.96\n", left);
+  // Values that span decades on a log axis.
+  double x_lo = std::numeric_limits<double>::infinity();
+  double x_hi = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    x_lo = std::min(x_lo, x_of(i));
+    x_hi = std::max(x_hi, x_of(i));
+  }
+  if (numeric && x_lo > 0.0 && x_hi >= 100.0 * x_lo) s += "set logscale x\nset format x '%g'\n";
   // Room around the data, so that the first and last points do not sit on the border.
   s += "set offsets graph 0.04, graph 0.04, graph 0.1, graph 0.1\n";
   if (numeric) s += "set autoscale xfix\n";  // no padding out to a tic (a negative content)
   if (!numeric) {
     std::vector<std::string> tics;
     for (std::size_t i = 0; i < points.size(); ++i)
-      tics.push_back(fmt::format("{} {}", gp_quote(points[i].value), i));
+      tics.push_back(fmt::format("{} {}", gp_text(points[i].value), i));
     s += fmt::format("set xtics ({})\nset xrange [-0.5:{}]\n", fmt::join(tics, ", "),
                      static_cast<double>(points.size()) - 0.5);
   }
@@ -165,16 +179,16 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
     if (categorical) {
       std::vector<std::string> tics;
       for (std::size_t l = 0; l < levels.size(); ++l)
-        tics.push_back(fmt::format("{} {}", gp_quote(levels[l]), l));
+        tics.push_back(fmt::format("{} {}", gp_text(levels[l]), l));
       s += fmt::format("set ytics ({})\nset yrange [-0.5:{}]\nset ylabel {}\n",
                        fmt::join(tics, ", "), static_cast<double>(levels.size()) - 0.5,
-                       gp_quote(first.name));
+                       gp_text(first.name));
     } else {
       s += "set ytics auto\nset autoscale y\n";
-      s += fmt::format("set ylabel {}\n", gp_quote(axis_label(first)));
+      s += fmt::format("set ylabel {}\n", gp_text(axis_label(first)));
     }
     s += spread ? "set key top left box opaque\n" : "set key off\n";
-    s += panel + 1 == panels ? fmt::format("set xlabel {}\n", gp_quote(x_label))
+    s += panel + 1 == panels ? fmt::format("set xlabel {}\n", gp_text(x_label))
                              : std::string{"unset xlabel\n"};
     if (drawn == 0) {
       // No run gave this result a value (spheres that missed each other): an empty panel that
@@ -195,7 +209,7 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
       }
       s += fmt::format("set xrange [{:.9g}:{:.9g}]\nset yrange [-1:1]\n", lo, hi);
       s += fmt::format("set label 1 {} at graph 0.5, graph 0.5 center\n",
-                       gp_quote(fmt::format("no run gave {} a value", first.name)));
+                       gp_text(fmt::format("no run gave {} a value", first.name)));
       s += "plot 1/0 notitle\nunset label 1\nset autoscale x\n";
       if (numeric) s += "set autoscale xfix\n";
       if (!numeric)
@@ -205,8 +219,8 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
     s += fmt::format("plot {} index {} using {} lw 2 pt 7 lc rgb '{}' title {}\n", d, panel,
                      spread ? "1:2:3 with yerrorlines" : "1:2 with linespoints",
                      palette_colour(panel),
-                     gp_quote(spread ? fmt::format("{}, bars: +- {}", first.name, all[*spread].name)
-                                     : first.name));
+                     gp_text(spread ? fmt::format("{}, bars: +- {}", first.name, all[*spread].name)
+                                    : first.name));
   }
   s += "unset multiplot\n";
   s += close_outputs();

@@ -165,7 +165,7 @@ void ProfileAnalysis::plot(const AnalysisTable& table, const std::vector<Analysi
                           "liquid content"};
   for (int q = 0; q < 4; ++q) {
     s += fmt::format("set xlabel {}\nset ylabel '{} (mm)'\nunset key\n",
-                     plot_support::gp_quote(labels[q]), "xyz"[a]);
+                     plot_support::gp_text(labels[q]), "xyz"[a]);
     s += fmt::format("plot {} using {}:1 with linespoints pt 7 ps 0.6 lw 1.5 lc rgb '{}'\n", d,
                      q + 2, plot_support::palette_colour(static_cast<std::size_t>(q)));
   }

@@ -139,7 +139,7 @@ void ReposeAngleAnalysis::plot(const AnalysisTable& table,
   s += "set xlabel 'time t (s)'\nset ylabel 'angle of the free surface (deg)'\n";
   s += fmt::format("set xrange [0:{:.6g}]\n", t_end);
   s += fmt::format("set title {}\n",
-                   plot_support::gp_quote(fmt::format(
+                   plot_support::gp_text(fmt::format(
                        "dynamic angle of repose {:.1f} +- {:.1f} deg (mean, std for t >= {:.3g} s)",
                        mean, sd, from)));
   if (std::isfinite(from)) {

@@ -116,7 +116,7 @@ void RunoutAnalysis::plot(const AnalysisTable& table, const std::vector<Analysis
   s += "set ylabel 'length and height of the column (mm)'\n";
   s += fmt::format(
       "set title {}\n",
-      plot_support::gp_quote(fmt::format(
+      plot_support::gp_text(fmt::format(
           "column collapse: L0 = {:.1f} mm, H0 = {:.1f} mm, normalised runout (L - L0)/L0 "
           "= {:.2f}",
           1e3 * value("initial_length"), 1e3 * value("initial_height"),

@@ -301,6 +301,7 @@ std::shared_ptr<const TranslationProfile> read_translation(TomlTableReader& r) {
     profile->phase = r.real("oscillation_phase", 0.0, any_real, "rad");
     return profile;
   }
+  r.note("velocity_table", "table", "-", "rows [t, vx, vy, vz] (s, m/s), t increasing");
   const toml::node* node = r.take("velocity_table");
   const auto* rows = node->as_array();
   const auto bad = [&](const std::string& what) {

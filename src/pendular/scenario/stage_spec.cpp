@@ -218,6 +218,9 @@ void read_stages(const toml::table& root, const std::string& file, const Config&
 
     std::vector<std::pair<std::string, const toml::node*>> assignments;
     for (const char* name : {"contact", "model", "liquid"}) {
+      r.note(name, "table", "-",
+             fmt::format("the keys of [{}]: parameters, not the parts that set the pair history",
+                         name));
       if (const toml::node* t = r.take(name)) {
         if (t->as_table() == nullptr)
           r.fail(name, fmt::format("expected a [stage.{}] table", name));
