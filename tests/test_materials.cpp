@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -198,6 +199,25 @@ TEST(Materials, FramesCarryTheMaterialForceAndTorque) {
   EXPECT_EQ(cells["viscous_force"][line].get<double>(), 0.0);
   EXPECT_EQ(cells["capillary_force"][line].get<double>(), 0.0);
   EXPECT_EQ(cells["tangential_force"][line].get<double>(), 0.0);  // head-on
+  // The series has each material's count and kinetic energy.
+  std::istringstream series(testing::slurp(out / "series.csv"));
+  std::string header;
+  std::string row;
+  std::getline(series, header);
+  std::getline(series, row);
+  EXPECT_NE(header.find(",particles_particles,kinetic_energy_particles,particles_steel,"
+                        "kinetic_energy_steel"),
+            std::string::npos)
+      << header;
+  std::vector<std::string> cells_of_row;
+  std::stringstream split(row);
+  for (std::string c; std::getline(split, c, ',');) cells_of_row.push_back(c);
+  ASSERT_EQ(cells_of_row.size(), 21U) << row;
+  EXPECT_EQ(cells_of_row[17], "1");
+  EXPECT_EQ(cells_of_row[19], "1");
+  const double glass_energy = 0.5 * mass_of(glass_radius, 2500.0) * speed * speed;
+  EXPECT_NEAR(std::stod(cells_of_row[18]) / glass_energy, 1.0, 1e-6);  // the glass moves
+  EXPECT_EQ(std::stod(cells_of_row[20]), 0.0);                         // the steel is at rest
 }
 
 std::string error_of(const std::string& extra, const std::vector<std::string>& set = {}) {

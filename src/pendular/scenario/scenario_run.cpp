@@ -60,22 +60,50 @@ std::size_t start_run_peak() {
   return setup_peak;
 }
 
-constexpr std::string_view series_header =
+constexpr std::string_view series_columns =
     "time,kinetic_energy,translational_energy,rotational_energy,potential_energy,max_speed,"
     "contacts,bridges,wall_contacts,film_liquid,bridge_liquid,total_liquid,mean_coordination,"
-    "wall_bridges,wall_bridge_liquid,wall_film_taken,removed_liquid\n";
+    "wall_bridges,wall_bridge_liquid,wall_film_taken,removed_liquid";
+
+/// The header: the global columns, and with several materials each material's particle count
+/// and kinetic energy (particles_NAME, kinetic_energy_NAME).
+std::string series_header_of(const ScenarioSpec& spec) {
+  std::string header{series_columns};
+  if (spec.materials.size() > 1) {
+    for (const ScenarioMaterial& m : spec.materials)
+      header += fmt::format(",particles_{0},kinetic_energy_{0}", m.name);
+  }
+  return header + "\n";
+}
+
+/// The per-material columns of a row (none with one material).
+std::string material_columns(const ScenarioSpec& spec, const ParticleStore& p) {
+  if (spec.materials.size() <= 1) return {};
+  std::vector<std::size_t> count(spec.materials.size(), 0);
+  std::vector<double> energy(spec.materials.size(), 0.0);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const MaterialIndex m = p.material[k];
+    ++count[m];
+    energy[m] += 0.5 * p.mass[k] * dot(p.velocity[k], p.velocity[k]) +
+                 0.5 * dot(p.angular_velocity[k], p.angular_velocity[k]) / p.inverse_inertia(k);
+  }
+  std::string out;
+  for (std::size_t m = 0; m < count.size(); ++m)
+    out += fmt::format(",{},{:.9g}", count[m], energy[m]);
+  return out;
+}
 
 /// total_liquid counts films, pair bridges and wall bridges; minus wall_film_taken (what the
 /// walls' films gave, net) plus removed_liquid (what left with deleted particles) it is
 /// conserved.
-std::string series_row(double t, const FlowStatistics& s) {
+std::string series_row(double t, const FlowStatistics& s, const std::string& per_material) {
   return fmt::format(
       "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.12g},{:.12g},{:.15g},"
-      "{:.6g},{},{:.12g},{:.15g},{:.15g}\n",
+      "{:.6g},{},{:.12g},{:.15g},{:.15g}{}\n",
       t, s.translational_energy + s.rotational_energy, s.translational_energy, s.rotational_energy,
       s.potential_energy, s.max_speed, s.contacts, s.bridges, s.wall_contacts, s.film_liquid,
       s.bridge_liquid, s.film_liquid + s.bridge_liquid + s.wall_bridge_liquid, s.mean_coordination,
-      s.wall_bridges, s.wall_bridge_liquid, s.wall_film_taken, s.removed_liquid);
+      s.wall_bridges, s.wall_bridge_liquid, s.wall_film_taken, s.removed_liquid, per_material);
 }
 
 /// The rows of an earlier run's series up to time t (a restart rewrites what came after).
@@ -243,10 +271,11 @@ void claim_for_a_new_run(const ScenarioSpec& spec, bool overwrite) {
   }
 }
 
-OutputsAtCheckpoint outputs_now(const std::string& series, const AnalysisTable& analysis_rows,
-                                const PvdIndex& pvd, std::uint64_t analysis_every) {
+OutputsAtCheckpoint outputs_now(const std::string& header, const std::string& series,
+                                const AnalysisTable& analysis_rows, const PvdIndex& pvd,
+                                std::uint64_t analysis_every) {
   OutputsAtCheckpoint o;
-  if (!series.empty()) o.series = xxh3_hex(std::string{series_header} + series);
+  if (!series.empty()) o.series = xxh3_hex(header + series);
   if (analysis_every > 0) o.analysis = xxh3_hex(analysis_csv(analysis_rows));
   o.frames = pvd.size();
   return o;
@@ -266,7 +295,7 @@ void verify_outputs(const ScenarioSpec& spec, const OutputsAtCheckpoint& at_chec
         spec.source.string(), what, t));
   };
   if (!at_checkpoint.series.empty() &&
-      xxh3_hex(std::string{series_header} + series) != at_checkpoint.series) {
+      xxh3_hex(series_header_of(spec) + series) != at_checkpoint.series) {
     throw refuse(
         fmt::format("{} does not hold the rows written up to the checkpoint (it is "
                     "missing, truncated or changed)",
@@ -316,6 +345,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   AnalysisTable analysis_rows;
   if (analysis != nullptr) analysis_rows.columns = analysis->columns();
   std::string series;
+  const std::string series_header = series_header_of(spec);
   PvdIndex pvd(dir / pvd_file_name);
   // The walls' geometry beside each frame, with its own index (ParaView opens both).
   const bool wall_frames = std::find(spec.output.fields.begin(), spec.output.fields.end(),
@@ -390,7 +420,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   // Always on: a blow-up stops the run before it writes a NaN frame or a wrong summary; the
   // tables keep every row written so far (all from states that passed).
   const auto write_tables = [&] {
-    if (!series.empty()) write_file_atomically(series_file, std::string{series_header} + series);
+    if (!series.empty()) write_file_atomically(series_file, series_header + series);
     if (analysis_every > 0) write_file_atomically(analysis_file, analysis_csv(analysis_rows));
   };
   // The guard's speed bound follows the stage's walls and gravity.
@@ -427,7 +457,8 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
         stop || (checkpoint_every > 0 && into_stage % checkpoint_every == 0 && step > 0);
     const bool on_analysis = analysis_every > 0 && (step % analysis_every == 0 || end);
     if (on_series || on_frame || on_checkpoint || on_analysis) check_state();
-    if (on_series) series += series_row(sim.time(), sim.statistics());
+    if (on_series)
+      series += series_row(sim.time(), sim.statistics(), material_columns(spec, sim.particles()));
     if (on_frame) {
       const std::string name = fmt::format("particles_{:010}.vtp", step);
       write_frame(sim, dir / name, spec.output.fields);
@@ -447,9 +478,10 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
     if (on_analysis) append_sample(analysis_rows, sim.time(), analysis->sample(sim));
     if (on_checkpoint) {
       write_tables();
-      sim.save_checkpoint(checkpoint,
-                          checkpoint_tag(spec.fingerprint,
-                                         outputs_now(series, analysis_rows, pvd, analysis_every)));
+      sim.save_checkpoint(
+          checkpoint,
+          checkpoint_tag(spec.fingerprint,
+                         outputs_now(series_header, series, analysis_rows, pvd, analysis_every)));
     }
     output_seconds += Clock::now() - start;
   };
