@@ -275,7 +275,13 @@ TEST(Analysis, ReadersDefaultToTheScenarioGeometryAndCheckKeys) {
   drum.axis = {1, 0, 0};
   drum.radius = 0.03;
   PlaneWall floor = plate();
-  s.walls = {Wall{"drum", drum, {}, 0.5, 0.0, 0.0}, Wall{"floor", floor, {}, 0.5, 0.0, 0.0}};
+  Wall drum_wall;
+  drum_wall.name = "drum";
+  drum_wall.shape = drum;
+  Wall floor_wall;
+  floor_wall.name = "floor";
+  floor_wall.shape = floor;
+  s.walls = {drum_wall, floor_wall};
   const auto read = [&](const std::string& text) {
     const toml::table t = toml::parse(text);
     TomlTableReader reader(&t, "a.toml", "analysis");

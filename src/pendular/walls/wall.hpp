@@ -65,8 +65,6 @@ struct TranslationProfile {
 struct Wall {
   std::string name;  ///< for messages and outputs: "wall[0]" or the user's name
   WallShape shape;
-  /// Set: the wall translates by it (its shape's `velocity` is zero); null: at `velocity`.
-  std::shared_ptr<const TranslationProfile> translation;
   Material material;         ///< the wall's solid (E, nu; density unused)
   double restitution = 0.5;  ///< dry restitution against the particles
   double friction = 0.0;
@@ -77,6 +75,8 @@ struct Wall {
   /// false: the liquid never acts on this wall (a non-wetting, e.g. PTFE-lined, surface): no
   /// bridges, no lubrication, only the solid contact, whatever the pair model.
   bool wettable = true;
+  /// Set: the wall translates by it (its shape's `velocity` is zero); null: at `velocity`.
+  std::shared_ptr<const TranslationProfile> translation;
 };
 
 /// A new motion for a wall from some time on (a stage of a run); what is not given is kept.
