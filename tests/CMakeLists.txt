@@ -51,8 +51,12 @@ add_executable(pendular_tests
   test_process_group.cpp
   test_hostile_input.cpp
 )
+# toml++ as the program links it (its shared library, not header-only): a test that includes
+# toml++ would otherwise compile the whole parser and formatter into the tests, under the
+# sanitizers too, where toml++ 3.3's formatter casts a negative log10 to size_t in its column
+# count (undefined behaviour inside the library, harmless to the text it writes).
 target_link_libraries(pendular_tests PRIVATE pendular_reference_cases GTest::gtest_main
-  pendular_warnings)
+  pendular_warnings tomlplusplus::tomlplusplus)
 target_compile_definitions(pendular_tests PRIVATE
   PENDULAR_BINARY="$<TARGET_FILE:pendular>"
   PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -85,7 +85,8 @@ class OverlapSearch {
   OverlapSearch(const ParticleStore& p, const Domain& domain) : p_(p), domain_(domain) {
     double max_radius = 0.0;
     for (double r : p.radius) max_radius = std::max(max_radius, r);
-    double cell = 2.0 * max_radius;
+    // No particle (a scenario that starts empty and is poured): one cell.
+    double cell = max_radius > 0.0 ? 2.0 * max_radius : norm(domain.length());
     // At most a few cells per particle: a tall box of small particles coarsens the grid.
     const double max_cells = std::max(1e6, 4.0 * static_cast<double>(p.size()));
     for (;;) {
