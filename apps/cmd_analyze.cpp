@@ -18,6 +18,7 @@
 #include "pendular/reports/analysis_output.hpp"
 #include "pendular/reports/analysis_plot.hpp"
 #include "pendular/reports/track_reader.hpp"
+#include "plot_args.hpp"
 
 namespace pendular::cli {
 
@@ -32,6 +33,7 @@ struct AnalyzeArgs {
   std::string plot;
   bool json = false;
   bool no_plot = false;
+  PlotSizeArgs plot_size;
   std::string table = "out/analyze/measurements.csv";
   TrackFormat format;
   std::string delimiter;
@@ -152,7 +154,7 @@ int run_analyze(const AnalyzeArgs& a) {
     if (!a.plot.empty()) {
       fs::path svg = a.plot;
       svg.replace_extension(".svg");
-      const PlotFiles f = plot_track_analysis(tracks, analysis, a.plot, svg);
+      const PlotFiles f = plot_track_analysis(tracks, analysis, a.plot, svg, a.plot_size.options());
       written = {f.png.string(), f.svg.string(), f.script.string()};
     }
     if (a.json) {
@@ -197,7 +199,7 @@ int run_analyze(const AnalyzeArgs& a) {
       const fs::path png = a.plot.empty() ? table.parent_path() / "e_st.png" : fs::path{a.plot};
       fs::path svg = png;
       svg.replace_extension(".svg");
-      const PlotFiles f = plot_measurements(analyses, png, svg);
+      const PlotFiles f = plot_measurements(analyses, png, svg, a.plot_size.options());
       written.push_back(f.png.string());
       written.push_back(f.svg.string());
     }
@@ -264,6 +266,7 @@ Command add_analyze(CLI::App& app) {
   sub->add_option("--table", args->table, "a folder: where to write the table")
       ->capture_default_str();
   sub->add_flag("--no-plot", args->no_plot, "a folder: do not draw the e-St plot");
+  args->plot_size.add_to(*sub);
   sub->add_option("--time-column", args->format.time_column, "name of the time column")
       ->capture_default_str();
   sub->add_option("--x1-column", args->format.x1_column,

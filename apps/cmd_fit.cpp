@@ -16,6 +16,7 @@
 #include "pendular/reports/analysis_output.hpp"
 #include "pendular/reports/analysis_plot.hpp"
 #include "pendular/reports/fit_output.hpp"
+#include "plot_args.hpp"
 
 namespace pendular::cli {
 
@@ -31,6 +32,7 @@ struct FitArgs {
   std::vector<std::string> overrides;
   std::string plot = "out/fit/fit.png";
   bool no_plot = false;
+  PlotSizeArgs plot_size;
   bool json = false;
   bool ignore_stokes_errors = false;
   unsigned threads = 0;
@@ -115,7 +117,7 @@ int report_fits(const FitArgs& a, const std::vector<Measurement>& data,
     const fs::path png{a.plot};
     fs::path svg = png;
     svg.replace_extension(".svg");
-    const PlotFiles f = plot_fit(data, fits, png, svg);
+    const PlotFiles f = plot_fit(data, fits, png, svg, a.plot_size.options());
     written = {f.png.string(), f.svg.string(), f.script.string()};
   }
   if (a.json) {
@@ -161,6 +163,7 @@ Command add_fit(CLI::App& app) {
   sub->add_option("--plot", args->plot, "overlay of data and fitted curves, FILE.png and .svg")
       ->capture_default_str();
   sub->add_flag("--no-plot", args->no_plot, "do not draw the overlay");
+  args->plot_size.add_to(*sub);
   sub->add_flag("--json", args->json, "print JSON instead of the summary");
   sub->add_flag("--ignore-stokes-errors", args->ignore_stokes_errors,
                 "weigh the residuals by sigma_e alone, even where the data give St errors");

@@ -178,14 +178,14 @@ PlotFiles plot_measurements(const std::vector<TrackAnalysis>& analyses, const fs
   s += "set yrange [-0.05:1]\nset ytics 0.2\nset mytics 2\n";
   if (by_stokes) {
     s += log_axis(lo, hi);
-    s += "set xlabel 'Stokes number St = m_eff u0 / (6 pi mu r_eff^2)'\n";
+    s += "set xlabel 'Stokes number St = m_{eff} u_0 / (6{/Symbol p}{/Symbol m} r_{eff}^2)'\n";
   } else {
-    s += "set xlabel 'approach speed v1i - v2i (m/s)'\n";
+    s += "set xlabel 'approach speed v_{1i} - v_{2i} (m/s)'\n";
   }
   s += "set ylabel 'coefficient of restitution e'\n";
   s += fmt::format(
       "set title {}\n",
-      gp_text(fmt::format("pendular analyze: measured e ({} records)", analyses.size())));
+      gp_text(fmt::format("measured restitution e against St ({} records)", analyses.size())));
   const std::string d = gp_quote(files.data.filename().string());
   s += fmt::format(
       "plot {} index 0 using 1:3:2:4 with xyerrorbars pt 7 ps 1.2 lc rgb '{}' title 'rebound', "
@@ -232,12 +232,13 @@ PlotFiles plot_fit(const std::vector<Measurement>& points, const std::vector<Mod
   s += fmt::format("set yrange [-0.05:{:.3f}]\nset ytics 0, 0.2, 1\nset mytics 2\n",
                    1.02 + 0.075 * static_cast<double>(fits.size() + 1));
   s += log_axis(lo * 1.2, hi / 1.2);
-  s += "set xlabel 'Stokes number St = m_eff u0 / (6 pi mu r_eff^2)'\n";
+  s += "set xlabel 'Stokes number St = m_{eff} u_0 / (6{/Symbol p}{/Symbol m} r_{eff}^2)'\n";
   s += "set ylabel 'coefficient of restitution e'\n";
-  s += fmt::format("set title {}\n",
-                   gp_text(fits.size() == 1 ? fmt::format("pendular fit: {}", fits.front().model)
-                                            : fmt::format("pendular fit: {} models, ranked by AIC",
-                                                          fits.size())));
+  s += fmt::format(
+      "set title {}\n",
+      gp_text(fits.size() == 1
+                  ? fmt::format("{} fitted to the measured e", fits.front().model)
+                  : fmt::format("{} models fitted to the measured e, ranked by AIC", fits.size())));
   const std::string d = gp_quote(files.data.filename().string());
   std::vector<std::string> curves;
   for (std::size_t i = 0; i < fits.size(); ++i) {
