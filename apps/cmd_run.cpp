@@ -10,6 +10,7 @@
 #include "pendular/scenario/scenario_keys.hpp"
 #include "pendular/scenario/scenario_run.hpp"
 #include "pendular/scenario/study_run.hpp"
+#include "plot_args.hpp"
 #include "run_control.hpp"
 
 namespace pendular::cli {
@@ -22,6 +23,7 @@ struct RunArgs {
   bool overwrite = false;
   bool force = false;
   bool quiet = false;
+  PlotSizeArgs plot_size;
 };
 
 /// The command that continues this run: its scenario and overrides, with --restart.
@@ -70,6 +72,7 @@ int run_run(const RunArgs& a) {
   options.restart = a.restart;
   options.overwrite = a.overwrite;
   options.force = a.force;
+  options.plot_options = a.plot_size.options();
   std::optional<ProgressBar> bar;
   if (spec.output.progress && !a.quiet && ::isatty(STDERR_FILENO) != 0) {
     bar.emplace("run", Clock::now());
@@ -159,6 +162,7 @@ Command add_run(CLI::App& app) {
       ->excludes(restart);
   sub->add_flag("--force", args->force, "accept a time step above the stable limit");
   sub->add_flag("--quiet", args->quiet, "no progress bar or summary line");
+  args->plot_size.add_to(*sub);
   sub->footer([] { return scenario_keys_help(); });
   return [args] { return run_run(*args); };
 }

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "pendular/core/error.hpp"
+#include "pendular/io/plot_support.hpp"
 #include "pendular/scenario/scenario_run.hpp"
 #include "pendular/scenario/scenario_setup.hpp"
 #include "pendular/scenario/scenario_spec.hpp"
@@ -406,6 +407,31 @@ TEST(Stages, RunHelpListsTheScenarioKeys) {
             std::string::npos)
       << r.output;
   EXPECT_EQ(r.output.find("pour[].method"), std::string::npos);
+}
+
+// --plot-size sets the analysis figure's size in px (the PNG's header says so).
+TEST(Stages, PlotSizeSetsTheAnalysisFiguresSize) {
+  if (!gnuplot_available()) GTEST_SKIP() << "no gnuplot";
+  TempFile file("column.toml", column(lift_gate + "[analysis]\nkind = \"runout\"\n"));
+  const auto out = file.dir() / "out";
+  const auto r = testing::run_pendular("run " + testing::quoted(file.path()) +
+                                       " --quiet --plot-size 1000x400 --set 'output.directory=\"" +
+                                       out.string() + "\"'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string png = slurp(out / "runout.png");
+  ASSERT_GT(png.size(), 24U);
+  const auto be32 = [&](std::size_t at) {
+    return (static_cast<std::uint32_t>(static_cast<unsigned char>(png[at])) << 24U) |
+           (static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + 1])) << 16U) |
+           (static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + 2])) << 8U) |
+           static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + 3]));
+  };
+  EXPECT_EQ(be32(16), 1000U);  // IHDR width
+  EXPECT_EQ(be32(20), 400U);   // and height
+  const auto bad =
+      testing::run_pendular("run " + testing::quoted(file.path()) + " --plot-size 1000by400");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("expected WxH"), std::string::npos) << bad.output;
 }
 
 std::string error_of(const std::string& stages) {

@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "pendular/io/plot_support.hpp"
+
 namespace pendular {
 
 class FlowSimulation;
@@ -51,7 +53,7 @@ class ScenarioAnalysis {
   /// Writes DIR/KIND.png and .svg (gnuplot, through io/plot_support.hpp) of the rows and
   /// results. Throws RuntimeFailure when gnuplot fails.
   virtual void plot(const AnalysisTable& table, const std::vector<AnalysisResult>& results,
-                    const std::filesystem::path& dir) const = 0;
+                    const std::filesystem::path& dir, const PlotOptions& options) const = 0;
 };
 
 /// Reads the [analysis] table (`kind` and that kind's keys; `interval` is read by the caller)

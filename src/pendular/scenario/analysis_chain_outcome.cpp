@@ -92,7 +92,7 @@ class ChainOutcomeAnalysis final : public ScenarioAnalysis {
   }
 
   void plot(const AnalysisTable& table, const std::vector<AnalysisResult>& results,
-            const std::filesystem::path& dir) const override {
+            const std::filesystem::path& dir, const PlotOptions& options) const override {
     std::vector<SeriesCurve> curves;
     for (std::size_t k = 0; k < chain_.count; ++k) {
       curves.push_back(
@@ -102,7 +102,7 @@ class ChainOutcomeAnalysis final : public ScenarioAnalysis {
     plot_time_series(table, curves, "velocity along the chain (m/s)",
                      fmt::format("Stokes' cradle, striker at {:.3g} m/s: {} ({})",
                                  chain_.striker_speed, results.at(0).text, results.at(1).text),
-                     dir, std::string{kind()});
+                     dir, std::string{kind()}, options);
   }
 
  private:

@@ -72,7 +72,7 @@ std::vector<AnalysisResult> DischargeAnalysis::results(const AnalysisTable& tabl
 }
 
 void DischargeAnalysis::plot(const AnalysisTable& table, const std::vector<AnalysisResult>& results,
-                             const std::filesystem::path& dir) const {
+                             const std::filesystem::path& dir, const PlotOptions& options) const {
   const PlotFiles files = plot_support::files_for(dir / "discharge.png", dir / "discharge.svg");
   const double rate = result_value(results, "mass_flow_rate");
   const double from = result_value(results, "fit_from_time");
@@ -108,7 +108,7 @@ void DischargeAnalysis::plot(const AnalysisTable& table, const std::vector<Analy
       "{} index 1 using 1:2 with lines dt 2 lw 2.5 lc rgb '{}' title 'least-squares fit'\n",
       d, plot_support::palette_colour(0), d, plot_support::palette_colour(1));
   s += plot_support::close_outputs();
-  plot_support::render(PlotOptions{}, files, s, data);
+  plot_support::render(options, files, s, data);
 }
 
 std::shared_ptr<const ScenarioAnalysis> read_discharge(TomlTableReader& r, const ScenarioSpec& s) {

@@ -27,7 +27,7 @@ class DischargeAnalysis final : public ScenarioAnalysis {
   [[nodiscard]] std::vector<AnalysisResult> results(const AnalysisTable& table,
                                                     const FlowSimulation& sim) const override;
   void plot(const AnalysisTable& table, const std::vector<AnalysisResult>& results,
-            const std::filesystem::path& dir) const override;
+            const std::filesystem::path& dir, const PlotOptions& options) const override;
 
  private:
   DischargeSettings settings_;

@@ -60,7 +60,7 @@ std::vector<AnalysisResult> FluxAnalysis::results(const AnalysisTable& table,
 }
 
 void FluxAnalysis::plot(const AnalysisTable& table, const std::vector<AnalysisResult>& results,
-                        const std::filesystem::path& dir) const {
+                        const std::filesystem::path& dir, const PlotOptions& options) const {
   const PlotFiles files = plot_support::files_for(dir / "flux.png", dir / "flux.svg");
   const auto value = [&](std::string_view name) {
     for (const AnalysisResult& r : results)
@@ -89,7 +89,7 @@ void FluxAnalysis::plot(const AnalysisTable& table, const std::vector<AnalysisRe
       d, plot_support::palette_colour(0), std::isfinite(mean) ? 1e3 * mean : 0.0,
       plot_support::palette_colour(1));
   s += plot_support::close_outputs();
-  plot_support::render(PlotOptions{}, files, s, data);
+  plot_support::render(options, files, s, data);
 }
 
 std::shared_ptr<const ScenarioAnalysis> read_flux(TomlTableReader& r, const ScenarioSpec& s) {

@@ -42,7 +42,7 @@ std::string axis_label(const AnalysisResult& r) {
 
 void plot_time_series(const AnalysisTable& table, const std::vector<SeriesCurve>& curves,
                       const std::string& ylabel, const std::string& title, const fs::path& dir,
-                      const std::string& stem) {
+                      const std::string& stem, const PlotOptions& options) {
   const PlotFiles files = files_for(dir / (stem + ".png"), dir / (stem + ".svg"));
   std::string data = fmt::format("# pendular {}: {}\n# columns: time (s), then {}\n", version,
                                  title, fmt::join(table.columns, ", "));
@@ -69,12 +69,12 @@ void plot_time_series(const AnalysisTable& table, const std::vector<SeriesCurve>
   }
   s += fmt::format("plot {}\n", fmt::join(plots, ", \\\n     "));
   s += close_outputs();
-  plot_support::render({}, files, s, data);
+  plot_support::render(options, files, s, data);
 }
 
 void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
                 const std::vector<std::string>& shown, const std::string& x_result,
-                const fs::path& dir) {
+                const fs::path& dir, const PlotOptions& options) {
   if (points.empty() || points.front().results.empty()) return;
   const PlotFiles files = files_for(dir / "study.png", dir / "study.svg");
   const std::vector<AnalysisResult>& all = points.front().results;
@@ -224,7 +224,7 @@ void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
   }
   s += "unset multiplot\n";
   s += close_outputs();
-  plot_support::render({}, files, s, data);
+  plot_support::render(options, files, s, data);
 }
 
 }  // namespace pendular

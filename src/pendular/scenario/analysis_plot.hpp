@@ -19,7 +19,8 @@ struct SeriesCurve {
 /// DIR/STEM.png/.svg: the curves against time (s), on one axis labelled `ylabel`.
 void plot_time_series(const AnalysisTable& table, const std::vector<SeriesCurve>& curves,
                       const std::string& ylabel, const std::string& title,
-                      const std::filesystem::path& dir, const std::string& stem);
+                      const std::filesystem::path& dir, const std::string& stem,
+                      const PlotOptions& options = {});
 
 /// One run of a study: the studied value (TOML text) and the run's results.
 struct StudyPoint {
@@ -34,6 +35,6 @@ struct StudyPoint {
 /// result to use as the x axis instead of the value.
 void plot_study(const std::vector<StudyPoint>& points, const std::string& key,
                 const std::vector<std::string>& shown, const std::string& x_result,
-                const std::filesystem::path& dir);
+                const std::filesystem::path& dir, const PlotOptions& options = {});
 
 }  // namespace pendular

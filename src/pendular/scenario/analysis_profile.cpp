@@ -130,7 +130,7 @@ std::vector<AnalysisResult> ProfileAnalysis::results(const AnalysisTable& table,
 }
 
 void ProfileAnalysis::plot(const AnalysisTable& table, const std::vector<AnalysisResult>& results,
-                           const std::filesystem::path& dir) const {
+                           const std::filesystem::path& dir, const PlotOptions& options) const {
   const PlotFiles files = plot_support::files_for(dir / "profile.png", dir / "profile.svg");
   double from = nan;
   for (const AnalysisResult& r : results)
@@ -171,7 +171,7 @@ void ProfileAnalysis::plot(const AnalysisTable& table, const std::vector<Analysi
   }
   s += "unset multiplot\n";
   s += plot_support::close_outputs();
-  plot_support::render(PlotOptions{}, files, s, data);
+  plot_support::render(options, files, s, data);
 }
 
 std::shared_ptr<const ScenarioAnalysis> read_profile(TomlTableReader& r, const ScenarioSpec& s) {

@@ -108,7 +108,7 @@ std::vector<AnalysisResult> ReposeAngleAnalysis::results(const AnalysisTable& ta
 
 void ReposeAngleAnalysis::plot(const AnalysisTable& table,
                                const std::vector<AnalysisResult>& results,
-                               const std::filesystem::path& dir) const {
+                               const std::filesystem::path& dir, const PlotOptions& options) const {
   const std::filesystem::path png = dir / "repose_angle.png";
   const std::filesystem::path svg = dir / "repose_angle.svg";
   const PlotFiles files = plot_support::files_for(png, svg);
@@ -155,7 +155,7 @@ void ReposeAngleAnalysis::plot(const AnalysisTable& table,
       d, flip, plot_support::palette_colour(0), std::isfinite(mean) ? mean : 0.0,
       plot_support::palette_colour(1));
   s += plot_support::close_outputs();
-  plot_support::render(PlotOptions{}, files, s, data);
+  plot_support::render(options, files, s, data);
 }
 
 std::shared_ptr<const ScenarioAnalysis> read_repose_angle(TomlTableReader& r,

@@ -33,7 +33,7 @@ class ReposeAngleAnalysis final : public ScenarioAnalysis {
   [[nodiscard]] std::vector<AnalysisResult> results(const AnalysisTable& table,
                                                     const FlowSimulation& sim) const override;
   void plot(const AnalysisTable& table, const std::vector<AnalysisResult>& results,
-            const std::filesystem::path& dir) const override;
+            const std::filesystem::path& dir, const PlotOptions& options) const override;
 
  private:
   ReposeAngleSettings settings_;

@@ -142,7 +142,7 @@ class RestitutionAnalysis final : public ScenarioAnalysis {
   }
 
   void plot(const AnalysisTable& table, const std::vector<AnalysisResult>& results,
-            const std::filesystem::path& dir) const override {
+            const std::filesystem::path& dir, const PlotOptions& options) const override {
     plot_time_series(
         table,
         {{normal_speed, "approach speed along the line of centres", 1.0},
@@ -151,7 +151,7 @@ class RestitutionAnalysis final : public ScenarioAnalysis {
         fmt::format("oblique impact at {:.1f} deg, {:.3g} m/s: e_n = {:.3f}, e_t = {:.3f} ({})",
                     pair_.impact_angle * 180.0 / pi, pair_.impact_speed, results.at(0).value,
                     results.at(1).value, results.at(2).text),
-        dir, std::string{kind()});
+        dir, std::string{kind()}, options);
   }
 
  private:

@@ -92,7 +92,7 @@ std::vector<AnalysisResult> RunoutAnalysis::results(const AnalysisTable& table,
 }
 
 void RunoutAnalysis::plot(const AnalysisTable& table, const std::vector<AnalysisResult>& results,
-                          const std::filesystem::path& dir) const {
+                          const std::filesystem::path& dir, const PlotOptions& options) const {
   const PlotFiles files = plot_support::files_for(dir / "runout.png", dir / "runout.svg");
   const auto value = [&](std::string_view name) {
     for (const AnalysisResult& r : results)
@@ -128,7 +128,7 @@ void RunoutAnalysis::plot(const AnalysisTable& table, const std::vector<Analysis
       "     {0} using 1:3 with lines lw 2 lc rgb '{2}' title 'height H'\n",
       d, plot_support::palette_colour(0), plot_support::palette_colour(1));
   s += plot_support::close_outputs();
-  plot_support::render(PlotOptions{}, files, s, data);
+  plot_support::render(options, files, s, data);
 }
 
 std::shared_ptr<const ScenarioAnalysis> read_runout(TomlTableReader& r, const ScenarioSpec& s) {

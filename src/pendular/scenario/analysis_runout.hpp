@@ -31,7 +31,7 @@ class RunoutAnalysis final : public ScenarioAnalysis {
   [[nodiscard]] std::vector<AnalysisResult> results(const AnalysisTable& table,
                                                     const FlowSimulation& sim) const override;
   void plot(const AnalysisTable& table, const std::vector<AnalysisResult>& results,
-            const std::filesystem::path& dir) const override;
+            const std::filesystem::path& dir, const PlotOptions& options) const override;
 
  private:
   RunoutSettings settings_;

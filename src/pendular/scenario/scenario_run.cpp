@@ -639,7 +639,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   // A missing gnuplot leaves every data file written.
   if (analysis != nullptr && !summary.interrupted && options.plot) {
     if (gnuplot_available()) {
-      analysis->plot(analysis_rows, summary.results, dir);
+      analysis->plot(analysis_rows, summary.results, dir, options.plot_options);
     } else {
       summary.warnings.push_back(
           fmt::format("gnuplot not found: {} not plotted (the data is in {})", analysis->kind(),

@@ -38,7 +38,8 @@ struct RunOptions {
       stage_started;
   /// Called every output.thermo_interval (and at the start and end of the run).
   std::function<void(const ThermoLine& line)> thermo;
-  bool plot = true;  ///< plot the analysis at the end (gnuplot)
+  bool plot = true;          ///< plot the analysis at the end (gnuplot)
+  PlotOptions plot_options;  ///< the figures' size and scale (--plot-size, --plot-scale)
   /// The processes that share the work (a study's runs; nullptr: this one alone). One run is
   /// always one process's.
   const ProcessGroup* group = nullptr;

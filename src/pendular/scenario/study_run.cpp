@@ -229,7 +229,8 @@ StudySummary run_study(
   group.on_root([&] {
     if (!summary.interrupted && options.plot && study.analysis != nullptr) {
       if (gnuplot_available()) {
-        plot_study(summary.points, st.key, st.plot, st.x_result, study.output.directory);
+        plot_study(summary.points, st.key, st.plot, st.x_result, study.output.directory,
+                   options.plot_options);
       } else {
         summary.warnings.emplace_back("gnuplot not found: study.png not plotted");
       }
