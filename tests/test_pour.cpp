@@ -11,11 +11,13 @@
 #include "pendular/scenario/pour.hpp"
 #include "pendular/scenario/scenario_run.hpp"
 #include "pendular/scenario/scenario_setup.hpp"
+#include "run_until.hpp"
 #include "test_support.hpp"
 
 namespace pendular {
 namespace {
 
+using testing::run_until;
 using testing::slurp;
 using testing::TempFile;
 
@@ -96,19 +98,6 @@ TEST(Pour, EachBatchPlacesTheRatesParticlesClearOfTheOthers) {
   }
   EXPECT_EQ(batches, 6U);  // at 0, 0.01, ..., 0.05 s
   EXPECT_EQ(sim.particles().size(), 300U);
-}
-
-RunSummary run_until(const ScenarioSpec& spec, std::uint64_t stop_at, bool restart) {
-  std::atomic<bool> stop{false};
-  RunOptions options;
-  options.plot = false;
-  options.restart = restart;
-  options.overwrite = !restart;
-  options.interrupt = &stop;
-  options.progress = [&](std::uint64_t done, std::uint64_t, std::uint64_t) {
-    if (done == stop_at) stop = true;
-  };
-  return run_scenario(spec, options);
 }
 
 // Stopped just before a batch, at a batch's step and between two, the restarts write what the

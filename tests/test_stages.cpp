@@ -18,11 +18,13 @@
 #include "pendular/scenario/scenario_setup.hpp"
 #include "pendular/scenario/scenario_spec.hpp"
 #include "pendular/scenario/stage_change.hpp"
+#include "run_until.hpp"
 #include "test_support.hpp"
 
 namespace pendular {
 namespace {
 
+using testing::run_until;
 using testing::slurp;
 using testing::TempFile;
 
@@ -263,20 +265,6 @@ velocity = [-0.01, 0.0, 0.0]
   const double t0 = sim.time();
   EXPECT_NEAR(plane_point_at(end, t0).x, 0.03, 1e-15);
   EXPECT_NEAR(plane_point_at(end, t0 + 0.1).x, 0.03 - 0.001, 1e-15);
-}
-
-/// Runs the scenario to its end, or stops it (as Ctrl-C does) after `stop_at` steps.
-RunSummary run_until(const ScenarioSpec& spec, std::uint64_t stop_at, bool restart) {
-  std::atomic<bool> stop{false};
-  RunOptions options;
-  options.plot = false;
-  options.restart = restart;
-  options.overwrite = !restart;
-  options.interrupt = &stop;
-  options.progress = [&](std::uint64_t done, std::uint64_t, std::uint64_t) {
-    if (done == stop_at) stop = true;
-  };
-  return run_scenario(spec, options);
 }
 
 // Stopped inside the first stage, at a stage's end, and inside the second, the restarts write

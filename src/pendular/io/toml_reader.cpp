@@ -18,6 +18,16 @@ std::string toml_location(const toml::source_region& s, const std::string& file)
   return fmt::format("{}:{}:{}", path, s.begin.line, s.begin.column);
 }
 
+std::string toml_value_text(const toml::node& node) {
+  std::ostringstream text;
+  text << toml::toml_formatter{toml::table{{"v", node}}};
+  std::string line = text.str();  // "v = VALUE", with TOML's quoting
+  line = line.substr(line.find('=') + 1);
+  line.erase(0, line.find_first_not_of(' '));
+  line.erase(line.find_last_not_of(" \n") + 1);
+  return line;
+}
+
 namespace {
 
 std::optional<double> as_number(const toml::node& n) {
@@ -212,15 +222,32 @@ std::vector<std::string> TomlTableReader::scalar_list(std::string_view key) {
     } else if (const auto* b = e.as_boolean()) {
       line = b->get() ? "true" : "false";
     } else {
-      std::ostringstream text;
-      text << toml::toml_formatter{toml::table{{"v", e}}};
-      line = text.str();  // "v = VALUE", with TOML's quoting
-      line = line.substr(line.find('=') + 1);
-      line.erase(0, line.find_first_not_of(' '));
-      line.erase(line.find_last_not_of(" \n") + 1);
+      line = toml_value_text(e);
     }
     out.push_back(line);
   }
+  return out;
+}
+
+std::vector<std::string> TomlTableReader::string_list(std::string_view key, std::string_view what) {
+  std::vector<std::string> names;
+  for (const std::string& text : scalar_list(key)) {
+    // TOML text of a string: quoted with " or '.
+    if (text.size() < 2 || (text.front() != '"' && text.front() != '\''))
+      fail(key, fmt::format("expected {} (strings)", what));
+    names.push_back(text.substr(1, text.size() - 2));
+  }
+  return names;
+}
+
+std::vector<const toml::table*> TomlTableReader::tables(std::string_view key) {
+  std::vector<const toml::table*> out;
+  const toml::node* n = node(key);
+  if (n == nullptr) return out;
+  const auto* array = n->as_array();
+  if (array == nullptr || !array->is_array_of_tables())
+    fail(key, fmt::format("expected [[{}]] tables", full_key(key)));
+  for (const toml::node& t : *array) out.push_back(t.as_table());
   return out;
 }
 

@@ -21,6 +21,9 @@ namespace pendular {
 /// "file:line:col" of a node's source, or the --set argument that gave it.
 std::string toml_location(const toml::source_region& s, const std::string& file);
 
+/// A value node as TOML text ("0.5", "[1, 2]", "'text'"), as `--set` takes it.
+std::string toml_value_text(const toml::node& node);
+
 /// A key as a scenario's reader asks for it (for `run --help`, scenario/scenario_keys.hpp):
 /// its dotted name, its type, its default ("required" where it has none) and its valid values.
 struct ReadKey {
@@ -53,6 +56,11 @@ class TomlTableReader {
   /// A non-empty array of numbers, strings or booleans, each as TOML text (strings quoted), as
   /// given to --set; for tables that list values of another key ([study] values).
   std::vector<std::string> scalar_list(std::string_view key);
+  /// A non-empty array of strings, unquoted; `what` names them in the message for another
+  /// element ("expected wall names (strings)").
+  std::vector<std::string> string_list(std::string_view key, std::string_view what);
+  /// The key's array of tables ([[wall]], [[stage.move]]), marked as read; empty if absent.
+  std::vector<const toml::table*> tables(std::string_view key);
 
   /// The key's node, marked as read (null if absent): for a sub-table or an array of tables
   /// that another reader reads.

@@ -9,6 +9,7 @@
 #include "pendular/io/toml_reader.hpp"
 #include "pendular/scenario/scenario_setup.hpp"
 #include "pendular/scenario/scenario_tables.hpp"
+#include "pendular/scenario/stage_change.hpp"
 
 namespace pendular {
 
@@ -30,19 +31,15 @@ std::size_t PourSpec::batch_size(std::uint64_t k, double time_step) const noexce
 }
 
 void read_pours(const toml::table& root, const std::string& file, ScenarioSpec& s) {
-  const toml::node* node = root.get("pour");
-  if (node == nullptr) return;
   TomlTableReader top(&root, file, "");
-  const auto* array = node->as_array();
-  if (array == nullptr || !array->is_array_of_tables())
-    top.fail("pour", "expected [[pour]] tables");
+  const std::vector<const toml::table*> pours = top.tables("pour");
   const std::filesystem::path base = std::filesystem::path(file).parent_path();
   const double run_time = static_cast<double>(s.steps) * s.time_step;
-  for (std::size_t k = 0; k < array->size(); ++k) {
+  for (std::size_t k = 0; k < pours.size(); ++k) {
     const std::string path = fmt::format("pour[{}]", k);
     // The pour's own keys; the rest is a random [[insert]] group (region, radii, velocity,
     // liquid, material, seed).
-    toml::table table = *array->get(k)->as_table();
+    toml::table table = *pours[k];
     TomlTableReader own(&table, file, path);
     PourSpec pour;
     pour.name = path;
@@ -82,18 +79,11 @@ PouredBatch pour_batch(const ScenarioSpec& spec, const PourSpec& pour, std::uint
   PouredBatch batch;
   batch.requested = pour.batch_size(k, spec.time_step);
   if (batch.requested == 0) return batch;
-  ScenarioSpec view;
-  view.source = spec.source;
-  view.domain = spec.domain;
-  view.gravity = sim.settings().gravity;
-  view.walls = sim.walls();
-  view.materials = spec.materials;
-  view.allow_initial_overlap = spec.allow_initial_overlap;
-  view.allow_unconfined_fall = true;  // the confinement is the run's, checked at its set-up
   InsertionGroup group = pour.group;
   group.count = batch.requested;
   group.seed = pour.group.seed ^ (0x9E3779B97F4A7C15ULL * (k + 1));  // a stream per batch
-  view.groups = {group};
+  ScenarioSpec view = set_up_view(spec, sim.walls(), sim.settings().gravity, spec.models, {group});
+  view.allow_unconfined_fall = true;  // the confinement is the run's, checked at its set-up
   batch.particles = insert_into_run(view, sim.particles(), true);
   return batch;
 }

@@ -32,6 +32,22 @@ double film_volume_of(const InsertionGroup& g, double radius) {
   return g.liquid_content * sphere_volume(radius);
 }
 
+/// A sphere of group `g` as the store takes it: its material's density, and its own liquid
+/// content (a sphere file's column) or the group's film.
+ParticleInit particle_of(const ScenarioSpec& spec, const InsertionGroup& g,
+                         const InsertedSphere& sphere, const Vec3& velocity,
+                         const std::optional<double>& own_liquid) {
+  ParticleInit init;
+  init.position = sphere.position;
+  init.velocity = velocity;
+  init.radius = sphere.radius;
+  init.material = g.material;
+  init.density = spec.materials.at(g.material).solid.density;
+  init.liquid_volume =
+      own_liquid ? *own_liquid * sphere_volume(sphere.radius) : film_volume_of(g, sphere.radius);
+  return init;
+}
+
 /// The smallest radius the distribution can draw (m).
 double smallest_possible_radius(const RadiusDistribution& d) {
   switch (d.kind) {
@@ -258,14 +274,7 @@ ParticleStore insert_particles(const ScenarioSpec& spec, std::vector<ParticleOri
     const std::vector<InsertedSphere> spheres = spheres_of(g, placed, velocities, own_liquid);
     particles.reserve(particles.size() + spheres.size());
     for (std::size_t k = 0; k < spheres.size(); ++k) {
-      ParticleInit init;
-      init.position = spheres[k].position;
-      init.velocity = velocities[k];
-      init.radius = spheres[k].radius;
-      init.material = g.material;
-      init.density = spec.materials.at(g.material).solid.density;
-      init.liquid_volume = own_liquid[k] ? *own_liquid[k] * sphere_volume(spheres[k].radius)
-                                         : film_volume_of(g, spheres[k].radius);
+      const ParticleInit init = particle_of(spec, g, spheres[k], velocities[k], own_liquid[k]);
       particles.add(init);
       origins.push_back({static_cast<std::size_t>(&g - spec.groups.data()), k});
     }
@@ -292,14 +301,7 @@ std::vector<ParticleInit> insert_into_run(const ScenarioSpec& spec, const Partic
     const std::vector<InsertedSphere> spheres =
         spheres_of(g, placed, velocities, own_liquid, allow_fewer);
     for (std::size_t k = 0; k < spheres.size(); ++k) {
-      ParticleInit init;
-      init.position = spheres[k].position;
-      init.velocity = velocities[k];
-      init.radius = spheres[k].radius;
-      init.material = g.material;
-      init.density = spec.materials.at(g.material).solid.density;
-      init.liquid_volume = own_liquid[k] ? *own_liquid[k] * sphere_volume(spheres[k].radius)
-                                         : film_volume_of(g, spheres[k].radius);
+      const ParticleInit init = particle_of(spec, g, spheres[k], velocities[k], own_liquid[k]);
       all.add(init);
       added.push_back(init);
       origins.push_back({static_cast<std::size_t>(&g - spec.groups.data()), k});
@@ -362,13 +364,8 @@ FlowSimulation make_flow_simulation(const ScenarioSpec& spec, bool force,
   } else {
     ParticleStore probe = particles;
     for (const PourSpec& pour : spec.pours) {
-      ParticleInit init;
-      init.radius = smallest_possible_radius(pour.group.radii);
-      init.velocity = pour.group.velocity;
-      init.material = pour.group.material;
-      init.density = spec.materials.at(pour.group.material).solid.density;
-      init.liquid_volume = film_volume_of(pour.group, init.radius);
-      probe.add(init);
+      const InsertedSphere smallest{{}, smallest_possible_radius(pour.group.radii)};
+      probe.add(particle_of(spec, pour.group, smallest, pour.group.velocity, std::nullopt));
     }
     check_scenario_time_step(spec, probe, force || spec.allow_unsafe_time_step);
   }

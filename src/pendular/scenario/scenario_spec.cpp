@@ -388,17 +388,7 @@ namespace {
 /// The [[material]] and [[material_pair]] tables (after [particles], materials[0]).
 void read_materials(const toml::table& root, const std::string& file, ScenarioSpec& s) {
   TomlTableReader top(&root, file, "");
-  const auto tables_of = [&](std::string_view key) {
-    std::vector<const toml::table*> tables;
-    if (const toml::node* node = root.get(key)) {
-      const auto* array = node->as_array();
-      if (array == nullptr || !array->is_array_of_tables())
-        top.fail(key, fmt::format("expected [[{}]] tables", key));
-      for (const toml::node& t : *array) tables.push_back(t.as_table());
-    }
-    return tables;
-  };
-  const std::vector<const toml::table*> materials = tables_of("material");
+  const std::vector<const toml::table*> materials = top.tables("material");
   for (std::size_t k = 0; k < materials.size(); ++k) {
     TomlTableReader r(materials[k], file, fmt::format("material[{}]", k));
     ScenarioMaterial m;
@@ -420,16 +410,13 @@ void read_materials(const toml::table& root, const std::string& file, ScenarioSp
     r.finish();
     s.materials.push_back(m);
   }
-  const std::vector<const toml::table*> pairs = tables_of("material_pair");
+  const std::vector<const toml::table*> pairs = top.tables("material_pair");
   std::vector<std::string> names;
   for (const ScenarioMaterial& m : s.materials) names.push_back(m.name);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     TomlTableReader r(pairs[k], file, fmt::format("material_pair[{}]", k));
     std::vector<MaterialIndex> index;
-    for (const std::string& text : r.scalar_list("materials")) {
-      const std::string name = text.size() >= 2 && (text.front() == '"' || text.front() == '\'')
-                                   ? text.substr(1, text.size() - 2)
-                                   : text;
+    for (const std::string& name : r.string_list("materials", "material names")) {
       const auto at = std::find(names.begin(), names.end(), name);
       if (at == names.end()) {
         std::string valid;
@@ -462,12 +449,7 @@ StudySpec read_study(TomlTableReader& r) {
   study.key = r.text("key", std::nullopt);
   study.values = r.scalar_list("values");
   if (r.has("plot")) {
-    for (std::string name : r.scalar_list("plot")) {
-      // TOML text of a string: quoted with " or '.
-      if (name.size() < 2 || (name.front() != '"' && name.front() != '\''))
-        r.fail("plot", "expected result names (strings)");
-      study.plot.push_back(name.substr(1, name.size() - 2));
-    }
+    study.plot = r.string_list("plot", "result names");
   }
   study.x_result = r.text("x", "");
   r.finish();
@@ -610,10 +592,7 @@ ScenarioSpec parse_scenario_impl(std::string_view text, const std::string& name,
   s.output.fields = vtk_fields();
   if (out.has("fields")) {
     s.output.fields.clear();
-    for (const std::string& given : out.scalar_list("fields")) {
-      const std::string field = given.size() >= 2 && (given.front() == '"' || given.front() == '\'')
-                                    ? given.substr(1, given.size() - 2)
-                                    : given;
+    for (const std::string& field : out.string_list("fields", "field names")) {
       const std::vector<std::string>& known = vtk_fields();
       if (std::find(known.begin(), known.end(), field) == known.end()) {
         std::string valid;

@@ -28,7 +28,8 @@ bool inside(const InsertionRegion& region, const Vec3& x) noexcept {
 
 }  // namespace
 
-ScenarioSpec stage_view(const ScenarioSpec& spec, const StageSpec& stage) {
+ScenarioSpec set_up_view(const ScenarioSpec& spec, std::vector<Wall> walls, const Vec3& gravity,
+                         const ModelSelection& models, std::vector<InsertionGroup> groups) {
   ScenarioSpec view;
   view.name = spec.name;
   view.source = spec.source;
@@ -43,11 +44,16 @@ ScenarioSpec stage_view(const ScenarioSpec& spec, const StageSpec& stage) {
   view.allow_unsafe_time_step = spec.allow_unsafe_time_step;
   view.allow_initial_overlap = spec.allow_initial_overlap;
   view.allow_unconfined_fall = spec.allow_unconfined_fall;
-  view.walls = stage.walls;
-  view.gravity = stage.effective_gravity;
-  view.models = stage.effective_models;
-  view.groups = stage.groups;
+  view.walls = std::move(walls);
+  view.gravity = gravity;
+  view.models = models;
+  view.groups = std::move(groups);
   return view;
+}
+
+ScenarioSpec stage_view(const ScenarioSpec& spec, const StageSpec& stage) {
+  return set_up_view(spec, stage.walls, stage.effective_gravity, stage.effective_models,
+                     stage.groups);
 }
 
 void check_stage(const ScenarioSpec& spec, const StageSpec& stage, const FlowSimulation& sim,

@@ -9,8 +9,13 @@
 
 namespace pendular {
 
+/// The scenario's domain, materials and time step with another set-up in effect: these walls,
+/// gravity and model, and these insertion groups (for the checks and their messages).
+ScenarioSpec set_up_view(const ScenarioSpec& spec, std::vector<Wall> walls, const Vec3& gravity,
+                         const ModelSelection& models, std::vector<InsertionGroup> groups);
+
 /// The scenario as in effect during `stage`: its walls, gravity and model, and its
-/// [[stage.insert]] groups (for the checks and their messages).
+/// [[stage.insert]] groups.
 ScenarioSpec stage_view(const ScenarioSpec& spec, const StageSpec& stage);
 
 /// Checks that `stage` can run from `sim`'s particles: a stable time step for its walls and

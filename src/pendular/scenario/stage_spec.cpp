@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include "pendular/core/error.hpp"
 #include "pendular/io/toml_reader.hpp"
@@ -16,29 +15,6 @@ namespace pendular {
 namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
-
-/// The stage's array of tables `key` ([[stage.wall]], ...), each with its reader's path.
-std::vector<const toml::table*> tables_of(TomlTableReader& r, std::string_view key) {
-  std::vector<const toml::table*> tables;
-  const toml::node* node = r.take(key);
-  if (node == nullptr) return tables;
-  const auto* array = node->as_array();
-  if (array == nullptr || !array->is_array_of_tables())
-    r.fail(key, fmt::format("expected [[stage.{}]] tables", key));
-  for (const toml::node& t : *array) tables.push_back(t.as_table());
-  return tables;
-}
-
-/// A string list (remove_walls = ["gate"]) without the TOML quotes.
-std::vector<std::string> names_of(TomlTableReader& r, std::string_view key) {
-  std::vector<std::string> names;
-  for (const std::string& text : r.scalar_list(key)) {
-    if (text.size() < 2 || (text.front() != '"' && text.front() != '\''))
-      r.fail(key, "expected wall names (strings)");
-    names.push_back(text.substr(1, text.size() - 2));
-  }
-  return names;
-}
 
 std::size_t wall_named(const std::vector<Wall>& walls, const std::string& name) {
   const auto it =
@@ -64,19 +40,6 @@ void flatten(const toml::table& table, const std::string& prefix,
       out.emplace_back(name, &node);
     }
   }
-}
-
-std::string toml_text(const toml::node& node) {
-  toml::table holder;
-  holder.insert("v", node);
-  std::ostringstream text;
-  text << toml::toml_formatter{holder};
-  const std::string line = text.str();
-  const std::size_t eq = line.find('=');
-  std::string value = line.substr(eq + 1);
-  while (!value.empty() && (value.front() == ' ')) value.erase(0, 1);
-  while (!value.empty() && (value.back() == '\n' || value.back() == ' ')) value.pop_back();
-  return value;
 }
 
 /// The option table's message for a stage's key without its "--set KEY=VALUE: error: key
@@ -160,7 +123,7 @@ void read_stages(const toml::table& root, const std::string& file, const Config&
     const double since = static_cast<double>(st.first_step) * s.time_step;
 
     if (r.has("remove_walls")) {
-      for (const std::string& name : names_of(r, "remove_walls")) {
+      for (const std::string& name : r.string_list("remove_walls", "wall names")) {
         const std::size_t w = wall_named(walls, name);
         if (w == walls.size()) {
           r.fail("remove_walls", fmt::format("no wall '{}' is there at this stage's start", name),
@@ -170,7 +133,7 @@ void read_stages(const toml::table& root, const std::string& file, const Config&
         st.removed_walls.push_back(name);
       }
     }
-    const std::vector<const toml::table*> moves = tables_of(r, "move");
+    const std::vector<const toml::table*> moves = r.tables("move");
     for (std::size_t m = 0; m < moves.size(); ++m) {
       TomlTableReader mr(moves[m], file, fmt::format("{}.move[{}]", path, m));
       const std::string name = mr.text("wall", std::nullopt);
@@ -184,7 +147,7 @@ void read_stages(const toml::table& root, const std::string& file, const Config&
       change_motion(walls[w], motion, since);
       st.motions.push_back({name, motion});
     }
-    const std::vector<const toml::table*> added = tables_of(r, "wall");
+    const std::vector<const toml::table*> added = r.tables("wall");
     for (std::size_t w = 0; w < added.size(); ++w) {
       TomlTableReader wr(added[w], file, fmt::format("{}.wall[{}]", path, w));
       const bool named = wr.has("name");
@@ -196,21 +159,7 @@ void read_stages(const toml::table& root, const std::string& file, const Config&
       }
       // A wall's motion counts from t = 0: one added later starts where it is given (a
       // translation profile keeps the run's clock).
-      if (wall.translation) {
-        const Vec3 d = wall.translation->displacement(since);
-        if (auto* plane = std::get_if<PlaneWall>(&wall.shape)) {
-          plane->point -= d;
-          plane->hole_center -= d;
-        } else {
-          std::get<CylinderWall>(wall.shape).axis_point -= d;
-        }
-      } else if (auto* plane = std::get_if<PlaneWall>(&wall.shape)) {
-        plane->point -= plane->velocity * since;
-        plane->hole_center -= plane->velocity * since;
-      } else {
-        auto& cylinder = std::get<CylinderWall>(wall.shape);
-        cylinder.axis_point -= cylinder.velocity * since;
-      }
+      shift(wall.shape, -displacement_at(wall, since));
       walls.push_back(wall);
       st.added_walls.push_back(wall);
     }
@@ -238,7 +187,7 @@ void read_stages(const toml::table& root, const std::string& file, const Config&
               where, path));
         }
         try {
-          stage_models.apply_override(key + "=" + toml_text(*value));
+          stage_models.apply_override(key + "=" + toml_value_text(*value));
         } catch (const InputError& e) {
           throw InputError(fmt::format("{}: error: key '{}.{}': {}", where, path, key,
                                        option_problem(e.what(), key)));
@@ -264,13 +213,13 @@ void read_stages(const toml::table& root, const std::string& file, const Config&
       st.models = selection;
     }
 
-    const std::vector<const toml::table*> deletions = tables_of(r, "delete");
+    const std::vector<const toml::table*> deletions = r.tables("delete");
     for (std::size_t d = 0; d < deletions.size(); ++d) {
       TomlTableReader dr(deletions[d], file, fmt::format("{}.delete[{}]", path, d));
       st.deletions.push_back(read_region(dr));
       dr.finish();
     }
-    const std::vector<const toml::table*> groups = tables_of(r, "insert");
+    const std::vector<const toml::table*> groups = r.tables("insert");
     for (std::size_t g = 0; g < groups.size(); ++g) {
       TomlTableReader gr(groups[g], file, fmt::format("{}.insert[{}]", path, g));
       st.groups.push_back(read_group(gr, base, group_seed_index++, s));

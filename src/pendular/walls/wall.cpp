@@ -110,30 +110,35 @@ double TranslationProfile::max_speed() const noexcept {
   return fastest;
 }
 
+Vec3 displacement_at(const Wall& wall, double t) noexcept {
+  if (wall.translation) return wall.translation->displacement(t);
+  if (const auto* plane = std::get_if<PlaneWall>(&wall.shape)) return plane->velocity * t;
+  if (const auto* cylinder = std::get_if<CylinderWall>(&wall.shape)) return cylinder->velocity * t;
+  return {};
+}
+
+void shift(WallShape& wall, const Vec3& by) noexcept {
+  if (auto* plane = std::get_if<PlaneWall>(&wall)) {
+    plane->point += by;
+    plane->hole_center += by;
+  } else if (auto* cylinder = std::get_if<CylinderWall>(&wall)) {
+    cylinder->axis_point += by;
+  }
+}
+
 void change_motion(Wall& w, const WallMotion& motion, double since) noexcept {
   // A point p(t) = p0 + d(t) continues as p0' + v' t with p0' = p0 + d(since) - v' since.
-  const auto moved_by = [&](const Vec3& velocity) {
-    return w.translation ? w.translation->displacement(since) : velocity * since;
-  };
-  if (auto* plane = std::get_if<PlaneWall>(&w.shape)) {
-    if (motion.velocity) {
-      const Vec3 shift = moved_by(plane->velocity) - *motion.velocity * since;
-      plane->point += shift;
-      plane->hole_center += shift;
-      plane->velocity = *motion.velocity;
-      w.translation = nullptr;
-    }
-    if (motion.plane_spin) plane->angular_velocity = *motion.plane_spin;
-    return;
-  }
-  auto* cylinder = std::get_if<CylinderWall>(&w.shape);
-  if (cylinder == nullptr) return;
   if (motion.velocity) {
-    cylinder->axis_point += moved_by(cylinder->velocity) - *motion.velocity * since;
-    cylinder->velocity = *motion.velocity;
+    shift(w.shape, displacement_at(w, since) - *motion.velocity * since);
     w.translation = nullptr;
   }
-  if (motion.cylinder_spin) cylinder->angular_velocity = *motion.cylinder_spin;
+  if (auto* plane = std::get_if<PlaneWall>(&w.shape)) {
+    if (motion.velocity) plane->velocity = *motion.velocity;
+    if (motion.plane_spin) plane->angular_velocity = *motion.plane_spin;
+  } else if (auto* cylinder = std::get_if<CylinderWall>(&w.shape)) {
+    if (motion.velocity) cylinder->velocity = *motion.velocity;
+    if (motion.cylinder_spin) cylinder->angular_velocity = *motion.cylinder_spin;
+  }
 }
 
 WallShape shape_at(const Wall& wall, double t) noexcept {

@@ -86,6 +86,13 @@ struct WallMotion {
   std::optional<double> cylinder_spin;  ///< rad/s, a cylinder's spin about its axis
 };
 
+/// How far the wall has moved by time t from its given position (m): its translation profile's
+/// displacement, or velocity x t.
+Vec3 displacement_at(const Wall& wall, double t) noexcept;
+
+/// Moves the wall's points (a plane's point and hole centre, a cylinder's axis point) by `by`.
+void shift(WallShape& wall, const Vec3& by) noexcept;
+
 /// Gives the wall `motion` from time `since` (s) on. The wall's points are re-based so that
 /// its position is continuous at `since`: x(t) = x(since) + v_new (t - since); a new velocity
 /// ends a translation profile.
