@@ -157,6 +157,53 @@ TEST(Sweep, BadPointsAreInputErrorsBeforeAnythingRuns) {
   }
 }
 
+SweepCase wet_case() {
+  Config c =
+      Config::load(std::string{PENDULAR_SOURCE_DIR} + "/examples/stokes-cradle-ss-3000cp.toml");
+  c.validate();
+  return {"ss", c};
+}
+
+// A --models entry may name a composition by its parts, the name results give it: it runs as
+// the case file with every slot set, bit for bit, and sweep.csv names it so.
+TEST(Sweep, ACompositionByItsPartsRunsAsTheSlotsSetInTheFile) {
+  const std::string composition = "davis+glass-transition+washino+rabinovich+none";
+  const std::vector<double> stokes = {1.2, 2.5, 6.0};
+  const auto by_name =
+      run_sweep(sweep_jobs({wet_case()}, {composition}, {.speeds = {}, .stokes = stokes}), 1);
+  Config file = wet_case().config;
+  for (const char* a : {"model.capillary=rabinovich", "model.bridge_volume=washino"})
+    file.apply_override(a);
+  file.validate();
+  const auto by_file =
+      run_sweep(sweep_jobs({{"ss", file}}, {}, {.speeds = {}, .stokes = stokes}), 1);
+  ASSERT_EQ(by_name.size(), by_file.size());
+  for (std::size_t k = 0; k < by_name.size(); ++k) {
+    EXPECT_EQ(by_name[k].model, composition);
+    EXPECT_EQ(by_file[k].model, "davis-pgt");  // the case's own model keeps its name
+    EXPECT_EQ(by_name[k].restitution, by_file[k].restitution) << k;
+    EXPECT_EQ(by_name[k].steps, by_file[k].steps) << k;
+  }
+  EXPECT_GT(by_name.back().restitution, 0.0);
+}
+
+TEST(Sweep, ABadCompositionNamesThePartAndTheForm) {
+  const auto message = [](const std::string& model) {
+    try {
+      (void)sweep_jobs({wet_case()}, {model}, {.speeds = {}, .stokes = {2.0}});
+    } catch (const InputError& e) {
+      return std::string{e.what()};
+    }
+    return std::string{"accepted"};
+  };
+  EXPECT_NE(message("davis+contact").find("has 2 parts"), std::string::npos);
+  const std::string wrong = message("davis+glass+washino+rabinovich+none");
+  EXPECT_NE(wrong.find("part 2 (model.rebound) is 'glass'"), std::string::npos) << wrong;
+  EXPECT_NE(wrong.find("glass-transition"), std::string::npos) << wrong;
+  EXPECT_NE(message("nase+contact+none+none+none").find("acts through a liquid bridge"),
+            std::string::npos);
+}
+
 TEST(Sweep, RunFailuresNameTheJob) {
   std::vector<SweepCase> cases = {dry_case("a", 0.9)};
   auto jobs = sweep_jobs(cases, {}, {.speeds = {0.1, 0.2}, .stokes = {}});

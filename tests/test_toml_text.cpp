@@ -3,9 +3,16 @@
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <random>
 #include <sstream>
+#include <string>
+#include <vector>
 
+#include "pendular/core/real_from_chars.hpp"
 #include "pendular/io/toml_text.hpp"
 
 namespace pendular {
@@ -46,3 +53,59 @@ TEST(TomlText, EveryFloatReadsBackToTheSameBits) {
 
 }  // namespace
 }  // namespace pendular
+
+// The browser build's number reader (strtod, where libc++ has no floating-point from_chars)
+// reads every text as the native build's std::from_chars does: value, end and error alike.
+TEST(RealFromChars, StrtodPathReadsAsFromChars) {
+  const std::vector<std::string> texts = {"0",
+                                          "-0",
+                                          "1.5",
+                                          "0.2",
+                                          "12",
+                                          "3e-7",
+                                          "1.0000000000000002",
+                                          "2.2250738585072014e-308",
+                                          "4.9e-324",
+                                          "1e-400",
+                                          "1e400",
+                                          "-1e400",
+                                          "0x1p3",
+                                          "+1",
+                                          " 1",
+                                          "",
+                                          "-",
+                                          "1e",
+                                          "1e+",
+                                          "inf",
+                                          "-inf",
+                                          "nan",
+                                          "1.5abc",
+                                          ".5",
+                                          "5.",
+                                          "1_000",
+                                          "0.1e1x",
+                                          "7.9602e3,8"};
+  std::vector<std::string> all = texts;
+  std::mt19937_64 random(7);
+  for (int k = 0; k < 2000; ++k) {  // random doubles in shortest and in 17-digit form
+    const double v = std::bit_cast<double>(random());
+    if (!std::isfinite(v)) continue;
+    char buffer[64];
+    all.emplace_back(buffer, std::to_chars(buffer, buffer + sizeof buffer, v).ptr);
+    all.emplace_back(
+        buffer,
+        std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::scientific, 16).ptr);
+  }
+  for (const std::string& t : all) {
+    double a = -123.0;
+    double b = -123.0;
+    const auto ra = std::from_chars(t.data(), t.data() + t.size(), a);
+    const auto rb = pendular::strtod_from_chars(t.data(), t.data() + t.size(), b);
+    EXPECT_EQ(ra.ec, rb.ec) << '"' << t << '"';
+    EXPECT_EQ(ra.ptr - t.data(), rb.ptr - t.data()) << '"' << t << '"';
+    if (ra.ec == std::errc{} && !std::isnan(a)) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(a), std::bit_cast<std::uint64_t>(b))
+          << '"' << t << '"';
+    }
+  }
+}

@@ -22,6 +22,7 @@
 
 #include "pendular/core/error.hpp"
 #include "pendular/core/process_group.hpp"
+#include "pendular/core/real_from_chars.hpp"
 #include "pendular/experiments/collision_packing.hpp"
 #include "pendular/experiments/parallel_for.hpp"
 #include "pendular/experiments/sweep.hpp"
@@ -593,7 +594,7 @@ FitParameter parse_fit_parameter(std::string_view text, std::string_view model) 
     const auto colon = range.find(':');
     const auto number = [&](const std::string& s) {
       double v = 0.0;
-      const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+      const auto [ptr, ec] = real_from_chars(s.data(), s.data() + s.size(), v);
       if (s.empty() || ec != std::errc{} || ptr != s.data() + s.size() || !std::isfinite(v)) {
         throw InputError(fmt::format(
             "--param {}: error: '{}' is not a number; expected KEY=LO:HI, e.g. {}=1e6:1e8", text, s,

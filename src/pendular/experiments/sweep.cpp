@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <charconv>
 #include <cmath>
@@ -20,8 +21,10 @@
 
 #include "pendular/core/constants.hpp"
 #include "pendular/core/error.hpp"
+#include "pendular/core/real_from_chars.hpp"
 #include "pendular/experiments/sweep_distribution.hpp"
 #include "pendular/experiments/sweep_journal.hpp"
+#include "pendular/liquid/parts/registry.hpp"
 #include "pendular/version.hpp"
 
 namespace pendular {
@@ -42,12 +45,48 @@ constexpr std::string_view model_key = "model.name";
 double parse_real(std::string_view whole, std::string_view field, std::string_view what) {
   double v = 0.0;
   const char* end = field.data() + field.size();
-  const auto [ptr, ec] = std::from_chars(field.data(), end, v);
+  const auto [ptr, ec] = real_from_chars(field.data(), end, v);
   if (field.empty() || ec != std::errc{} || ptr != end)
     bad_range(whole, fmt::format("{} '{}' is not a number", what, field));
   if (!std::isfinite(v) || v <= 0.0)
     bad_range(whole, fmt::format("{} {} is not a positive finite number", what, field));
   return v;
+}
+
+/// The overrides that run a --models entry: a preset's name sets model.name; a composition
+/// "LUBRICATION+REBOUND+BRIDGE_VOLUME+CAPILLARY+TANGENTIAL" (the name results give it) sets every
+/// slot, from the dry preset, so that nothing of the case's own model remains.
+std::vector<std::string> model_assignments(const std::string& model) {
+  if (model.empty()) return {};
+  if (model.find('+') == std::string::npos) return {fmt::format("{}={}", model_key, model)};
+  constexpr std::array<std::string_view, 5> slots = {slot_key::lubrication, slot_key::rebound,
+                                                     slot_key::bridge, slot_key::capillary,
+                                                     slot_key::tangential};
+  std::vector<std::string> parts;
+  for (std::size_t from = 0;;) {
+    const std::size_t plus = model.find('+', from);
+    parts.push_back(model.substr(from, plus == std::string::npos ? plus : plus - from));
+    if (plus == std::string::npos) break;
+    from = plus + 1;
+  }
+  if (parts.size() != slots.size()) {
+    throw InputError(
+        fmt::format("--models: error: '{}' has {} parts; a composition names one part per slot, "
+                    "lubrication+rebound+bridge_volume+capillary+tangential (e.g. "
+                    "davis+glass-transition+washino+rabinovich+none; docs/models.md)",
+                    model, parts.size()));
+  }
+  std::vector<std::string> out = {fmt::format("{}=dry", model_key)};
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    const OptionSpec* spec = find_option(slots[k]);
+    if (spec != nullptr && !spec->choices.empty() &&
+        std::find(spec->choices.begin(), spec->choices.end(), parts[k]) == spec->choices.end()) {
+      throw InputError(fmt::format("--models: error: '{}': part {} ({}) is '{}'; valid: {}", model,
+                                   k + 1, slots[k], parts[k], describe_valid(*spec)));
+    }
+    out.push_back(fmt::format("{}={}", slots[k], parts[k]));
+  }
+  return out;
 }
 
 bool has_key(const Config& c, std::string_view key) {
@@ -82,7 +121,9 @@ const std::string& build_identity() {
   static const std::string identity = [] {
     std::error_code ec;
     const auto stamp = std::filesystem::last_write_time("/proc/self/exe", ec);
-    return ec ? std::string{"unknown build"} : std::to_string(stamp.time_since_epoch().count());
+    // libc++ counts file times in a 128-bit integer, which std::to_string does not take.
+    return ec ? std::string{"unknown build"}
+              : std::to_string(static_cast<long long>(stamp.time_since_epoch().count()));
   }();
   return identity;
 }
@@ -171,6 +212,7 @@ std::vector<SweepJob> sweep_jobs(const std::vector<SweepCase>& cases,
   }
   if (const OptionSpec* spec = find_option(model_key); spec != nullptr) {
     for (const std::string& m : models) {
+      if (m.find('+') != std::string::npos) continue;  // a composition: checked part by part
       if (!spec->choices.empty() &&
           std::find(spec->choices.begin(), spec->choices.end(), m) == spec->choices.end()) {
         throw InputError(fmt::format("--models: error: unknown model '{}'; valid: {}", m,
@@ -193,7 +235,8 @@ std::vector<SweepJob> sweep_jobs(const std::vector<SweepCase>& cases,
                                       : has_key(base, model_key) ? base.text(model_key)
                                                                  : std::string{"(own)"};
       try {
-        if (!model.empty()) base.apply_override(fmt::format("{}={}", model_key, model));
+        for (const std::string& assignment : model_assignments(model))
+          base.apply_override(assignment);
         base.validate();
       } catch (const InputError& e) {
         throw InputError(fmt::format("case '{}', model '{}': {}", c.name, model_label, e.what()));
@@ -233,8 +276,8 @@ std::vector<SweepJob> sweep_jobs(const std::vector<SweepCase>& cases,
           if (!points.speeds.empty() || !points.stokes.empty())
             config.apply_override(fmt::format("sphere1.speed={}", u));
           config.validate();
-          SweepJob job{c.name, collision_spec_from(config), viscosity, st,
-                       fingerprint_of(c.name, config)};
+          SweepJob job{c.name, collision_spec_from(config),    viscosity,
+                       st,     fingerprint_of(c.name, config), model_label};
           job.spec.case_name = c.name;
           job.spec.allow_unsafe_time_step = allow_unsafe_time_step;
           if (const auto problem = time_step_problem(job.spec); problem && !allow_unsafe_time_step)
@@ -253,7 +296,7 @@ SweepPoint run_sweep_job(const SweepJob& job) {
   const CollisionResult r = run_collision(job.spec);
   SweepPoint p;
   p.case_name = job.case_name;
-  p.model = job.spec.pair_model;
+  p.model = job.model;
   p.viscosity = job.viscosity;
   p.film_thickness1 = job.spec.striker.film_thickness;
   p.film_thickness2 = job.spec.target.film_thickness;
@@ -345,8 +388,7 @@ SweepRunResult run_sweep_resumable(const std::vector<SweepJob>& jobs,
           if (options.journal != nullptr) options.journal->record(jobs[i], p);
           run.points[i] = std::move(p);
         } catch (...) {
-          rethrow_with(
-              job_label(jobs[i].case_name, jobs[i].spec.pair_model, jobs[i].spec.impact_speed));
+          rethrow_with(job_label(jobs[i].case_name, jobs[i].model, jobs[i].spec.impact_speed));
         }
       } catch (...) {
         const std::lock_guard lock(mutex);

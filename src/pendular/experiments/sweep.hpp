@@ -83,6 +83,9 @@ struct SweepJob {
   /// 16 hex digits identifying the job's effective configuration and pendular's version: what
   /// a resumed sweep matches finished points by.
   std::string fingerprint;
+  /// The model as the sweep names it (sweep.csv's `model`): the --models entry, else the case's
+  /// own model.name.
+  std::string model;
 };
 
 /// Builds every (case × model × point) job, in that nesting order (cases outermost). An empty

@@ -9,6 +9,7 @@
 
 #include "pendular/core/error.hpp"
 #include "pendular/core/input_file.hpp"
+#include "pendular/core/real_from_chars.hpp"
 #include "pendular/io/csv_table.hpp"
 #include "pendular/version.hpp"
 
@@ -90,7 +91,7 @@ std::vector<SweepPoint> parse_sweep_csv(const std::string& text,
   const auto real = [&](const std::string& s, std::string_view column) {
     if (s == "nan" || s == "-nan" || s.empty()) return std::numeric_limits<double>::quiet_NaN();
     double v = 0.0;
-    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    const auto [ptr, ec] = real_from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc{} || ptr != s.data() + s.size())
       fail(fmt::format("column {}: '{}' is not a number", column, s));
     return v;

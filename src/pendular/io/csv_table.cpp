@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "pendular/core/error.hpp"
+#include "pendular/core/real_from_chars.hpp"
 
 namespace pendular {
 
@@ -260,7 +261,7 @@ double CsvColumns::number(const CsvRow& row, std::size_t c) const {
   double v = 0.0;
   const char* begin = s.data();
   if (*begin == '+') ++begin;
-  const auto [ptr, ec] = std::from_chars(begin, s.data() + s.size(), v);
+  const auto [ptr, ec] = real_from_chars(begin, s.data() + s.size(), v);
   if (ec == std::errc::result_out_of_range)
     fail(row, c, fmt::format("column '{}': '{}' is out of the range of numbers", col, s));
   if (ec != std::errc{} || ptr != s.data() + s.size()) {

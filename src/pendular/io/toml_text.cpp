@@ -1,4 +1,5 @@
 #include "pendular/io/toml_text.hpp"
+#include "pendular/core/real_from_chars.hpp"
 
 #include <fmt/format.h>
 
@@ -20,7 +21,7 @@ std::string shortest(std::string_view literal) {
   if (!is_float || literal.find('_') != std::string_view::npos) return std::string{literal};
   const char* begin = literal.data() + (literal.front() == '+' ? 1 : 0);
   double value = 0.0;
-  const auto [end, ec] = std::from_chars(begin, literal.data() + literal.size(), value);
+  const auto [end, ec] = real_from_chars(begin, literal.data() + literal.size(), value);
   if (ec != std::errc{} || end != literal.data() + literal.size()) return std::string{literal};
   std::string text = fmt::format("{}", value);
   if (text.find_first_of(".eEni") == std::string::npos) text += ".0";

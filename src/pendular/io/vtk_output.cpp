@@ -18,6 +18,7 @@
 #include "pendular/core/atomic_file.hpp"
 #include "pendular/core/error.hpp"
 #include "pendular/core/input_file.hpp"
+#include "pendular/core/real_from_chars.hpp"
 
 namespace pendular {
 
@@ -392,7 +393,7 @@ class PvdParser {
     if (!time_text || !file) fail(start, "<DataSet> without timestep or file");
     double time = 0.0;
     const char* end = time_text->data() + time_text->size();
-    const auto [ptr, ec] = std::from_chars(time_text->data(), end, time);
+    const auto [ptr, ec] = real_from_chars(time_text->data(), end, time);
     if (ec != std::errc{} || ptr != end || !std::isfinite(time)) {
       fail(start, fmt::format("timestep \"{}\" is not a finite number", printable(*time_text)));
     }

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "pendular/core/error.hpp"
+#include "pendular/core/real_from_chars.hpp"
 #include "pendular/experiments/sweep_output.hpp"
 #include "pendular/io/plot_support.hpp"
 #include "pendular/version.hpp"
@@ -82,7 +83,7 @@ Trajectory read_trajectory(const TrajectorySeries& series) {
     for (double& x : v) {
       const auto comma = rest.find(',');
       const std::string_view f = rest.substr(0, comma);
-      const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), x);
+      const auto [ptr, ec] = real_from_chars(f.data(), f.data() + f.size(), x);
       if (f.empty() || ec != std::errc{} || ptr != f.data() + f.size()) {
         throw InputError(
             fmt::format("{}:{}: error: '{}' is not a number", series.csv.string(), line_no, f));

@@ -18,6 +18,7 @@
 #include "pendular/core/error.hpp"
 #include "pendular/core/input_file.hpp"
 #include "pendular/core/output_lock.hpp"
+#include "pendular/core/real_from_chars.hpp"
 #include "pendular/io/plot_support.hpp"
 #include "pendular/io/vtk_output.hpp"
 #include "pendular/scenario/analysis_table.hpp"
@@ -137,7 +138,7 @@ std::string series_up_to(const fs::path& file, double t) {
     double row_time = 0.0;
     const std::size_t comma = line.find(',');
     const auto [end, ec] =
-        std::from_chars(line.data(), line.data() + std::min(comma, line.size()), row_time);
+        real_from_chars(line.data(), line.data() + std::min(comma, line.size()), row_time);
     if (ec != std::errc{} || end != line.data() + std::min(comma, line.size())) break;
     if (row_time > std::stod(fmt::format("{:.9g}", t))) break;
     rows += line + '\n';
