@@ -10,6 +10,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# The browser explorer (`cmake --workflow --preset wasm`, docs/web.md): emscripten builds the
+# collision engine alone into a static site; nothing below (the many-particle engine, GSL,
+# SUNDIALS, MPI, the tests) is part of it.
+if(EMSCRIPTEN)
+  add_subdirectory(web)
+  return()
+endif()
+
 option(PENDULAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PENDULAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PENDULAR_WERROR "Treat warnings as errors" ON)

@@ -78,6 +78,8 @@ add_dependencies(pendular_tests pendular)
 #   cli      runs the `pendular` binary (test_support.hpp run_pendular/run_command)
 #   slow     more than ~5 s in the release build (over 5 s in at least two of three runs of
 #            `ctest --preset release -j2` on 2 shared cores); added to the test's other labels
+#   web      the browser explorer: its WebAssembly build, its engine, the page in Chromium
+#            (at the end of this file)
 # Labels are given per test, and several files hold tests of more than one kind (test_sweep.cpp:
 # unit Sweep.*, cli CliSweep.*), so the tests stay in one executable (one build, one link) and
 # are discovered group by group: each pendular_test_group() call is a gtest_discover_tests() with
@@ -276,3 +278,33 @@ if(pybind11_FOUND)
 endif()
 set_tests_properties(Install.PutsTheProgramManPageExamplesAndDocsUnderThePrefix PROPERTIES
   LABELS "cli")
+
+# The browser explorer (web/, docs/web.md): its WebAssembly build (the `wasm` workflow preset,
+# into build/wasm), the engine there against this program to 1e-12, and the page driven in
+# headless Chromium. Needs emscripten, node, chromium and web/node_modules (all from
+# scripts/install-deps.sh).
+find_program(PENDULAR_EMCC em++)
+find_program(PENDULAR_NODE node)
+find_program(PENDULAR_CHROMIUM NAMES chromium chromium-browser)
+if(PENDULAR_EMCC AND PENDULAR_NODE AND PENDULAR_CHROMIUM
+   AND EXISTS ${PROJECT_SOURCE_DIR}/web/node_modules/puppeteer-core)
+  set(web_build ${PROJECT_SOURCE_DIR}/build/wasm)
+  add_test(NAME Web.BuildsTheSite
+    COMMAND ${CMAKE_COMMAND} --workflow --preset wasm
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Web.BuildsTheSite PROPERTIES
+    FIXTURES_SETUP web_site LABELS "web;slow" TIMEOUT 1200)
+  add_test(NAME Web.EngineEqualsTheProgram
+    COMMAND ${PENDULAR_NODE} ${PROJECT_SOURCE_DIR}/web/tests/same_numbers.mjs
+      --engine ${web_build}/web/pendular-engine.js --cli $<TARGET_FILE:pendular>
+      --examples ${PROJECT_SOURCE_DIR}/examples)
+  add_test(NAME Web.ExplorerInHeadlessChromium
+    COMMAND ${PENDULAR_NODE} ${PROJECT_SOURCE_DIR}/web/tests/browser.mjs
+      --site ${web_build}/site --cli $<TARGET_FILE:pendular> --chromium ${PENDULAR_CHROMIUM}
+      --out ${CMAKE_CURRENT_BINARY_DIR}/web-explorer)
+  set_tests_properties(Web.EngineEqualsTheProgram Web.ExplorerInHeadlessChromium PROPERTIES
+    FIXTURES_REQUIRED web_site LABELS "web;cli;slow" TIMEOUT 600)
+else()
+  message(STATUS "pendular: without the browser explorer's tests (they need em++, node, "
+    "chromium and web/node_modules: scripts/install-deps.sh)")
+endif()
