@@ -4,12 +4,14 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "pendular/core/constants.hpp"
 #include "test_support.hpp"
 
 namespace pendular {
@@ -102,10 +104,13 @@ void expect_same_run(double x, double y, const std::string& model, double liquid
   const fs::path dir = floor_file.dir();
   std::ofstream(dir / "sphere.csv")
       << fmt::format("x,y,z,radius,liquid_content\n{},{},0.003,0.001,{}\n", x, y, liquid);
+  // The plane reports its load as the mesh does by default: the force and torque on the wall
+  // are compared too.
   const std::string plane = R"([[wall]]
 type = "plane"
 point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0])";
+normal = [0.0, 0.0, 1.0]
+report_load = true)";
   const std::string mesh = R"([[wall]]
 type = "mesh"
 file = "floor.stl")";
@@ -131,6 +136,17 @@ file = "floor.stl")";
     for (std::size_t c = 0; c < a[i].size(); ++c)
       scale[c] = std::max({scale[c], std::abs(a[i][c]), std::abs(b[i][c])});
   }
+  // The load on the wall (the last 7 columns): its force's components against the largest
+  // force, its torque's against the largest torque. The mesh's float vertices tilt its normal
+  // by ~1e-9, which puts that fraction of the normal force into x and y where the plane has
+  // none.
+  const std::size_t f = scale.size() - 7;
+  const double force_scale = std::max({scale[f], scale[f + 1], scale[f + 2]});
+  const double torque_scale = std::max({scale[f + 3], scale[f + 4], scale[f + 5]});
+  for (std::size_t c = 0; c < 3; ++c) {
+    scale[f + c] = force_scale;
+    scale[f + 3 + c] = torque_scale;
+  }
   double worst = 0.0;
   std::size_t worst_column = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -148,6 +164,15 @@ file = "floor.stl")";
   // It did land and settle: in wall contact at the end, at rest.
   EXPECT_GT(b.back()[8], 0.0);
   EXPECT_LT(b.back()[5], 0.01);
+  // At rest on the floor (dry) the sphere weighs on it with m g, at its own (x, y): the load's
+  // columns follow the global ones (force x..z, torque x..z about the origin, power).
+  if (liquid == 0.0) {
+    const double weight = 2500.0 * 4.0 / 3.0 * pi * 1e-9 * 9.81;
+    EXPECT_NEAR(b.back()[f + 2], -weight, 1e-6 * weight);
+    EXPECT_NEAR(b.back()[f + 3], -y * weight, 1e-5 * weight * 0.001);  // (x, y, 0) × (0, 0, −W)
+    EXPECT_NEAR(b.back()[f + 4], x * weight, 1e-5 * weight * 0.001);
+    EXPECT_EQ(b.back()[f + 6], 0.0);  // a wall at rest delivers no power
+  }
 }
 
 TEST(MeshWall, SphereOnATriangulatedFloorIsTheSphereOnThePlaneDry) {
@@ -159,6 +184,87 @@ TEST(MeshWall, SphereOnATriangulatedFloorIsTheSphereOnThePlaneDry) {
 TEST(MeshWall, SphereOnATriangulatedFloorIsTheSphereOnThePlaneWet) {
   expect_same_run(0.0011, 0.0007, "washino", 0.01);
   expect_same_run(0.004, 0.004, "easo", 0.01);
+}
+
+/// An ASCII STL of the paddle: the rectangle x in [0.002, 0.010], z in [-0.004, 0.004] of y = 0.
+void write_paddle(const fs::path& file) {
+  std::ofstream(file) << R"(solid paddle
+facet normal 0 1 0
+outer loop
+vertex 0.002 0 -0.004
+vertex 0.010 0 -0.004
+vertex 0.010 0 0.004
+endloop
+endfacet
+facet normal 0 1 0
+outer loop
+vertex 0.002 0 -0.004
+vertex 0.010 0 0.004
+vertex 0.002 0 0.004
+endloop
+endfacet
+endsolid paddle
+)";
+}
+
+// A paddle spinning about z strikes a sphere (no gravity, no friction, undamped Hertz contact):
+// the work its drive delivers, the integral of the reported power, is the sphere's kinetic
+// energy afterwards, and while they touch the torque is (contact point) x (force). This checks
+// the series' mesh force, torque about the pivot and power together.
+TEST(MeshWall, ASpinningPaddlesDriveWorkIsTheEnergyItGivesTheSphere) {
+  TempFile scenario("paddle.toml", "");
+  const fs::path dir = scenario.dir();
+  write_paddle(dir / "paddle.stl");
+  std::ofstream(dir / "sphere.csv") << "x,y,z,radius\n0.006,0.0015,0,0.001\n";
+  std::ofstream(scenario.path()) << R"(
+[domain]
+lo = [-0.03, -0.03, -0.01]
+hi = [0.03, 0.03, 0.01]
+[particles]
+density = 2500.0
+youngs_modulus = 1e7
+poisson_ratio = 0.3
+restitution = 1.0
+[simulation]
+time_step = 1e-6
+duration = 0.03
+gravity = [0.0, 0.0, 0.0]
+[output]
+series_interval = 1e-6
+[[insert]]
+method = "file"
+file = "sphere.csv"
+[[wall]]
+name = "paddle"
+type = "mesh"
+file = "paddle.stl"
+angular_velocity = [0.0, 0.0, 20.0]
+)";
+  const auto r = run_pendular(fmt::format("run {} --quiet --set 'output.directory=\"{}\"'",
+                                          scenario.path().string(), (dir / "out").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string header = slurp(dir / "out" / "series.csv").substr(0, 400);
+  ASSERT_NE(header.find("paddle_force_x,paddle_force_y,paddle_force_z,paddle_torque_x,"
+                        "paddle_torque_y,paddle_torque_z,paddle_power"),
+            std::string::npos)
+      << header;
+  const auto rows = series(dir / "out");
+  const std::size_t f = rows.front().size() - 7;
+  double work = 0.0;
+  double peak_torque = 0.0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    work += 0.5 * (rows[i][f + 6] + rows[i - 1][f + 6]) * (rows[i][0] - rows[i - 1][0]);
+    // The paddle's force lies in the x-y plane and its torque along z, |T| <= |F| x 10 mm.
+    const double force = std::hypot(rows[i][f], rows[i][f + 1]);
+    EXPECT_LE(std::abs(rows[i][f + 5]), force * 0.0101 + 1e-15) << rows[i][0];
+    EXPECT_LE(std::abs(rows[i][f + 2]), 1e-12 * (force + 1e-12)) << rows[i][0];
+    peak_torque = std::max(peak_torque, std::abs(rows[i][f + 5]));
+  }
+  const double energy = rows.back()[1];  // kinetic_energy
+  ASSERT_GT(energy, 1e-7);               // it was struck: ~0.5 m (0.24 m/s)^2 = 3e-7 J
+  EXPECT_GT(peak_torque, 0.0);
+  EXPECT_LT(rows.back()[f + 6], 1e-15);      // and has left the paddle
+  EXPECT_NEAR(work, energy, 1e-5 * energy);  // measured: 1.4e-7
 }
 
 TEST(MeshWall, AMissingOrBrokenStlIsRefusedAtItsKey) {

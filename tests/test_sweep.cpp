@@ -358,7 +358,7 @@ TEST(CliSweep, WritesTheTableAndTheFigure) {
   if (plot) {
     EXPECT_TRUE(is_png(out / "fig4.png"));
   }
-  EXPECT_EQ(r.output.find("\r"), std::string::npos) << "no progress bar when stderr is no tty";
+  EXPECT_EQ(r.output.find('\r'), std::string::npos) << "no progress bar when stderr is no tty";
 }
 
 TEST(CliSweep, AWetCaseAloneRunsThePapersGridAndSaysSo) {

@@ -88,7 +88,7 @@ TEST(RealFromChars, StrtodPathReadsAsFromChars) {
   std::vector<std::string> all = texts;
   std::mt19937_64 random(7);
   for (int k = 0; k < 2000; ++k) {  // random doubles in shortest and in 17-digit form
-    const double v = std::bit_cast<double>(random());
+    const auto v = std::bit_cast<double>(random());
     if (!std::isfinite(v)) continue;
     char buffer[64];
     all.emplace_back(buffer, std::to_chars(buffer, buffer + sizeof buffer, v).ptr);

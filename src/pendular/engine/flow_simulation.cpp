@@ -179,7 +179,8 @@ template <class Model, ContactLaw Law>
 FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Model& model,
                                                          const Law& law,
                                                          std::vector<CreatedWallContact>& created,
-                                                         std::span<double> taken) {
+                                                         std::span<double> taken,
+                                                         std::span<WallLoad> loads) {
   ParticleStore& p = particles_;
   WallJump jump;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
@@ -227,11 +228,16 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
     state.last_step = step_count_;
     if (it == states.end()) created.push_back({w, p.id[k], fresh});
     tangential += r.tangential;
-    p.force[k] += tangential - g.normal * (normal + r.viscous + r.capillary);
+    const Vec3 on_particle = tangential - g.normal * (normal + r.viscous + r.capillary);
+    p.force[k] += on_particle;
     p.torque[k] += cross(g.normal, tangential) * g.lever_arm_i;
+    // The reaction on the wall, at the wall's surface point of the contact.
+    Vec3 on_wall = -on_particle;
+    Vec3 rolling;
     if (touching && m.rolling_friction > 0.0) {
-      p.torque[k] += rolling_resistance_torque(angular_velocity_estimate_[k] - contact->wall_spin,
-                                               m, g.effective_radius, normal);
+      rolling = rolling_resistance_torque(angular_velocity_estimate_[k] - contact->wall_spin, m,
+                                          g.effective_radius, normal);
+      p.torque[k] += rolling;
     }
     if (r.impulse != 0.0) {
       // As the pair rebounds: a jump at impulse_lead_time before the end of the step.
@@ -239,7 +245,11 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
       jump.velocity += dv;
       jump.position += dv * r.impulse_lead_time;
       jump.happened = true;
+      on_wall += g.normal * (r.impulse / settings_.time_step);
     }
+    const Vec3 surface_point = p.position[k] + g.normal * (p.radius[k] + contact->gap);
+    loads[w].force += on_wall;
+    loads[w].torque += cross(surface_point - wall_reference_[w], on_wall) - rolling;
   }
   return jump;
 }
@@ -335,10 +345,11 @@ void FlowSimulation::finish_particles(std::size_t first, std::size_t last, std::
   if (!walls_.empty() && !beyond_every_wall(first, last)) {
     for (std::size_t q = first; q < last; ++q) {
       if (!may_touch_a_wall(q)) continue;
+      const std::size_t block = first / finish_block * walls_.size();
       const WallJump jump =
           add_wall_forces(q, model, law, created_[thread],
-                          std::span(wall_taken_change_)
-                              .subspan(first / finish_block * walls_.size(), walls_.size()));
+                          std::span(wall_taken_change_).subspan(block, walls_.size()),
+                          std::span(wall_load_change_).subspan(block, walls_.size()));
       if (jump.happened) jumps.emplace_back(q, jump);
     }
   }
@@ -397,20 +408,28 @@ std::size_t FlowSimulation::start_wall_evaluation(std::size_t finished) {
   // which block, nor on the thread count.
   const std::size_t finish_blocks = (finished + finish_block - 1) / finish_block;
   wall_taken_change_.assign(walls_.empty() ? 0 : finish_blocks * walls_.size(), 0.0);
+  wall_load_change_.assign(walls_.empty() ? 0 : finish_blocks * walls_.size(), WallLoad{});
   wall_jumps_.resize(static_cast<std::size_t>(settings_.threads));
   place_walls();
+  wall_reference_.resize(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    wall_reference_[w] = load_reference_point(walls_now_[w]);
   update_wall_screens();
   return finish_blocks;
 }
 
 void FlowSimulation::finish_wall_evaluation(std::size_t finish_blocks) {
+  wall_loads_.assign(walls_.size(), WallLoad{});
   if (walls_.empty()) return;
   // New contacts enter and ended ones leave the maps outside the parallel loop.
   for (auto& per_thread : created_)
     for (const CreatedWallContact& c : per_thread) wall_states_[c.wall].emplace(c.id, c.state);
   for (std::size_t b = 0; b < finish_blocks; ++b)  // block order: reproducible sums
-    for (std::size_t w = 0; w < walls_.size(); ++w)
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
       wall_film_taken_[w] += wall_taken_change_[b * walls_.size() + w];
+      wall_loads_[w].force += wall_load_change_[b * walls_.size() + w].force;
+      wall_loads_[w].torque += wall_load_change_[b * walls_.size() + w].torque;
+    }
   end_wall_links();
 }
 

@@ -115,6 +115,12 @@ class FlowSimulation {
   }
   [[nodiscard]] const VerletList& neighbors() const noexcept { return list_; }
   [[nodiscard]] const std::vector<Wall>& walls() const noexcept { return walls_; }
+  /// What this process's particles exerted on each wall in the last force evaluation (torques
+  /// about load_reference_point of the wall where it is now; a Davis rebound's impulse as its
+  /// mean force over the step). A decomposed run's processes each hold their own particles'.
+  [[nodiscard]] const std::vector<WallLoad>& wall_loads() const noexcept { return wall_loads_; }
+  /// Each wall where it is at time() (the loads' reference points and velocities).
+  [[nodiscard]] const std::vector<WallShape>& walls_now() const noexcept { return walls_now_; }
   [[nodiscard]] const FlowSettings& settings() const noexcept { return settings_; }
   [[nodiscard]] double time() const noexcept { return time_; }
   [[nodiscard]] std::uint64_t step_count() const noexcept { return step_count_; }
@@ -298,7 +304,8 @@ class FlowSimulation {
   };
   template <class Model, ContactLaw Law>
   WallJump add_wall_forces(std::size_t k, const Model& model, const Law& law,
-                           std::vector<CreatedWallContact>& created, std::span<double> taken);
+                           std::vector<CreatedWallContact>& created, std::span<double> taken,
+                           std::span<WallLoad> loads);
   void end_wall_links();
   [[nodiscard]] double compute_reach() const;
   /// Sets wall_screens_ for this step's time (empty where some wall cannot be screened).
@@ -325,6 +332,9 @@ class FlowSimulation {
   ListLoopScratch scratch_;
   std::vector<std::vector<CreatedWallContact>> created_;  ///< per thread, this evaluation
   std::vector<double> wall_taken_change_;                 ///< [finish block][wall], this evaluation
+  std::vector<WallLoad> wall_load_change_;                ///< [finish block][wall], this evaluation
+  std::vector<WallLoad> wall_loads_;                      ///< [wall], the last evaluation
+  std::vector<Vec3> wall_reference_;  ///< [wall], load_reference_point at this evaluation
   /// Per thread, the particles of the block being finished that rebound off a wall.
   std::vector<std::vector<std::pair<std::size_t, WallJump>>> wall_jumps_;
   std::vector<double> wall_film_taken_;   ///< [wall], m^3

@@ -4,8 +4,12 @@
 #include <malloc.h>
 
 #include <unistd.h>
+#include <algorithm>
+#include <array>
+#include <cctype>
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -70,15 +74,78 @@ constexpr std::string_view series_columns =
     "contacts,bridges,wall_contacts,film_liquid,bridge_liquid,total_liquid,mean_coordination,"
     "wall_bridges,wall_bridge_liquid,wall_film_taken,removed_liquid";
 
-/// The header: the global columns, and with several materials each material's particle count
-/// and kinetic energy (particles_NAME, kinetic_energy_NAME).
+/// The walls whose loads the series reports (report_load): those of the start and those stages
+/// add, by name, in that order, each once.
+std::vector<std::string> reported_walls(const ScenarioSpec& spec) {
+  std::vector<std::string> names;
+  const auto add = [&](const Wall& w) {
+    if (w.report_load && std::find(names.begin(), names.end(), w.name) == names.end())
+      names.push_back(w.name);
+  };
+  for (const Wall& w : spec.walls) add(w);
+  for (const StageSpec& stage : spec.stages)
+    for (const Wall& w : stage.added_walls) add(w);
+  return names;
+}
+
+/// A wall's name as a column prefix: letters, digits and '_' ("wall[2]" → "wall2").
+std::string column_prefix(const std::string& name) {
+  std::string out;
+  for (const char c : name)
+    if (std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_') out += c;
+  return out.empty() ? std::string{"wall"} : out;
+}
+
+/// The header: the global columns; with several materials each material's particle count and
+/// kinetic energy (particles_NAME, kinetic_energy_NAME); then each reported wall's load
+/// (NAME_force_x..z, NAME_torque_x..z, NAME_power).
 std::string series_header_of(const ScenarioSpec& spec) {
   std::string header{series_columns};
   if (spec.materials.size() > 1) {
     for (const ScenarioMaterial& m : spec.materials)
       header += fmt::format(",particles_{0},kinetic_energy_{0}", m.name);
   }
+  for (const std::string& name : reported_walls(spec)) {
+    header += fmt::format(
+        ",{0}_force_x,{0}_force_y,{0}_force_z,{0}_torque_x,{0}_torque_y,{0}_torque_z,{0}_power",
+        column_prefix(name));
+  }
   return header + "\n";
+}
+
+/// The reported walls' columns of a row: the particles' force (N) and torque (N m, about the
+/// wall's pivot, axis point or point) on each, and the power its drive delivers (W); nan while
+/// a wall is not in the run (before the stage that adds it, after the one that removes it).
+/// Collective in a decomposed run (each process holds its own particles' share).
+std::string wall_load_columns(const std::vector<std::string>& reported, const FlowSimulation& sim) {
+  if (reported.empty()) return {};
+  std::vector<double> sums(reported.size() * 6, std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> power(reported.size(), std::numeric_limits<double>::quiet_NaN());
+  const std::vector<Wall>& walls = sim.walls();
+  const std::vector<WallLoad>& loads = sim.wall_loads();
+  for (std::size_t k = 0; k < reported.size(); ++k) {
+    const auto it = std::find_if(walls.begin(), walls.end(),
+                                 [&](const Wall& w) { return w.name == reported[k]; });
+    if (it == walls.end() || loads.size() != walls.size()) continue;
+    const WallLoad& load = loads[static_cast<std::size_t>(it - walls.begin())];
+    const std::array<double, 6> values = {load.force.x,  load.force.y,  load.force.z,
+                                          load.torque.x, load.torque.y, load.torque.z};
+    std::copy(values.begin(), values.end(), sums.begin() + static_cast<std::ptrdiff_t>(6 * k));
+  }
+  if (sim.decomposed()) sim.settings().processes->sum_in_place(std::span<double>(sums));
+  std::string out;
+  for (std::size_t k = 0; k < reported.size(); ++k) {
+    const auto it = std::find_if(walls.begin(), walls.end(),
+                                 [&](const Wall& w) { return w.name == reported[k]; });
+    if (it != walls.end() && !std::isnan(sums[6 * k])) {
+      const WallLoad load{{sums[6 * k], sums[6 * k + 1], sums[6 * k + 2]},
+                          {sums[6 * k + 3], sums[6 * k + 4], sums[6 * k + 5]}};
+      power[k] = drive_power(sim.walls_now()[static_cast<std::size_t>(it - walls.begin())], load);
+    }
+    for (std::size_t c = 0; c < 6; ++c) out += fmt::format(",{:.9g}", sums[6 * k + c]);
+    out += fmt::format(",{:.9g}", power[k]);
+  }
+  return out;
 }
 
 /// The per-material columns of a row (none with one material).
@@ -356,6 +423,7 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
   if (analysis != nullptr) analysis_rows.columns = analysis->columns();
   std::string series;
   const std::string series_header = series_header_of(spec);
+  const std::vector<std::string> reported = reported_walls(spec);
   PvdIndex pvd(dir / pvd_file_name);
   // The walls' geometry beside each frame, with its own index (ParaView opens both).
   const bool wall_frames = std::find(spec.output.fields.begin(), spec.output.fields.end(),
@@ -458,7 +526,10 @@ RunSummary run_scenario(const ScenarioSpec& spec, const RunOptions& options) {
         stop || (checkpoint_every > 0 && into_stage % checkpoint_every == 0 && step > 0);
     const bool on_analysis = analysis_every > 0 && (step % analysis_every == 0 || end);
     if (on_series || on_frame || on_checkpoint || on_analysis) check_state();
-    if (on_series) series += series_row(sim.time(), sim.statistics(), material_columns(spec, sim));
+    if (on_series) {
+      series += series_row(sim.time(), sim.statistics(),
+                           material_columns(spec, sim) + wall_load_columns(reported, sim));
+    }
     // A decomposed run's frames and analysis samples read the whole run, gathered on the root.
     std::optional<FlowSimulation> whole;
     if (decomposed && (on_frame || on_analysis)) whole = sim.whole_view();

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <utility>
+#include <variant>
 
 #include "pendular/core/constants.hpp"
 
@@ -258,6 +261,27 @@ std::optional<WallContactGeometry> wall_contact(const WallShape& wall, const Vec
   if (const auto* p = std::get_if<PlaneWall>(&wall)) return plane_contact(*p, x, r, t);
   if (const auto* m = std::get_if<MeshWall>(&wall)) return mesh_contact(*m, x, r, reach);
   return cylinder_contact(*std::get_if<CylinderWall>(&wall), x, r, t);
+}
+
+Vec3 load_reference_point(const WallShape& shape) noexcept {
+  if (const auto* plane = std::get_if<PlaneWall>(&shape)) return plane->point;
+  if (const auto* cylinder = std::get_if<CylinderWall>(&shape)) return cylinder->axis_point;
+  const auto& mesh = std::get<MeshWall>(shape);
+  return mesh.pivot + mesh.offset;
+}
+
+double drive_power(const WallShape& shape, const WallLoad& load) noexcept {
+  const auto [velocity, spin] = std::visit(
+      [](const auto& s) -> std::pair<Vec3, Vec3> {
+        using Shape = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<Shape, CylinderWall>) {
+          return {s.velocity, s.axis * s.angular_velocity};
+        } else {
+          return {s.velocity, s.angular_velocity};
+        }
+      },
+      shape);
+  return -(dot(load.force, velocity) + dot(load.torque, spin));
 }
 
 }  // namespace pendular

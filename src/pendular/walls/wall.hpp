@@ -110,7 +110,26 @@ struct Wall {
   bool wettable = true;
   /// Set: the wall translates by it (its shape's `velocity` is zero); null: at `velocity`.
   std::shared_ptr<const TranslationProfile> translation;
+  /// The force and torque the particles exert on it go into the run's series (a mesh's by
+  /// default: a mixer's torque and power).
+  bool report_load = false;
 };
+
+/// What the particles exert on a wall in one force evaluation: the force, and the torque about
+/// the wall's load_reference_point.
+struct WallLoad {
+  Vec3 force;   ///< N
+  Vec3 torque;  ///< N m
+};
+
+/// The point a wall's torque is taken about, for a shape placed at its time (shape_at): a mesh's
+/// pivot (where its pose puts it), a cylinder's axis point, a plane's point.
+Vec3 load_reference_point(const WallShape& shape) noexcept;
+
+/// The power (W) the wall's drive delivers to the particles against `load`: -(F.v + T.w), with
+/// v the velocity of the reference point and w the wall's angular velocity (a plane's surface
+/// spin, a cylinder's spin about its axis), for a shape placed at its time.
+double drive_power(const WallShape& shape, const WallLoad& load) noexcept;
 
 /// A new motion for a wall from some time on (a stage of a run); what is not given is kept.
 struct WallMotion {
