@@ -178,6 +178,7 @@ pendular_room_library(pendular_scenario
     pendular/scenario/analysis_runout.cpp
     pendular/scenario/analysis_profile.cpp
     pendular/scenario/analysis_flux.cpp
+    pendular/scenario/analysis_wall_load.cpp
     pendular/scenario/frame_output.cpp
     pendular/scenario/stage_progress.cpp
     pendular/scenario/insertion.cpp

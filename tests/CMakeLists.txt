@@ -130,6 +130,9 @@ pendular_test_group("cli;slow"
   SweepResume.InterruptedSweepResumesToTheSameTable
   NaseContactSimd.WetSettlingBedRunWritesTheSameFilesAsTheScalarLoop)
 
+pendular_test_group("cli;physics;slow"
+  MeshWall.ASphereRollingAcrossEdgesAndVerticesRollsAsOnThePlane)
+
 # Runs the binary and checks its result against theory.
 pendular_test_group("cli;physics"
   MeshWall.*

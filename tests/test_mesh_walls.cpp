@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -186,6 +188,86 @@ TEST(MeshWall, SphereOnATriangulatedFloorIsTheSphereOnThePlaneWet) {
   expect_same_run(0.004, 0.004, "easo", 0.01);
 }
 
+/// A sphere set rolling at (vx, vy) across a coarse triangulated floor (4 x 4 cells of 6 mm, so
+/// it crosses faces, shared edges and vertices), against the same sphere on the plane: every
+/// column of the series as on the plane, and the floor's normal force m g throughout, with no
+/// spike where the contact passes from one triangle to the next.
+void expect_same_roll(double x, double y, double vx, double vy) {
+  TempFile floor_file("floor.stl", "");
+  write_floor(floor_file.path(), 4);
+  const fs::path dir = floor_file.dir();
+  std::ofstream(dir / "sphere.csv")
+      << fmt::format("x,y,z,radius,vx,vy,vz\n{},{},0.000999,0.001,{},{},0\n", x, y, vx, vy);
+  const auto scenario = [](const std::string& floor) {
+    return std::string{R"(
+[domain]
+lo = [-0.012, -0.012, -0.002]
+hi = [0.012, 0.012, 0.02]
+[particles]
+density = 2500.0
+youngs_modulus = 1e7
+poisson_ratio = 0.3
+restitution = 0.1
+friction = 0.5
+[simulation]
+time_step = 2e-6
+duration = 0.25
+[output]
+series_interval = 2e-5
+[[insert]]
+method = "file"
+file = "sphere.csv"
+)"} + floor;
+  };
+  std::ofstream(dir / "plane.toml") << scenario(R"([[wall]]
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+report_load = true
+)");
+  std::ofstream(dir / "mesh.toml") << scenario(R"([[wall]]
+type = "mesh"
+file = "floor.stl"
+)");
+  for (const char* name : {"plane", "mesh"}) {
+    const auto r = run_pendular(fmt::format("run {} --quiet --set 'output.directory=\"{}\"'",
+                                            (dir / (std::string{name} + ".toml")).string(),
+                                            (dir / name).string()));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  const auto a = series(dir / "plane");
+  const auto b = series(dir / "mesh");
+  ASSERT_EQ(a.size(), b.size());
+  const std::size_t f = a.front().size() - 7;
+  double worst = 0.0;
+  for (std::size_t c = 0; c < a.front().size(); ++c) {
+    double scale = 1e-15;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      scale = std::max({scale, std::abs(a[i][c]), std::abs(b[i][c])});
+    for (std::size_t i = 0; i < a.size(); ++i)
+      worst = std::max(worst, std::abs(a[i][c] - b[i][c]) / scale);
+  }
+  EXPECT_LT(worst, 1e-12) << "rolling from " << x << ", " << y;
+  // Rolling after the first 0.05 s (the sliding start, the settling bounce): the floor carries
+  // the weight at every row, and the sphere keeps its kinetic energy.
+  const double weight = 2500.0 * 4.0 / 3.0 * pi * 1e-9 * 9.81;
+  double energy_low = 1e300;
+  double energy_high = 0.0;
+  for (const auto& row : b) {
+    if (row[0] < 0.05) continue;
+    EXPECT_NEAR(row[f + 2], -weight, 1e-6 * weight) << "at t = " << row[0];
+    energy_low = std::min(energy_low, row[1]);
+    energy_high = std::max(energy_high, row[1]);
+  }
+  EXPECT_GT(energy_low, 0.0);
+  EXPECT_LT(energy_high - energy_low, 1e-6 * energy_high);
+}
+
+TEST(MeshWall, ASphereRollingAcrossEdgesAndVerticesRollsAsOnThePlane) {
+  expect_same_roll(-0.0091, -0.0083, 0.05, 0.02);  // across faces and edges of both kinds
+  expect_same_roll(-0.009, -0.009, 0.04, 0.04);    // along the shared diagonals, over vertices
+}
+
 /// An ASCII STL of the paddle: the rectangle x in [0.002, 0.010], z in [-0.004, 0.004] of y = 0.
 void write_paddle(const fs::path& file) {
   std::ofstream(file) << R"(solid paddle
@@ -239,6 +321,10 @@ name = "paddle"
 type = "mesh"
 file = "paddle.stl"
 angular_velocity = [0.0, 0.0, 20.0]
+[analysis]
+kind = "wall_load"
+interval = 1e-6
+average_from = 0.0
 )";
   const auto r = run_pendular(fmt::format("run {} --quiet --set 'output.directory=\"{}\"'",
                                           scenario.path().string(), (dir / "out").string()));
@@ -265,6 +351,19 @@ angular_velocity = [0.0, 0.0, 20.0]
   EXPECT_GT(peak_torque, 0.0);
   EXPECT_LT(rows.back()[f + 6], 1e-15);      // and has left the paddle
   EXPECT_NEAR(work, energy, 1e-5 * energy);  // measured: 1.4e-7
+  // The wall_load analysis samples the same loads: its mean power over the run is the work
+  // per unit time, its mean torque about the paddle's axis (z) that of the series.
+  const auto summary = nlohmann::json::parse(slurp(dir / "out" / "summary.json"));
+  std::map<std::string, double> results;
+  for (const auto& x : summary.at("analysis").at("results"))
+    results[x.at("name").get<std::string>()] = x.at("value").get<double>();
+  const double duration = rows.back()[0];
+  EXPECT_NEAR(results.at("mean_power") * duration, energy, 1e-3 * energy);
+  double torque = 0.0;
+  for (const auto& row : rows) torque += row[f + 5];
+  EXPECT_NEAR(results.at("mean_torque"), torque / static_cast<double>(rows.size()),
+              1e-6 * peak_torque);
+  EXPECT_LT(results.at("mean_torque"), 0.0);  // the sphere resists the paddle's turn (+z)
 }
 
 TEST(MeshWall, AMissingOrBrokenStlIsRefusedAtItsKey) {

@@ -8,10 +8,12 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <span>
 #include <stdexcept>
 #include <tuple>
 #include <type_traits>
@@ -450,6 +452,15 @@ FlowSimulation::WholeState FlowSimulation::gather_whole_state() const {
 
 std::optional<FlowSimulation> FlowSimulation::whole_view() const {
   WholeState whole = gather_whole_state();
+  // The walls' loads: each process holds its own particles' share.
+  std::vector<double> loads(6 * walls_.size(), 0.0);
+  for (std::size_t w = 0; w < wall_loads_.size(); ++w) {
+    const WallLoad& l = wall_loads_[w];
+    const std::array<double, 6> v = {l.force.x,  l.force.y,  l.force.z,
+                                     l.torque.x, l.torque.y, l.torque.z};
+    std::copy(v.begin(), v.end(), loads.begin() + static_cast<std::ptrdiff_t>(6 * w));
+  }
+  decomposition_->group->sum_in_place(std::span<double>(loads));
   if (!decomposition_->group->is_root()) return std::nullopt;
   FlowSettings undivided = settings_;
   undivided.processes = nullptr;
@@ -459,6 +470,13 @@ std::optional<FlowSimulation> FlowSimulation::whole_view() const {
   view->step_count_ = step_count_;
   view->adopt_whole_state(std::move(whole));
   view->reach_ = reach_;
+  if (wall_loads_.size() == walls_.size()) {
+    view->wall_loads_.resize(walls_.size());
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      view->wall_loads_[w] = {{loads[6 * w], loads[6 * w + 1], loads[6 * w + 2]},
+                              {loads[6 * w + 3], loads[6 * w + 4], loads[6 * w + 5]}};
+    }
+  }
   return view;
 }
 

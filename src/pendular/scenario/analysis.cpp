@@ -9,6 +9,7 @@
 #include "pendular/scenario/analysis_profile.hpp"
 #include "pendular/scenario/analysis_repose_angle.hpp"
 #include "pendular/scenario/analysis_runout.hpp"
+#include "pendular/scenario/analysis_wall_load.hpp"
 
 namespace pendular {
 
@@ -29,6 +30,7 @@ const std::vector<AnalysisKind>& registry() {
       {"runout", read_runout},
       {"profile", read_profile},
       {"flux", read_flux},
+      {"wall_load", read_wall_load},
   };
   return kinds;
 }

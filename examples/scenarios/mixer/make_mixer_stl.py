@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""Writes the STL surfaces of the wet bladed mixer (examples/scenarios/wet-bladed-mixer.toml):
+a cylindrical bowl as two meshes, its side and its floor, and a four-bladed impeller. The bowl's
+side and floor are separate meshes because a particle feels one contact per mesh (the nearest):
+in the corner where side and floor meet it must feel both. Python's standard library only;
+the output is deterministic (rerun after changing a dimension below).
+
+    python3 make_mixer_stl.py [OUT_DIR]      # default: this script's folder
+"""
+import math
+import pathlib
+import sys
+
+BOWL_RADIUS = 0.025  # m
+BOWL_HEIGHT = 0.040  # m
+SEGMENTS = 64  # polygon sides of the bowl
+BLADES = 4
+BLADE_INNER = 0.004  # m, from the axis (no hub: the blades stand free of each other)
+BLADE_OUTER = 0.021  # m, 4 mm (two particle diameters) from the bowl's side
+BLADE_BOTTOM = 0.0015  # m above the floor
+BLADE_TOP = 0.011  # m
+
+
+def facet(a, b, c):
+    """One facet, its normal from the vertices' order (right-handed)."""
+    u = [b[k] - a[k] for k in range(3)]
+    v = [c[k] - a[k] for k in range(3)]
+    n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+    length = math.sqrt(sum(x * x for x in n)) or 1.0
+    lines = ["  facet normal {:.9g} {:.9g} {:.9g}".format(*(x / length for x in n)), "    outer loop"]
+    lines += ["      vertex {:.9g} {:.9g} {:.9g}".format(*p) for p in (a, b, c)]
+    lines += ["    endloop", "  endfacet"]
+    return "\n".join(lines)
+
+
+def write(path, name, triangles):
+    text = "\n".join([f"solid {name}"] + [facet(*t) for t in triangles] + [f"endsolid {name}", ""])
+    tmp = path.with_suffix(".stl.tmp")
+    tmp.write_text(text)
+    tmp.replace(path)  # whole or not at all
+
+
+def ring(radius, z):
+    return [(radius * math.cos(2 * math.pi * k / SEGMENTS), radius * math.sin(2 * math.pi * k / SEGMENTS), z)
+            for k in range(SEGMENTS)]
+
+
+def bowl_side():
+    low, high = ring(BOWL_RADIUS, 0.0), ring(BOWL_RADIUS, BOWL_HEIGHT)
+    out = []
+    for k in range(SEGMENTS):
+        j = (k + 1) % SEGMENTS
+        out += [(low[k], low[j], high[j]), (low[k], high[j], high[k])]
+    return out
+
+
+def bowl_floor():
+    rim = ring(BOWL_RADIUS, 0.0)
+    return [((0.0, 0.0, 0.0), rim[k], rim[(k + 1) % SEGMENTS]) for k in range(SEGMENTS)]
+
+
+def impeller():
+    out = []
+    for b in range(BLADES):
+        a = 2 * math.pi * b / BLADES
+        c, s = math.cos(a), math.sin(a)
+        p = [(r * c, r * s, z) for r, z in ((BLADE_INNER, BLADE_BOTTOM), (BLADE_OUTER, BLADE_BOTTOM),
+                                            (BLADE_OUTER, BLADE_TOP), (BLADE_INNER, BLADE_TOP))]
+        out += [(p[0], p[1], p[2]), (p[0], p[2], p[3])]
+    return out
+
+
+def main():
+    out = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else pathlib.Path(__file__).resolve().parent
+    out.mkdir(parents=True, exist_ok=True)
+    write(out / "bowl-side.stl", "bowl_side", bowl_side())
+    write(out / "bowl-floor.stl", "bowl_floor", bowl_floor())
+    write(out / "impeller.stl", "impeller", impeller())
+
+
+if __name__ == "__main__":
+    main()
