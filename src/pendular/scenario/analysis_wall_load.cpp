@@ -51,8 +51,10 @@ std::vector<double> WallLoadAnalysis::sample(const FlowSimulation& sim) const {
                                [&](const Wall& w) { return w.name == settings_.wall; });
   const auto w = static_cast<std::size_t>(it - walls.begin());
   // Absent (a stage removed it, or added it later) or before the first force evaluation.
-  if (it == walls.end() || sim.wall_loads().size() != walls.size())
-    return std::vector<double>(columns().size(), nan);
+  if (it == walls.end() || sim.wall_loads().size() != walls.size()) {
+    std::vector<double> absent(columns().size(), nan);
+    return absent;
+  }
   const WallLoad& load = sim.wall_loads()[w];
   return {load.force.x,
           load.force.y,

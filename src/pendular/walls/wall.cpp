@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
-#include <utility>
 #include <variant>
 
 #include "pendular/core/constants.hpp"
@@ -266,21 +264,23 @@ std::optional<WallContactGeometry> wall_contact(const WallShape& wall, const Vec
 Vec3 load_reference_point(const WallShape& shape) noexcept {
   if (const auto* plane = std::get_if<PlaneWall>(&shape)) return plane->point;
   if (const auto* cylinder = std::get_if<CylinderWall>(&shape)) return cylinder->axis_point;
-  const auto& mesh = std::get<MeshWall>(shape);
-  return mesh.pivot + mesh.offset;
+  const auto* mesh = std::get_if<MeshWall>(&shape);
+  return mesh->pivot + mesh->offset;
 }
 
 double drive_power(const WallShape& shape, const WallLoad& load) noexcept {
-  const auto [velocity, spin] = std::visit(
-      [](const auto& s) -> std::pair<Vec3, Vec3> {
-        using Shape = std::decay_t<decltype(s)>;
-        if constexpr (std::is_same_v<Shape, CylinderWall>) {
-          return {s.velocity, s.axis * s.angular_velocity};
-        } else {
-          return {s.velocity, s.angular_velocity};
-        }
-      },
-      shape);
+  Vec3 velocity;
+  Vec3 spin;
+  if (const auto* plane = std::get_if<PlaneWall>(&shape)) {
+    velocity = plane->velocity;
+    spin = plane->angular_velocity;
+  } else if (const auto* cylinder = std::get_if<CylinderWall>(&shape)) {
+    velocity = cylinder->velocity;
+    spin = cylinder->axis * cylinder->angular_velocity;
+  } else if (const auto* mesh = std::get_if<MeshWall>(&shape)) {
+    velocity = mesh->velocity;
+    spin = mesh->angular_velocity;
+  }
   return -(dot(load.force, velocity) + dot(load.torque, spin));
 }
 
