@@ -4,8 +4,13 @@
 // lives in bench/peers/bed_vs_peers.py; this is the quick check for kernel changes.
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <memory>
+#include <vector>
+
 #include "pendular/engine/flow_simulation.hpp"
 #include "pendular/setup/model_setup.hpp"
+#include "pendular/walls/triangle_mesh.hpp"
 
 namespace pendular {
 namespace {
@@ -65,6 +70,69 @@ BENCHMARK_CAPTURE(BM_FlowStep, washino, std::string{"washino"})
     ->Args({22, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+/// side x side x layers spheres of the dense lattice on a floor at z = 0 (the bottom layer just
+/// touching it), periodic in x and y: the floor an analytic plane, or (`cells` > 0) a mesh of
+/// cells x cells squares of two triangles each covering the box, the same plane as triangles.
+FlowSimulation bed_on_floor(int side, int layers, int cells) {
+  const double spacing = 1.998 * radius;
+  ParticleStore p;
+  for (int z = 0; z < layers; ++z)
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        ParticleInit init;
+        init.position = {(x + 0.5) * spacing, (y + 0.5) * spacing, radius + z * spacing};
+        init.radius = radius;
+        init.density = 2500.0;
+        p.add(init);
+      }
+  MaterialPairTable materials({{2500.0, 1e7, 0.3}}, {{0.5}});
+  materials.set_friction(0, 0, 0.5, 0.0);
+  ModelSelection models;
+  models.pair_model = "dry";
+  FlowSettings s;
+  const double length = side * spacing;
+  s.domain.lo = {0, 0, -0.002};
+  s.domain.hi = {length, length, layers * spacing + 0.002};
+  s.domain.periodic = {true, true, false};
+  s.time_step = 1e-6;
+  s.skin = 5e-5;
+  s.threads = 1;
+  Wall floor;
+  floor.material = {2500.0, 1e7, 0.3};
+  floor.friction = 0.5;
+  if (cells == 0) {
+    floor.shape = PlaneWall{};
+  } else {
+    std::vector<Vec3> vertices;
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    const double h = length / cells;
+    for (int j = 0; j <= cells; ++j)
+      for (int i = 0; i <= cells; ++i) vertices.push_back({i * h, j * h, 0.0});
+    const auto at = [&](int i, int j) { return static_cast<std::uint32_t>(j * (cells + 1) + i); };
+    for (int j = 0; j < cells; ++j)
+      for (int i = 0; i < cells; ++i) {
+        triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+        triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      }
+    floor.shape = make_mesh_wall(
+        std::make_shared<const TriangleMesh>(std::move(vertices), std::move(triangles)));
+  }
+  return FlowSimulation(std::move(p), materials, make_contact_law(models), make_pair_model(models),
+                        {floor}, s);
+}
+
+/// A 10 648-sphere bed (22 x 22 x 22) on its floor: range(0) = 0 for the plane, else the mesh's
+/// cells per side (71: 10 082 triangles).
+void BM_BedOnFloor(benchmark::State& state) {
+  FlowSimulation sim = bed_on_floor(22, 22, static_cast<int>(state.range(0)));
+  for (auto _ : state) sim.step();
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(sim.particles().size()) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+
+BENCHMARK(BM_BedOnFloor)->Arg(0)->Arg(71)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_NeighborRebuild(benchmark::State& state) {
   const int side = static_cast<int>(state.range(0));

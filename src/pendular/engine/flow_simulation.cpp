@@ -261,13 +261,17 @@ void FlowSimulation::update_wall_screens() {
       std::visit([](const auto& m) { return m.wall_reach_per_radius(); }, model_);
   if (reach_per_radius < 0.0) return;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const double reach = walls_[w].wettable ? reach_per_radius : 0.0;
+    if (const auto* mesh = std::get_if<MeshWall>(&walls_now_[w])) {
+      wall_screens_.push_back({Vec3{}, Vec3{}, reach, mesh});
+      continue;
+    }
     const auto* plane = std::get_if<PlaneWall>(&walls_now_[w]);
     if (plane == nullptr || plane->hole_radius > 0.0) {
       wall_screens_.clear();
       return;
     }
-    wall_screens_.push_back(
-        {plane_point_at(*plane, 0.0), plane->normal, walls_[w].wettable ? reach_per_radius : 0.0});
+    wall_screens_.push_back({plane_point_at(*plane, 0.0), plane->normal, reach});
   }
 }
 
@@ -277,9 +281,16 @@ bool FlowSimulation::beyond_every_wall(std::size_t first, std::size_t last) cons
   for (const WallScreen& w : wall_screens_) {
     // may_touch_a_wall's test for each particle, without a branch per particle.
     bool all_beyond = true;
-    for (std::size_t q = first; q < last; ++q) {
-      const double r = p.radius[q];
-      all_beyond &= plane_height(w.point, w.normal, p.position[q]) - r >= w.reach_per_radius * r;
+    if (w.mesh != nullptr) {
+      for (std::size_t q = first; q < last; ++q) {
+        const double r = p.radius[q];
+        all_beyond &= mesh_gap_lower_bound(*w.mesh, p.position[q], r) >= w.reach_per_radius * r;
+      }
+    } else {
+      for (std::size_t q = first; q < last; ++q) {
+        const double r = p.radius[q];
+        all_beyond &= plane_height(w.point, w.normal, p.position[q]) - r >= w.reach_per_radius * r;
+      }
     }
     if (!all_beyond) return false;
   }
@@ -292,7 +303,9 @@ bool FlowSimulation::may_touch_a_wall(std::size_t k) const noexcept {
   const double r = particles_.radius[k];
   for (const WallScreen& w : wall_screens_) {
     // add_wall_forces' skip test: wall_gap_lower_bound >= wall_reach.
-    if (!(plane_height(w.point, w.normal, x) - r >= w.reach_per_radius * r)) return true;
+    const double gap = w.mesh != nullptr ? mesh_gap_lower_bound(*w.mesh, x, r)
+                                         : plane_height(w.point, w.normal, x) - r;
+    if (!(gap >= w.reach_per_radius * r)) return true;
   }
   return false;
 }

@@ -348,6 +348,9 @@ class FlowSimulation {
     Vec3 point;
     Vec3 normal;
     double reach_per_radius = 0.0;
+    /// A mesh wall (in walls_now_) is screened by its own lower bound, the distance to its
+    /// bounding box: a triangulated floor under a bed as cheaply as a plane.
+    const MeshWall* mesh = nullptr;
   };
   std::vector<WallScreen> wall_screens_;
   std::vector<Vec3> velocity_estimate_;

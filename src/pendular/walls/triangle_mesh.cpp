@@ -110,17 +110,23 @@ void TriangleMesh::transform(double scale, const std::array<Vec3, 3>& rotation,
   }
 }
 
-std::vector<MeshContact> TriangleMesh::contacts(const Vec3& centre, double reach,
-                                                const std::vector<std::uint32_t>& candidates,
-                                                double flat_angle) const {
-  // Every candidate's closest point, looked up by triangle for the Voronoi test.
-  std::unordered_map<std::uint32_t, TriangleClosestPoint> closest;
-  closest.reserve(candidates.size());
+void TriangleMesh::contacts_into(const Vec3& centre, double reach,
+                                 std::span<const std::uint32_t> candidates, double flat_angle,
+                                 MeshContactScratch& scratch) const {
+  // Every candidate's closest point, looked up by triangle for the Voronoi test (a few to a few
+  // tens of candidates: a linear search beats a hash).
+  auto& closest = scratch.closest;
+  closest.clear();
   for (const std::uint32_t t : candidates) {
     const auto& tri = triangles_[t];
-    closest.emplace(t, closest_point_on_triangle(centre, vertices_[tri[0]], vertices_[tri[1]],
-                                                 vertices_[tri[2]]));
+    closest.emplace_back(t, closest_point_on_triangle(centre, vertices_[tri[0]], vertices_[tri[1]],
+                                                      vertices_[tri[2]]));
   }
+  const auto closest_of = [&](std::uint32_t t) -> const TriangleClosestPoint* {
+    for (const auto& [triangle, c] : closest)
+      if (triangle == t) return &c;
+    return nullptr;
+  };
   // Coordinates are compared to a tolerance of the triangles' size: two triangles' closest
   // points at one edge or vertex agree to round-off.
   const auto same_point = [&](const Vec3& a, const Vec3& b, std::uint32_t t) {
@@ -131,16 +137,18 @@ std::vector<MeshContact> TriangleMesh::contacts(const Vec3& centre, double reach
   };
   const auto everyone_agrees = [&](const std::vector<std::uint32_t>& around, const Vec3& q) {
     for (const std::uint32_t t : around) {
-      const auto it = closest.find(t);
-      if (it == closest.end() || !same_point(it->second.point, q, t)) return false;
+      const TriangleClosestPoint* c = closest_of(t);
+      if (c == nullptr || !same_point(c->point, q, t)) return false;
     }
     return true;
   };
-  std::vector<MeshContact> out;
-  std::vector<std::uint32_t> edges_taken;
-  std::vector<std::uint32_t> vertices_taken;
-  for (const std::uint32_t t : candidates) {
-    const TriangleClosestPoint& c = closest.at(t);
+  auto& out = scratch.found;
+  auto& edges_taken = scratch.edges_taken;
+  auto& vertices_taken = scratch.vertices_taken;
+  out.clear();
+  edges_taken.clear();
+  vertices_taken.clear();
+  for (const auto& [t, c] : closest) {
     const Vec3 d = centre - c.point;
     const double distance = norm(d);
     if (!(distance < reach) || !(distance > 0.0)) continue;
@@ -171,14 +179,22 @@ std::vector<MeshContact> TriangleMesh::contacts(const Vec3& centre, double reach
   const double flat = std::cos(flat_angle);
   std::sort(out.begin(), out.end(),
             [](const MeshContact& a, const MeshContact& b) { return a.distance < b.distance; });
-  std::vector<MeshContact> kept;
+  auto& kept = scratch.contacts;
+  kept.clear();
   for (const MeshContact& c : out) {
     const bool same_surface = std::any_of(kept.begin(), kept.end(), [&](const MeshContact& k) {
       return dot(k.normal, c.normal) > flat;
     });
     if (!same_surface) kept.push_back(c);
   }
-  return kept;
+}
+
+std::vector<MeshContact> TriangleMesh::contacts(const Vec3& centre, double reach,
+                                                const std::vector<std::uint32_t>& candidates,
+                                                double flat_angle) const {
+  MeshContactScratch scratch;
+  contacts_into(centre, reach, candidates, flat_angle, scratch);
+  return std::move(scratch.contacts);
 }
 
 std::vector<MeshContact> TriangleMesh::contacts(const Vec3& centre, double reach,

@@ -8,6 +8,8 @@
 // plane's one contact all the way, and one in a valley (a concave edge) sees both faces.
 #include <array>
 #include <cstdint>
+#include <span>
+#include <utility>
 #include <vector>
 
 #include "pendular/core/vec3.hpp"
@@ -36,6 +38,17 @@ struct MeshContact {
   double distance = 0;  ///< m, from the centre to `point`
   TriangleFeature feature = TriangleFeature::face;
   std::uint32_t id = 0;  ///< the triangle, edge or vertex index (by feature)
+};
+
+/// Working space of TriangleMesh::contacts_into, kept by its caller (one per thread) so that a
+/// query in every step allocates nothing once the vectors have grown.
+struct MeshContactScratch {
+  std::vector<std::uint32_t> candidates;
+  std::vector<std::pair<std::uint32_t, TriangleClosestPoint>> closest;
+  std::vector<MeshContact> found;
+  std::vector<std::uint32_t> edges_taken;
+  std::vector<std::uint32_t> vertices_taken;
+  std::vector<MeshContact> contacts;  ///< the result, nearest first
 };
 
 class TriangleMesh {
@@ -80,6 +93,9 @@ class TriangleMesh {
   [[nodiscard]] std::vector<MeshContact> contacts(const Vec3& centre, double reach,
                                                   const std::vector<std::uint32_t>& candidates,
                                                   double flat_angle = default_flat_angle) const;
+  /// The same into scratch.contacts, with the working space of `scratch`.
+  void contacts_into(const Vec3& centre, double reach, std::span<const std::uint32_t> candidates,
+                     double flat_angle, MeshContactScratch& scratch) const;
   /// The same over every triangle.
   [[nodiscard]] std::vector<MeshContact> contacts(const Vec3& centre, double reach,
                                                   double flat_angle = default_flat_angle) const;

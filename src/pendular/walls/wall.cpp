@@ -120,19 +120,17 @@ std::array<Vec3, 3> rotation_by(const Vec3& w, double t) noexcept {
   return rotation_about(w * (1.0 / rate), rate * t);
 }
 
-/// The transpose's product: the inverse rotation.
-Vec3 rotate_back(const std::array<Vec3, 3>& rows, const Vec3& v) noexcept {
-  return rows[0] * v.x + rows[1] * v.y + rows[2] * v.z;
-}
-
 std::optional<WallContactGeometry> mesh_contact(const MeshWall& w, const Vec3& x, double r,
                                                 double reach) noexcept {
   // The particle in the mesh's frame of time 0.
   const Vec3 pivot_now = w.pivot + w.offset;
   const Vec3 local = rotate_back(w.rotation, x - pivot_now) + w.pivot;
   const double search = r + std::max(reach, 0.0);
-  const std::vector<MeshContact> contacts =
-      w.mesh->contacts(local, search, w.grid->candidates(local, search), w.flat_angle);
+  // One working space per thread: the wall loop runs in the engine's threads.
+  thread_local MeshContactScratch scratch;
+  w.grid->candidates_into(local, search, scratch.candidates);
+  w.mesh->contacts_into(local, search, scratch.candidates, w.flat_angle, scratch);
+  const std::vector<MeshContact>& contacts = scratch.contacts;
   if (contacts.empty()) return std::nullopt;
   const MeshContact& nearest = contacts.front();  // sorted by distance
   const Vec3 point = rotate(w.rotation, nearest.point - w.pivot) + pivot_now;
@@ -164,9 +162,8 @@ MeshWall make_mesh_wall(std::shared_ptr<const TriangleMesh> mesh) {
     lo = {std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
     hi = {std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
   }
-  w.bound_centre = 0.5 * (lo + hi);
-  for (const Vec3& v : mesh->vertices())
-    w.bound_radius = std::max(w.bound_radius, norm(v - w.bound_centre));
+  w.box_lo = lo;
+  w.box_hi = hi;
   w.mesh = std::move(mesh);
   return w;
 }
@@ -245,7 +242,11 @@ double largest_surface_speed(const Wall& wall, double lever) noexcept {
   }
   if (const auto* m = std::get_if<MeshWall>(&wall.shape)) {
     const double translation = wall.translation ? wall.translation->max_speed() : norm(m->velocity);
-    const double arm = norm(m->bound_centre - m->pivot) + m->bound_radius;
+    double arm = 0.0;  // to the bounding box's farthest corner
+    for (const double cx : {m->box_lo.x, m->box_hi.x})
+      for (const double cy : {m->box_lo.y, m->box_hi.y})
+        for (const double cz : {m->box_lo.z, m->box_hi.z})
+          arm = std::max(arm, norm(Vec3{cx, cy, cz} - m->pivot));
     return translation + norm(m->angular_velocity) * std::max(arm, lever);
   }
   const auto* p = std::get_if<PlaneWall>(&wall.shape);

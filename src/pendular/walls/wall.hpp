@@ -5,6 +5,7 @@
 // infinite radius and mass: r_eff = r, m_eff = m.
 // A plane may have a circular hole (a silo's orifice): it is then a plate of zero thickness,
 // touched on either face, and a particle over the hole touches the nearest point of the rim.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -58,8 +59,11 @@ struct MeshWall {
   /// The pose (shape_at): a mesh point q is at rotation (q − pivot) + pivot + offset.
   Vec3 offset;
   std::array<Vec3, 3> rotation{Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}};
-  Vec3 bound_centre;          ///< m, of a sphere holding the mesh at t = 0
-  double bound_radius = 0.0;  ///< m
+  /// m, the mesh's bounding box in its frame of time 0: the distance to it bounds the distance
+  /// to the mesh from below (exactly, for a flat floor), so that most particles of a bed skip
+  /// the mesh after one rotation and a box test.
+  Vec3 box_lo;
+  Vec3 box_hi;
 };
 
 /// The rotation by `angle` (rad) about the unit `axis` (Rodrigues), as matrix rows.
@@ -68,6 +72,11 @@ std::array<Vec3, 3> rotation_about(const Vec3& axis, double angle) noexcept;
 /// The matrix (rows) times v.
 inline Vec3 rotate(const std::array<Vec3, 3>& rows, const Vec3& v) noexcept {
   return {dot(rows[0], v), dot(rows[1], v), dot(rows[2], v)};
+}
+
+/// The transpose's product: the inverse rotation.
+inline Vec3 rotate_back(const std::array<Vec3, 3>& rows, const Vec3& v) noexcept {
+  return rows[0] * v.x + rows[1] * v.y + rows[2] * v.z;
 }
 
 /// A mesh wall of `mesh` (its grid and bounding sphere built here), at rest.
@@ -182,6 +191,23 @@ inline double plane_height(const Vec3& point, const Vec3& normal, const Vec3& x)
   return dot(x - point, normal);
 }
 
+/// wall_gap_lower_bound of a mesh placed at its time (shape_at): the distance to its bounding
+/// box, taken in its frame of time 0.
+inline double mesh_gap_lower_bound(const MeshWall& mesh, const Vec3& x, double r) noexcept {
+  // The particle in the mesh's frame of time 0 (as mesh_contact takes it), against the box.
+  // A mesh that does not turn has the identity for its rotation, whose product is d itself to
+  // the bit (1 d + 0 + 0): skipped, the screen of a static floor costs a plane's.
+  const Vec3 d = x - (mesh.pivot + mesh.offset);
+  const bool turns = mesh.angular_velocity.x != 0.0 || mesh.angular_velocity.y != 0.0 ||
+                     mesh.angular_velocity.z != 0.0;
+  const Vec3 local = (turns ? rotate_back(mesh.rotation, d) : d) + mesh.pivot;
+  // Nested max, not an initializer list: the screening loop over a block then vectorises.
+  const Vec3 out{std::max(std::max(mesh.box_lo.x - local.x, local.x - mesh.box_hi.x), 0.0),
+                 std::max(std::max(mesh.box_lo.y - local.y, local.y - mesh.box_hi.y), 0.0),
+                 std::max(std::max(mesh.box_lo.z - local.z, local.z - mesh.box_hi.z), 0.0)};
+  return norm(out) - r;
+}
+
 /// A lower bound of wall_contact(wall, x, r, t)->gap, cheap enough for every particle in every
 /// step: a wall is skipped when even the bound is beyond its reach. Exact for a plate without a
 /// hole; over a hole the nearest rim point is farther than the plane. Cylinders: -infinity
@@ -192,12 +218,7 @@ inline double wall_gap_lower_bound(const WallShape& wall, const Vec3& x, double 
     const double height = plane_height(plane_point_at(*plane, t), plane->normal, x);
     return (plane->hole_radius > 0.0 ? std::abs(height) : height) - r;
   }
-  if (const auto* mesh = std::get_if<MeshWall>(&wall)) {
-    // The mesh's bounding sphere where the pose puts it (a mesh is placed by shape_at).
-    const Vec3 c =
-        rotate(mesh->rotation, mesh->bound_centre - mesh->pivot) + mesh->pivot + mesh->offset;
-    return norm(x - c) - mesh->bound_radius - r;
-  }
+  if (const auto* mesh = std::get_if<MeshWall>(&wall)) return mesh_gap_lower_bound(*mesh, x, r);
   return -std::numeric_limits<double>::infinity();
 }
 
