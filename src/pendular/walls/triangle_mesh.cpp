@@ -148,7 +148,10 @@ void TriangleMesh::contacts_into(const Vec3& centre, double reach,
   out.clear();
   edges_taken.clear();
   vertices_taken.clear();
-  for (const auto& [t, c] : closest) {
+  for (const auto& entry : closest) {
+    // Not a structured binding: the lambdas below capture the triangle (clang 14 cannot).
+    const std::uint32_t t = entry.first;
+    const TriangleClosestPoint& c = entry.second;
     const Vec3 d = centre - c.point;
     const double distance = norm(d);
     if (!(distance < reach) || !(distance > 0.0)) continue;
