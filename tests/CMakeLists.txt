@@ -131,7 +131,8 @@ pendular_test_group("cli;slow"
   NaseContactSimd.WetSettlingBedRunWritesTheSameFilesAsTheScalarLoop)
 
 pendular_test_group("cli;physics;slow"
-  MeshWall.ASphereRollingAcrossEdgesAndVerticesRollsAsOnThePlane)
+  MeshWall.ASphereRollingAcrossEdgesAndVerticesRollsAsOnThePlane
+  Study.ADrumOfTrianglesHasTheAnalyticDrumsAngleOfRepose)
 
 # Runs the binary and checks its result against theory.
 pendular_test_group("cli;physics"

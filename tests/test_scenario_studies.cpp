@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -284,6 +285,53 @@ replicates = 3
   const std::string runs = slurp(out / "study-runs.csv");
   EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 7) << runs;
   EXPECT_EQ(runs.substr(0, runs.find(',', runs.find(',') + 1)), "particles.friction,replicate");
+}
+
+/// A column of the first row of a study's study.csv.
+double study_value(const fs::path& out, const std::string& name) {
+  std::istringstream table(slurp(out / "study.csv"));
+  std::string header;
+  std::string first;
+  std::getline(table, header);
+  std::getline(table, first);
+  std::istringstream h(header);
+  std::istringstream row(first);
+  std::string cell;
+  std::string value;
+  while (std::getline(h, cell, ',') && std::getline(row, value, ','))
+    if (cell == name) return std::stod(value);
+  ADD_FAILURE() << "no column " << name << " in " << header;
+  return std::nan("");
+}
+
+// The drum of triangles (rotating-drum-mesh.toml, a 72-sided prism) against the analytic
+// cylinder (rotating-drum.toml), dry, each three times with the lattice's jitter drawn again, in
+// a thinner slab (6 mm, ~980 beads) and 0.6 s (the angle averaged over 0.3-0.6 s) to be brief:
+// the two mean angles of repose agree within twice the standard error of their difference. One
+// thread: each run repeats bit for bit, so the check does too.
+TEST(Study, ADrumOfTrianglesHasTheAnalyticDrumsAngleOfRepose) {
+  TempFile dir("drums", "");
+  const std::string smaller =
+      "--set 'study.values=[0.0]' --set study.replicates=3 --set simulation.threads=1 "
+      "--set 'domain.hi=[0.031, 0.006, 0.031]' --set insert[0].height=0.006 "
+      "--set insert[0].count=1200 --set simulation.duration=0.6 --set analysis.average_from=0.5";
+  std::array<double, 2> angle{};
+  std::array<double, 2> error{};
+  const std::array<std::string, 2> files = {"rotating-drum.toml", "rotating-drum-mesh.toml"};
+  for (std::size_t k = 0; k < 2; ++k) {
+    const fs::path out = dir.dir() / files[k];
+    const auto r = run_pendular(run_args(examples + files[k], out, smaller));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    angle[k] = study_value(out, "repose_angle_deg");
+    error[k] = study_value(out, "repose_angle_sem_deg");
+    EXPECT_GT(angle[k], 25.0);  // a dry glass-bead drum's angle: a real surface was measured
+    EXPECT_LT(angle[k], 38.0);
+    EXPECT_GT(error[k], 0.0);
+  }
+  const double difference = std::abs(angle[1] - angle[0]);
+  EXPECT_LT(difference, 2.0 * std::hypot(error[0], error[1]))
+      << "cylinder " << angle[0] << " +- " << error[0] << ", triangles " << angle[1] << " +- "
+      << error[1];
 }
 
 TEST(Study, AResultNameThatIsNoneOfTheAnalysisIsRefusedAfterTheFirstRun) {
