@@ -14,7 +14,7 @@ dt = 1e-6 s on one core; reported: the stepping-loop time (pendular summary.json
     python3 bench/peers/mesh_floor_vs_liggghts.py [--steps 2000] [--cells 71] [--pendular PATH]
 
 Needs `liggghts` (Debian package). LIGGGHTS runs with the screen on (`-echo none`): with
-`-screen none` its mesh/surface fix crashes (docs/performance.md).
+`-screen none` its mesh/surface fix crashes in this build.
 """
 import argparse
 import json
