@@ -284,7 +284,7 @@ bool FlowSimulation::beyond_every_wall(std::size_t first, std::size_t last) cons
     if (w.mesh != nullptr) {
       for (std::size_t q = first; q < last; ++q) {
         const double r = p.radius[q];
-        all_beyond &= mesh_gap_lower_bound(*w.mesh, p.position[q], r) >= w.reach_per_radius * r;
+        all_beyond &= mesh_beyond(*w.mesh, p.position[q], r, w.reach_per_radius * r);
       }
     } else {
       for (std::size_t q = first; q < last; ++q) {
@@ -303,9 +303,10 @@ bool FlowSimulation::may_touch_a_wall(std::size_t k) const noexcept {
   const double r = particles_.radius[k];
   for (const WallScreen& w : wall_screens_) {
     // add_wall_forces' skip test: wall_gap_lower_bound >= wall_reach.
-    const double gap = w.mesh != nullptr ? mesh_gap_lower_bound(*w.mesh, x, r)
-                                         : plane_height(w.point, w.normal, x) - r;
-    if (!(gap >= w.reach_per_radius * r)) return true;
+    const bool beyond = w.mesh != nullptr
+                            ? mesh_beyond(*w.mesh, x, r, w.reach_per_radius * r)
+                            : plane_height(w.point, w.normal, x) - r >= w.reach_per_radius * r;
+    if (!beyond) return true;
   }
   return false;
 }

@@ -191,10 +191,9 @@ inline double plane_height(const Vec3& point, const Vec3& normal, const Vec3& x)
   return dot(x - point, normal);
 }
 
-/// wall_gap_lower_bound of a mesh placed at its time (shape_at): the distance to its bounding
-/// box, taken in its frame of time 0.
-inline double mesh_gap_lower_bound(const MeshWall& mesh, const Vec3& x, double r) noexcept {
-  // The particle in the mesh's frame of time 0 (as mesh_contact takes it), against the box.
+/// How far x lies outside a mesh's bounding box (placed at its time, shape_at), per axis, taken in
+/// the mesh's frame of time 0: zero inside.
+inline Vec3 mesh_box_excess(const MeshWall& mesh, const Vec3& x) noexcept {
   // A mesh that does not turn has the identity for its rotation, whose product is d itself to
   // the bit (1 d + 0 + 0): skipped, the screen of a static floor costs a plane's.
   const Vec3 d = x - (mesh.pivot + mesh.offset);
@@ -202,10 +201,24 @@ inline double mesh_gap_lower_bound(const MeshWall& mesh, const Vec3& x, double r
                      mesh.angular_velocity.z != 0.0;
   const Vec3 local = (turns ? rotate_back(mesh.rotation, d) : d) + mesh.pivot;
   // Nested max, not an initializer list: the screening loop over a block then vectorises.
-  const Vec3 out{std::max(std::max(mesh.box_lo.x - local.x, local.x - mesh.box_hi.x), 0.0),
-                 std::max(std::max(mesh.box_lo.y - local.y, local.y - mesh.box_hi.y), 0.0),
-                 std::max(std::max(mesh.box_lo.z - local.z, local.z - mesh.box_hi.z), 0.0)};
-  return norm(out) - r;
+  return {std::max(std::max(mesh.box_lo.x - local.x, local.x - mesh.box_hi.x), 0.0),
+          std::max(std::max(mesh.box_lo.y - local.y, local.y - mesh.box_hi.y), 0.0),
+          std::max(std::max(mesh.box_lo.z - local.z, local.z - mesh.box_hi.z), 0.0)};
+}
+
+/// wall_gap_lower_bound of a mesh placed at its time: the distance to its bounding box.
+inline double mesh_gap_lower_bound(const MeshWall& mesh, const Vec3& x, double r) noexcept {
+  return norm(mesh_box_excess(mesh, x)) - r;
+}
+
+/// mesh_gap_lower_bound(mesh, x, r) >= reach, to the bit, with the square root taken only for a
+/// particle near the bound (a screen asks it of every particle of a bed in every step).
+inline bool mesh_beyond(const MeshWall& mesh, const Vec3& x, double r, double reach) noexcept {
+  const Vec3 e = mesh_box_excess(mesh, x);
+  const double need = r + reach;
+  // Clearly beyond by a margin far above the rounding of the exact test.
+  if (dot(e, e) >= need * need * (1.0 + 1e-9)) return true;
+  return norm(e) - r >= reach;
 }
 
 /// A lower bound of wall_contact(wall, x, r, t)->gap, cheap enough for every particle in every
