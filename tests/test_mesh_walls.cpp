@@ -100,6 +100,16 @@ std::vector<std::vector<double>> series(const fs::path& dir) {
   return rows;
 }
 
+/// Runs DIR/plane.toml and DIR/mesh.toml into DIR/plane and DIR/mesh.
+void run_plane_and_mesh(const fs::path& dir) {
+  for (const char* name : {"plane", "mesh"}) {
+    const auto r = run_pendular(fmt::format("run {} --quiet --set 'output.directory=\"{}\"'",
+                                            (dir / (std::string{name} + ".toml")).string(),
+                                            (dir / name).string()));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+}
+
 void expect_same_run(double x, double y, const std::string& model, double liquid) {
   TempFile floor_file("floor.stl", "");
   write_floor(floor_file.path(), 6);
@@ -118,12 +128,7 @@ type = "mesh"
 file = "floor.stl")";
   std::ofstream(dir / "plane.toml") << drop(x, y, model, plane);
   std::ofstream(dir / "mesh.toml") << drop(x, y, model, mesh);
-  for (const char* name : {"plane", "mesh"}) {
-    const auto r = run_pendular(fmt::format("run {} --quiet --set 'output.directory=\"{}\"'",
-                                            (dir / (std::string{name} + ".toml")).string(),
-                                            (dir / name).string()));
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-  }
+  ASSERT_NO_FATAL_FAILURE(run_plane_and_mesh(dir));
   const auto a = series(dir / "plane");
   const auto b = series(dir / "mesh");
   ASSERT_EQ(a.size(), b.size());
@@ -229,12 +234,7 @@ report_load = true
 type = "mesh"
 file = "floor.stl"
 )");
-  for (const char* name : {"plane", "mesh"}) {
-    const auto r = run_pendular(fmt::format("run {} --quiet --set 'output.directory=\"{}\"'",
-                                            (dir / (std::string{name} + ".toml")).string(),
-                                            (dir / name).string()));
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-  }
+  ASSERT_NO_FATAL_FAILURE(run_plane_and_mesh(dir));
   const auto a = series(dir / "plane");
   const auto b = series(dir / "mesh");
   ASSERT_EQ(a.size(), b.size());

@@ -209,6 +209,23 @@ values = [0.3, 0.6]
 // [study] replicates = K: each value run K times, replicate r with every random insertion's
 // seed moved on by r; study.csv holds each value's mean and standard error (s/√K) of every
 // numeric result, study-runs.csv every run.
+/// A column of the first row of a study's study.csv.
+double study_value(const fs::path& out, const std::string& name) {
+  std::istringstream table(slurp(out / "study.csv"));
+  std::string header;
+  std::string first;
+  std::getline(table, header);
+  std::getline(table, first);
+  std::istringstream h(header);
+  std::istringstream row(first);
+  std::string cell;
+  std::string value;
+  while (std::getline(h, cell, ',') && std::getline(row, value, ','))
+    if (cell == name) return std::stod(value);
+  ADD_FAILURE() << "no column " << name << " in " << header;
+  return std::nan("");
+}
+
 TEST(Study, ReplicatesRunEachValueWithMovedSeedsAndReportMeanAndStandardError) {
   TempFile scenario("bed.toml", R"(
 [domain]
@@ -264,44 +281,13 @@ replicates = 3
   double squares = 0.0;
   for (const double f : fractions) squares += (f - mean) * (f - mean);
   const double sem = std::sqrt(squares / 2.0 / 3.0);
-  std::istringstream table(slurp(out / "study.csv"));
-  std::string header;
-  std::string first;
-  std::getline(table, header);
-  std::getline(table, first);
-  const auto column = [&](const std::string& name) {
-    std::istringstream h(header);
-    std::istringstream row(first);
-    std::string cell;
-    std::string value;
-    while (std::getline(h, cell, ',') && std::getline(row, value, ','))
-      if (cell == name) return std::stod(value);
-    ADD_FAILURE() << "no column " << name << " in " << header;
-    return 0.0;
-  };
+  const auto column = [&](const std::string& name) { return study_value(out, name); };
   EXPECT_EQ(column("replicates"), 3.0);
   EXPECT_NEAR(column("packing_fraction"), mean, 1e-8 * mean);
   EXPECT_NEAR(column("packing_fraction_sem"), sem, 1e-6 * mean);
   const std::string runs = slurp(out / "study-runs.csv");
   EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 7) << runs;
   EXPECT_EQ(runs.substr(0, runs.find(',', runs.find(',') + 1)), "particles.friction,replicate");
-}
-
-/// A column of the first row of a study's study.csv.
-double study_value(const fs::path& out, const std::string& name) {
-  std::istringstream table(slurp(out / "study.csv"));
-  std::string header;
-  std::string first;
-  std::getline(table, header);
-  std::getline(table, first);
-  std::istringstream h(header);
-  std::istringstream row(first);
-  std::string cell;
-  std::string value;
-  while (std::getline(h, cell, ',') && std::getline(row, value, ','))
-    if (cell == name) return std::stod(value);
-  ADD_FAILURE() << "no column " << name << " in " << header;
-  return std::nan("");
 }
 
 // The drum of triangles (rotating-drum-mesh.toml, a 72-sided prism) against the analytic

@@ -130,7 +130,7 @@ std::string collide(const std::string& request_text) {
     const std::vector<SweepJob> jobs = jobs_of(request, {request.at("model").get<std::string>()});
     std::vector<TrajectorySample> samples;
     const CollisionResult r = run_collision(jobs.front().spec, &samples);
-    return json{{"point", point_json(run_sweep_job(jobs.front()), jobs.front())},
+    return json{{"point", point_json(sweep_point(jobs.front(), r), jobs.front())},
                 {"min_gap", r.min_gap},
                 {"contact_time", r.contact_time},
                 {"effective_mass", r.effective_mass},

@@ -12,20 +12,12 @@ import math
 import pathlib
 import sys
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
+from stl_surfaces import band, write_stl  # noqa: E402  (examples/scenarios/stl_surfaces.py)
+
 RADIUS = 0.030  # m
 SEGMENTS = 72
 Y_LOW, Y_HIGH = -0.002, 0.012  # m
-
-
-def facet(a, b, c):
-    u = [b[k] - a[k] for k in range(3)]
-    v = [c[k] - a[k] for k in range(3)]
-    n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
-    length = math.sqrt(sum(x * x for x in n)) or 1.0
-    lines = ["  facet normal {:.9g} {:.9g} {:.9g}".format(*(x / length for x in n)), "    outer loop"]
-    lines += ["      vertex {:.9g} {:.9g} {:.9g}".format(*p) for p in (a, b, c)]
-    lines += ["    endloop", "  endfacet"]
-    return "\n".join(lines)
 
 
 def main():
@@ -34,14 +26,7 @@ def main():
     angle = [2 * math.pi * k / SEGMENTS for k in range(SEGMENTS)]
     low = [(RADIUS * math.cos(a), Y_LOW, RADIUS * math.sin(a)) for a in angle]
     high = [(RADIUS * math.cos(a), Y_HIGH, RADIUS * math.sin(a)) for a in angle]
-    triangles = []
-    for k in range(SEGMENTS):
-        j = (k + 1) % SEGMENTS
-        triangles += [(low[k], low[j], high[j]), (low[k], high[j], high[k])]
-    text = "\n".join(["solid drum"] + [facet(*t) for t in triangles] + ["endsolid drum", ""])
-    tmp = out / "drum.stl.tmp"
-    tmp.write_text(text)
-    tmp.replace(out / "drum.stl")
+    write_stl(out / "drum.stl", "drum", band(low, high))
 
 
 if __name__ == "__main__":

@@ -11,6 +11,9 @@ import math
 import pathlib
 import sys
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
+from stl_surfaces import band, ring, write_stl  # noqa: E402  (examples/scenarios/stl_surfaces.py)
+
 BOWL_RADIUS = 0.025  # m
 BOWL_HEIGHT = 0.040  # m
 SEGMENTS = 64  # polygon sides of the bowl
@@ -21,41 +24,12 @@ BLADE_BOTTOM = 0.0015  # m above the floor
 BLADE_TOP = 0.011  # m
 
 
-def facet(a, b, c):
-    """One facet, its normal from the vertices' order (right-handed)."""
-    u = [b[k] - a[k] for k in range(3)]
-    v = [c[k] - a[k] for k in range(3)]
-    n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
-    length = math.sqrt(sum(x * x for x in n)) or 1.0
-    lines = ["  facet normal {:.9g} {:.9g} {:.9g}".format(*(x / length for x in n)), "    outer loop"]
-    lines += ["      vertex {:.9g} {:.9g} {:.9g}".format(*p) for p in (a, b, c)]
-    lines += ["    endloop", "  endfacet"]
-    return "\n".join(lines)
-
-
-def write(path, name, triangles):
-    text = "\n".join([f"solid {name}"] + [facet(*t) for t in triangles] + [f"endsolid {name}", ""])
-    tmp = path.with_suffix(".stl.tmp")
-    tmp.write_text(text)
-    tmp.replace(path)  # whole or not at all
-
-
-def ring(radius, z):
-    return [(radius * math.cos(2 * math.pi * k / SEGMENTS), radius * math.sin(2 * math.pi * k / SEGMENTS), z)
-            for k in range(SEGMENTS)]
-
-
 def bowl_side():
-    low, high = ring(BOWL_RADIUS, 0.0), ring(BOWL_RADIUS, BOWL_HEIGHT)
-    out = []
-    for k in range(SEGMENTS):
-        j = (k + 1) % SEGMENTS
-        out += [(low[k], low[j], high[j]), (low[k], high[j], high[k])]
-    return out
+    return band(ring(BOWL_RADIUS, 0.0, SEGMENTS), ring(BOWL_RADIUS, BOWL_HEIGHT, SEGMENTS))
 
 
 def bowl_floor():
-    rim = ring(BOWL_RADIUS, 0.0)
+    rim = ring(BOWL_RADIUS, 0.0, SEGMENTS)
     return [((0.0, 0.0, 0.0), rim[k], rim[(k + 1) % SEGMENTS]) for k in range(SEGMENTS)]
 
 
@@ -73,9 +47,9 @@ def impeller():
 def main():
     out = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else pathlib.Path(__file__).resolve().parent
     out.mkdir(parents=True, exist_ok=True)
-    write(out / "bowl-side.stl", "bowl_side", bowl_side())
-    write(out / "bowl-floor.stl", "bowl_floor", bowl_floor())
-    write(out / "impeller.stl", "impeller", impeller())
+    write_stl(out / "bowl-side.stl", "bowl_side", bowl_side())
+    write_stl(out / "bowl-floor.stl", "bowl_floor", bowl_floor())
+    write_stl(out / "impeller.stl", "impeller", impeller())
 
 
 if __name__ == "__main__":

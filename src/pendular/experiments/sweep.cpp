@@ -293,7 +293,10 @@ std::vector<SweepJob> sweep_jobs(const std::vector<SweepCase>& cases,
 }
 
 SweepPoint run_sweep_job(const SweepJob& job) {
-  const CollisionResult r = run_collision(job.spec);
+  return sweep_point(job, run_collision(job.spec));
+}
+
+SweepPoint sweep_point(const SweepJob& job, const CollisionResult& r) {
   SweepPoint p;
   p.case_name = job.case_name;
   p.model = job.model;

@@ -104,6 +104,9 @@ using SweepProgress = std::function<void(std::size_t done, std::size_t total)>;
 /// Runs one job and tabulates it (the serial reference of run_sweep).
 SweepPoint run_sweep_job(const SweepJob& job);
 
+/// The row of sweep.csv for a job's collision result (what run_sweep_job tabulates).
+SweepPoint sweep_point(const SweepJob& job, const CollisionResult& result);
+
 /// Runs all jobs on `threads` threads (0: std::thread::hardware_concurrency()), each thread taking
 /// the next job from an atomic counter, slowest impacts first (they take the most steps); results
 /// are stored by job index, so the output order is that of `jobs` whatever the scheduling. The

@@ -14,15 +14,11 @@
 
 namespace pendular {
 
+using analysis_support::result_value;
+
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-double result_value(const std::vector<AnalysisResult>& results, std::string_view name) {
-  for (const AnalysisResult& r : results)
-    if (r.name == name) return r.value;
-  return nan;
-}
 
 }  // namespace
 

@@ -1,10 +1,13 @@
 #pragma once
-// Statistics shared by the scenario analyses: an ordinary least-squares line and the mean and
-// standard deviation of a sample.
+// Statistics shared by the scenario analyses: an ordinary least-squares line, the mean and
+// standard deviation of a sample, and a result looked up by name.
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <string_view>
 #include <vector>
+
+#include "pendular/scenario/analysis.hpp"
 
 namespace pendular::analysis_support {
 
@@ -61,6 +64,13 @@ inline MeanStd mean_std(const std::vector<double>& v) {
     if (std::isfinite(x)) sq += (x - m.mean) * (x - m.mean);
   m.std = m.count > 1 ? std::sqrt(sq / static_cast<double>(m.count - 1)) : 0.0;
   return m;
+}
+
+/// The value of the result named `name`; NaN if there is none.
+inline double result_value(const std::vector<AnalysisResult>& results, std::string_view name) {
+  for (const AnalysisResult& r : results)
+    if (r.name == name) return r.value;
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace pendular::analysis_support

@@ -17,15 +17,11 @@
 
 namespace pendular {
 
+using analysis_support::result_value;
+
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-double result_value(const std::vector<AnalysisResult>& results, std::string_view name) {
-  for (const AnalysisResult& r : results)
-    if (r.name == name) return r.value;
-  return nan;
-}
 
 /// The axis a wall turns about (its angular velocity's direction), if it turns.
 std::optional<Vec3> rotation_axis(const Wall& w) {

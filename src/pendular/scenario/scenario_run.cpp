@@ -119,15 +119,17 @@ std::string series_header_of(const ScenarioSpec& spec) {
 /// Collective in a decomposed run (each process holds its own particles' share).
 std::string wall_load_columns(const std::vector<std::string>& reported, const FlowSimulation& sim) {
   if (reported.empty()) return {};
-  std::vector<double> sums(reported.size() * 6, std::numeric_limits<double>::quiet_NaN());
-  std::vector<double> power(reported.size(), std::numeric_limits<double>::quiet_NaN());
   const std::vector<Wall>& walls = sim.walls();
   const std::vector<WallLoad>& loads = sim.wall_loads();
+  // Each reported wall's slot in the run now (walls.size(): not in it, or no loads yet).
+  std::vector<std::size_t> slot(reported.size(), walls.size());
+  std::vector<double> sums(reported.size() * 6, std::numeric_limits<double>::quiet_NaN());
   for (std::size_t k = 0; k < reported.size(); ++k) {
     const auto it = std::find_if(walls.begin(), walls.end(),
                                  [&](const Wall& w) { return w.name == reported[k]; });
     if (it == walls.end() || loads.size() != walls.size()) continue;
-    const WallLoad& load = loads[static_cast<std::size_t>(it - walls.begin())];
+    slot[k] = static_cast<std::size_t>(it - walls.begin());
+    const WallLoad& load = loads[slot[k]];
     const std::array<double, 6> values = {load.force.x,  load.force.y,  load.force.z,
                                           load.torque.x, load.torque.y, load.torque.z};
     std::copy(values.begin(), values.end(), sums.begin() + static_cast<std::ptrdiff_t>(6 * k));
@@ -135,15 +137,14 @@ std::string wall_load_columns(const std::vector<std::string>& reported, const Fl
   if (sim.decomposed()) sim.settings().processes->sum_in_place(std::span<double>(sums));
   std::string out;
   for (std::size_t k = 0; k < reported.size(); ++k) {
-    const auto it = std::find_if(walls.begin(), walls.end(),
-                                 [&](const Wall& w) { return w.name == reported[k]; });
-    if (it != walls.end() && !std::isnan(sums[6 * k])) {
+    double power = std::numeric_limits<double>::quiet_NaN();
+    if (slot[k] < walls.size()) {
       const WallLoad load{{sums[6 * k], sums[6 * k + 1], sums[6 * k + 2]},
                           {sums[6 * k + 3], sums[6 * k + 4], sums[6 * k + 5]}};
-      power[k] = drive_power(sim.walls_now()[static_cast<std::size_t>(it - walls.begin())], load);
+      power = drive_power(sim.walls_now()[slot[k]], load);
     }
     for (std::size_t c = 0; c < 6; ++c) out += fmt::format(",{:.9g}", sums[6 * k + c]);
-    out += fmt::format(",{:.9g}", power[k]);
+    out += fmt::format(",{:.9g}", power);
   }
   return out;
 }
