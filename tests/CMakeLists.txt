@@ -58,6 +58,7 @@ add_executable(pendular_tests
   test_ehl_cli.cpp
   test_triangle_mesh.cpp
   test_mesh_walls.cpp
+  test_mesh_corners.cpp
 )
 # toml++ as the program links it (its shared library, not header-only): a test that includes
 # toml++ would otherwise compile the whole parser and formatter into the tests, under the
@@ -137,6 +138,7 @@ pendular_test_group("cli;physics;slow"
 # Runs the binary and checks its result against theory.
 pendular_test_group("cli;physics"
   MeshWall.*
+  MeshCorner.*
   StokesCradleChain.ConservesMomentumAndFollowsDonahuesOrderOfOutcomes
   ObliqueCollision.NormalRestitutionIsTheHeadOnClosedFormAtTheNormalStokesNumber)
 # In-process, in suites that are otherwise cli.

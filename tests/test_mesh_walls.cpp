@@ -366,6 +366,103 @@ average_from = 0.0
   EXPECT_LT(results.at("mean_torque"), 0.0);  // the sphere resists the paddle's turn (+z)
 }
 
+/// The paddle set turning by a stage (`walls`: the [[wall]] and [[stage]] tables after 5 ms at
+/// the start) strikes the sphere, and the drive's work is still the energy it gives; the walls'
+/// last frame (at 40 ms) shows the paddle at `angle`.
+void expect_staged_paddle(const std::string& walls, double angle) {
+  TempFile scenario("paddle.toml", "");
+  const fs::path dir = scenario.dir();
+  write_paddle(dir / "paddle.stl");
+  std::ofstream(dir / "sphere.csv") << "x,y,z,radius\n0.006,0.0015,0,0.001\n";
+  std::ofstream(scenario.path()) << R"(
+[domain]
+lo = [-0.03, -0.03, -0.01]
+hi = [0.03, 0.03, 0.01]
+[particles]
+density = 2500.0
+youngs_modulus = 1e7
+poisson_ratio = 0.3
+restitution = 1.0
+[simulation]
+time_step = 1e-6
+duration = 0.005
+gravity = [0.0, 0.0, 0.0]
+[output]
+series_interval = 1e-6
+vtk_interval = 0.01
+[[insert]]
+method = "file"
+file = "sphere.csv"
+)" + walls;
+  const auto r = run_pendular(fmt::format("run {} --quiet --set 'output.directory=\"{}\"'",
+                                          scenario.path().string(), (dir / "out").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = series(dir / "out");
+  const std::size_t f = rows.front().size() - 7;
+  double work = 0.0;
+  // A wall a stage adds has nan in its columns before it is there.
+  const auto power = [&](std::size_t i) {
+    return std::isnan(rows[i][f + 6]) ? 0.0 : rows[i][f + 6];
+  };
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    work += 0.5 * (power(i) + power(i - 1)) * (rows[i][0] - rows[i - 1][0]);
+  const double energy = rows.back()[1];
+  ASSERT_GT(energy, 1e-7);
+  EXPECT_LT(rows.back()[f + 6], 1e-15);  // it has left the paddle
+  EXPECT_NEAR(work, energy, 1e-5 * energy);
+  // The last frame's paddle: its outer edge at 10 mm, turned by `angle`.
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const auto frame = testing::run_command(python + " " PENDULAR_SOURCE_DIR "/tests/read_vtp.py " +
+                                          (dir / "out" / "walls_0000040000.vtp").string());
+  ASSERT_EQ(frame.exit_code, 0) << frame.output;
+  std::size_t outer = 0;
+  const auto read = nlohmann::json::parse(frame.output);
+  for (const auto& p : read.at("points")) {
+    const double x = p.at(0).get<double>();
+    const double y = p.at(1).get<double>();
+    if (std::hypot(x, y) < 0.005) continue;  // the inner edge, at 2 mm
+    ++outer;
+    EXPECT_NEAR(x, 0.010 * std::cos(angle), 1e-15);  // an ASCII STL's vertices are doubles
+    EXPECT_NEAR(y, 0.010 * std::sin(angle), 1e-15);
+  }
+  EXPECT_EQ(outer, 2U);
+}
+
+// A stage changes the paddle's spin: it turns back at -10 rad/s for 5 ms, then forward at
+// 20 rad/s from the angle it has reached.
+TEST(MeshWall, AStageChangesAMeshsSpinFromTheAngleItHasReached) {
+  expect_staged_paddle(R"(
+[[wall]]
+name = "paddle"
+type = "mesh"
+file = "paddle.stl"
+angular_velocity = [0.0, 0.0, -10.0]
+[[stage]]
+name = "forward"
+duration = 0.035
+[[stage.move]]
+wall = "paddle"
+angular_velocity = [0.0, 0.0, 20.0]
+)",
+                       -10.0 * 0.005 + 20.0 * 0.035);
+}
+
+// A spinning paddle added by a stage turns from the pose its file gives, at the stage's start.
+TEST(MeshWall, AMeshAStageAddsTurnsFromItsGivenPose) {
+  expect_staged_paddle(R"(
+[[stage]]
+name = "stir"
+duration = 0.035
+[[stage.wall]]
+name = "paddle"
+type = "mesh"
+file = "paddle.stl"
+angular_velocity = [0.0, 0.0, 20.0]
+)",
+                       20.0 * 0.035);
+}
+
 TEST(MeshWall, AMissingOrBrokenStlIsRefusedAtItsKey) {
   TempFile scenario("s.toml", "");
   const fs::path dir = scenario.dir();

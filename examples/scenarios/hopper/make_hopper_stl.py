@@ -2,8 +2,8 @@
 """Writes the STL surfaces of the conical hopper (examples/scenarios/hopper-conical-stl.toml):
 a cylindrical bin (D = 30 mm, as the analytic silo of hopper-discharge.toml) on a cone that
 narrows to the same 12 mm orifice, with a half-angle of 30 degrees from the vertical. The bin
-and the cone are separate meshes: a particle feels one contact per mesh (the nearest), and where
-they meet it must feel both. Python's standard library only; deterministic.
+and the cone are separate meshes (a particle where they meet feels both, as it would in one
+mesh: their faces meet at 30 degrees, beyond the mesh wall's 10-degree flat_angle). Python's standard library only; deterministic.
 
     python3 make_hopper_stl.py [OUT_DIR]      # default: this script's folder
 """

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Writes the STL surfaces of the wet bladed mixer (examples/scenarios/wet-bladed-mixer.toml):
-a cylindrical bowl as two meshes, its side and its floor, and a four-bladed impeller. The bowl's
-side and floor are separate meshes because a particle feels one contact per mesh (the nearest):
-in the corner where side and floor meet it must feel both. Python's standard library only;
+a cylindrical bowl as two meshes, its side and its floor, and a four-bladed impeller. (One mesh
+for the bowl would act the same: a particle in the corner where side and floor meet feels both
+faces either way.) Python's standard library only;
 the output is deterministic (rerun after changing a dimension below).
 
     python3 make_mixer_stl.py [OUT_DIR]      # default: this script's folder

@@ -23,17 +23,17 @@ void FlowSimulation::add_wall(const Wall& wall) {
 void FlowSimulation::remove_wall(std::size_t index) {
   // The wall's bridges end as end_wall_links ends those of particles that left its reach, in
   // id order so that a restarted run returns the same bits.
-  std::vector<std::pair<ParticleId, const WallLiquidState*>> bridges;
-  for (const auto& [id, st] : wall_states_[index])
-    if (st.liquid.pair.bridge_formed) bridges.emplace_back(id, &st.liquid);
+  std::vector<std::pair<WallLinkKey, const WallLiquidState*>> bridges;
+  for (const auto& [key, st] : wall_states_[index])
+    if (st.liquid.pair.bridge_formed) bridges.emplace_back(key, &st.liquid);
   std::sort(bridges.begin(), bridges.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
   if (!bridges.empty()) {
     std::unordered_map<ParticleId, std::size_t> slot;
     for (std::size_t k = 0; k < particles_.size(); ++k) slot.emplace(particles_.id[k], k);
-    for (const auto& [id, st] : bridges) {
+    for (const auto& [key, st] : bridges) {
       wall_film_taken_[index] -= st->pair.bridge_volume - st->particle_share;
-      particles_.liquid_volume[slot.at(id)] += st->particle_share;
+      particles_.liquid_volume[slot.at(key.id)] += st->particle_share;
     }
   }
   retired_wall_film_taken_ += wall_film_taken_[index];
@@ -102,11 +102,10 @@ std::size_t FlowSimulation::remove_particles(const std::vector<bool>& remove) {
     }
   }
   for (auto& states : wall_states_) {
-    std::vector<std::pair<ParticleId, double>> bridges;  // summed in id order: reproducible
-    std::erase_if(states, [&](const auto& link) {
-      if (!removed_ids.contains(link.first)) return false;
-      if (link.second.liquid.pair.bridge_formed)
-        bridges.emplace_back(link.first, link.second.liquid.pair.bridge_volume);
+    std::vector<std::pair<WallLinkKey, double>> bridges;  // summed in id order: reproducible
+    states.erase_if([&](const WallLinkKey& key, const WallContactState& st) {
+      if (!removed_ids.contains(key.id)) return false;
+      if (st.liquid.pair.bridge_formed) bridges.emplace_back(key, st.liquid.pair.bridge_volume);
       return true;
     });
     std::sort(bridges.begin(), bridges.end());

@@ -29,7 +29,9 @@ constexpr std::string_view magic = "PENDULAR-CHECKPOINT\n";
 // 3: wall liquid links and reservoirs; 4: each pair's history packed in the layout of the model
 // that wrote it, the layout's field names in the header; 5: format 4 followed by the XXH3-64 of
 // every byte before it (formats 3 and 4 still load, unchecked).
-constexpr std::uint32_t format_version = 6;
+constexpr std::uint32_t format_version = 7;
+/// Format 7 keys a wall link by its particle and contact (a mesh's corner) and keeps its normal.
+constexpr std::uint32_t multi_contact_version = 7;
 /// Format 6 adds the liquid of removed walls and deleted particles (a run's stages).
 constexpr std::uint32_t staged_version = 6;
 /// From format 5 on, the file ends with the XXH3-64 of the rest.
@@ -276,15 +278,17 @@ void FlowSimulation::write_checkpoint(CheckpointWriter&& w, const std::string& t
   for (const auto& states : c.wall_states) {
     // In id order, by reference: a copy of the states would be a run's peak (a bed's floor
     // holds a link per bottom particle).
-    std::vector<const std::pair<const ParticleId, WallContactState>*> sorted;
+    std::vector<const std::pair<const WallLinkKey, WallContactState>*> sorted;
     sorted.reserve(states.size());
     for (const auto& link : states) sorted.push_back(&link);
     std::sort(sorted.begin(), sorted.end(),
               [](const auto* a, const auto* b) { return a->first < b->first; });
     w.value(static_cast<std::uint64_t>(sorted.size()));
     for (const auto* link : sorted) {
-      const auto& [id, s] = *link;
-      w.value(id);
+      const auto& [key, s] = *link;
+      w.value(key.id);
+      w.value(key.contact);
+      w.value(s.normal);
       w.value(s.tangential_spring);
       w.value(s.last_step);
       w.value(static_cast<std::uint8_t>(s.in_contact));
@@ -419,19 +423,24 @@ std::string FlowSimulation::load_checkpoint(const std::filesystem::path& file) {
                     "scenario ({}); restart with the scenario that wrote it",
                     name, walls_.size()));
   }
-  std::vector<std::unordered_map<ParticleId, WallContactState>> walls(walls_.size());
+  std::vector<WallLinkTable> walls(walls_.size());
   for (auto& states : walls) {
     const auto count = r.value<std::uint64_t>();
     for (std::uint64_t k = 0; k < count; ++k) {
-      const auto id = r.value<ParticleId>();
+      WallLinkKey key{r.value<ParticleId>(), 0};
       WallContactState s;
+      if (version >= multi_contact_version) {
+        key.contact = r.value<std::uint32_t>();
+        s.normal = r.value<Vec3>();
+        if (key.contact >= 2 * max_mesh_contacts || !std::isfinite(norm(s.normal))) r.corrupt();
+      }
       s.tangential_spring = r.value<Vec3>();
       s.last_step = r.value<std::uint64_t>();
       s.in_contact = r.value<std::uint8_t>() != 0;
       s.liquid.pair = r.state(version, layout);
       s.liquid.particle_share = r.value<double>();
       // A link names a particle of the file, once.
-      if (!std::binary_search(ids.begin(), ids.end(), id) || !states.emplace(id, s).second)
+      if (!std::binary_search(ids.begin(), ids.end(), key.id) || !states.insert(key, s))
         r.corrupt();
     }
   }

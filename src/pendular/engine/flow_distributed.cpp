@@ -132,7 +132,7 @@ class RecordReader {
 /// A wall link moving with its particle.
 struct MovingWallLink {
   std::uint64_t wall = 0;
-  ParticleId id = 0;
+  WallLinkKey key;
   WallContactState state;
 };
 
@@ -380,7 +380,7 @@ FlowSimulation::WholeState FlowSimulation::gather_whole_state() const {
     mine.particles.push_back(moving_particle(p, velocity_estimate_, angular_velocity_estimate_, k));
   mine.histories = list_.histories_by_id(p);
   for (std::size_t w = 0; w < wall_states_.size(); ++w)
-    for (const auto& [id, state] : wall_states_[w]) mine.links.push_back({w, id, state});
+    for (const auto& [key, state] : wall_states_[w]) mine.links.push_back({w, key, state});
   mine.sums = wall_film_taken_;
   mine.sums.push_back(retired_wall_film_taken_);
   mine.sums.push_back(removed_liquid_);
@@ -398,7 +398,7 @@ FlowSimulation::WholeState FlowSimulation::gather_whole_state() const {
     const ProcessPart part = unpacked(in);
     particles.insert(particles.end(), part.particles.begin(), part.particles.end());
     histories.insert(histories.end(), part.histories.begin(), part.histories.end());
-    for (const MovingWallLink& l : part.links) whole.wall_states[l.wall].emplace(l.id, l.state);
+    for (const MovingWallLink& l : part.links) whole.wall_states[l.wall].insert(l.key, l.state);
     const std::vector<double>& of_process = part.sums;
     for (std::size_t w = 0; w < walls_.size(); ++w) whole.wall_film_taken[w] += of_process[w];
     whole.retired_wall_film_taken += of_process[walls_.size()];
@@ -509,7 +509,8 @@ void FlowSimulation::distribute_whole_state(WholeState whole) {
   d.owned = p.size();
   std::erase_if(histories, [&](const VerletList::IdHistory& h) { return !here.at(h.pair.low); });
   for (auto& links : whole.wall_states)
-    std::erase_if(links, [&](const auto& link) { return !here.at(link.first); });
+    links.erase_if(
+        [&](const WallLinkKey& key, const WallContactState&) { return !here.at(key.id); });
   wall_states_ = std::move(whole.wall_states);
   // The liquid sums on the root alone (the statistics add the processes' up).
   const bool root = group.is_root();
@@ -559,8 +560,8 @@ std::vector<std::string> FlowSimulation::shares_of_processes(int size) const {
   for (const VerletList::IdHistory& h : list_.histories_by_id(p))
     parts[process_of.at(h.pair.low)].histories.push_back(h);
   for (std::size_t w = 0; w < wall_states_.size(); ++w)
-    for (const auto& [id, state] : wall_states_[w])
-      parts[process_of.at(id)].links.push_back({w, id, state});
+    for (const auto& [key, state] : wall_states_[w])
+      parts[process_of.at(key.id)].links.push_back({w, key, state});
   // The sums on the root alone (the statistics add the processes' up).
   for (ProcessPart& part : parts) part.sums.assign(walls_.size() + 3, 0.0);
   std::vector<double>& root_sums = parts.front().sums;
@@ -597,7 +598,7 @@ void FlowSimulation::take_share(const std::string& share) {
   d.particles = total;
   d.owned = particles_.size();
   wall_states_.assign(walls_.size(), {});
-  for (const MovingWallLink& l : part.links) wall_states_[l.wall].emplace(l.id, l.state);
+  for (const MovingWallLink& l : part.links) wall_states_[l.wall].insert(l.key, l.state);
   const std::vector<double>& sums = part.sums;
   wall_film_taken_.assign(sums.begin(), sums.begin() + static_cast<std::ptrdiff_t>(walls_.size()));
   retired_wall_film_taken_ = sums[walls_.size()];
@@ -640,10 +641,10 @@ void FlowSimulation::migrate(const std::vector<int>& destination,
     return true;
   });
   for (std::size_t w = 0; w < wall_states_.size(); ++w) {
-    std::erase_if(wall_states_[w], [&](const auto& entry) {
-      const auto it = leaving.find(entry.first);
+    wall_states_[w].erase_if([&](const WallLinkKey& key, const WallContactState& state) {
+      const auto it = leaving.find(key.id);
       if (it == leaving.end()) return false;
-      links[static_cast<std::size_t>(it->second)].push_back({w, entry.first, entry.second});
+      links[static_cast<std::size_t>(it->second)].push_back({w, key, state});
       return true;
     });
   }
@@ -697,7 +698,7 @@ void FlowSimulation::migrate(const std::vector<int>& destination,
     for (const VerletList::IdHistory& h : unpack_all<VerletList::IdHistory>(in))
       histories.push_back(h);
     for (const MovingWallLink& l : unpack_all<MovingWallLink>(in))
-      wall_states_[l.wall].emplace(l.id, l.state);
+      wall_states_[l.wall].insert(l.key, l.state);
   }
   d.owned = p.size();
 }

@@ -192,66 +192,140 @@ FlowSimulation::WallJump FlowSimulation::add_wall_forces(std::size_t k, const Mo
     // for most particles not even the full contact geometry.
     const double reach = wet_link ? wall_reach(model, p.radius[k], liquid) : 0.0;
     if (wall_gap_lower_bound(walls_now_[w], p.position[k], p.radius[k], 0.0) >= reach) continue;
+    const WallLinkSite site{k, w, wet_link, liquid, created, loads[w], jump};
+    if (const auto* mesh = std::get_if<MeshWall>(&walls_now_[w])) {
+      add_mesh_links(site, *mesh, reach, model, law);
+      continue;
+    }
     const auto contact = wall_contact(walls_now_[w], p.position[k], p.radius[k], 0.0, reach);
-    // On a cylinder's axis, or no mesh point within the reach: a link there ends
-    // (end_wall_links).
-    if (!contact) continue;
-    if (contact->gap >= reach) continue;
-    const PairMaterial& m = wall_materials_[w][p.material[k]];
-    // The wall is a sphere of infinite radius and mass (liquid/wall_liquid.hpp).
-    PairGeometry g = wall_pair_geometry(contact->normal, contact->gap, p.radius[k], p.mass[k]);
-    g.relative_velocity = velocity_estimate_[k] - contact->wall_velocity;
-    g.approach_speed = dot(g.relative_velocity, g.normal);
-    g.tangential_velocity = g.relative_velocity - g.normal * g.approach_speed +
-                            cross(angular_velocity_estimate_[k] * p.radius[k], g.normal);
-    auto& states = wall_states_[w];
-    const auto it = states.find(p.id[k]);  // concurrent lookups only; inserts come after the loop
-    WallContactState fresh;
-    WallContactState& state = it != states.end() ? it->second : fresh;
-    const bool touching = g.gap < 0.0;
-    double normal = 0.0;
-    Vec3 tangential;
-    if (touching) {
-      normal = law.normal_force(g, m);
-      if (m.friction > 0.0) {
-        tangential =
-            mindlin_tangential_force(g, m, normal, state.tangential_spring, settings_.time_step);
-      }
-    } else {
-      state.tangential_spring = {};
-    }
-    const PairResponse r =
-        wet_link ? wall_liquid_response(model, g, m, state.liquid, liquid, settings_.time_step)
-                 : wall_liquid_response(dry_model, g, m, state.liquid, liquid, settings_.time_step);
-    if (!touching && r.finished) continue;  // nothing acts; an existing link ends
-    state.in_contact = touching;
-    state.last_step = step_count_;
-    if (it == states.end()) created.push_back({w, p.id[k], fresh});
-    tangential += r.tangential;
-    const Vec3 on_particle = tangential - g.normal * (normal + r.viscous + r.capillary);
-    p.force[k] += on_particle;
-    p.torque[k] += cross(g.normal, tangential) * g.lever_arm_i;
-    // The reaction on the wall, at the wall's surface point of the contact.
-    Vec3 on_wall = -on_particle;
-    Vec3 rolling;
-    if (touching && m.rolling_friction > 0.0) {
-      rolling = rolling_resistance_torque(angular_velocity_estimate_[k] - contact->wall_spin, m,
-                                          g.effective_radius, normal);
-      p.torque[k] += rolling;
-    }
-    if (r.impulse != 0.0) {
-      // As the pair rebounds: a jump at impulse_lead_time before the end of the step.
-      const Vec3 dv = g.normal * (-r.impulse * p.inverse_mass(k));
-      jump.velocity += dv;
-      jump.position += dv * r.impulse_lead_time;
-      jump.happened = true;
-      on_wall += g.normal * (r.impulse / settings_.time_step);
-    }
-    const Vec3 surface_point = p.position[k] + g.normal * (p.radius[k] + contact->gap);
-    loads[w].force += on_wall;
-    loads[w].torque += cross(surface_point - wall_reference_[w], on_wall) - rolling;
+    // On a cylinder's axis: a link there ends (end_wall_links).
+    if (!contact || contact->gap >= reach) continue;
+    const WallLinkKey key{p.id[k], 0};
+    add_wall_link(site, *contact, key, wall_states_[w].find(key), model, law);
   }
   return jump;
+}
+
+template <class Model, ContactLaw Law>
+void FlowSimulation::add_mesh_links(const WallLinkSite& site, const MeshWall& mesh, double reach,
+                                    const Model& model, const Law& law) {
+  const ParticleStore& p = particles_;
+  const std::size_t k = site.particle;
+  const std::span<const MeshContact> found = mesh_contacts(mesh, p.position[k], p.radius[k], reach);
+  // The particle's links with the mesh from the last evaluation. A link's contact index is the
+  // lowest one free when it formed; those of links that end this evaluation are still taken, so
+  // the indices stay below twice the most contacts.
+  WallLinkTable& links = wall_states_[site.wall];
+  const ParticleId id = p.id[k];
+  const std::uint32_t indices = links.has_extra_links(id) ? 2 * max_mesh_contacts : 1;
+  constexpr std::size_t most = 2 * max_mesh_contacts;
+  std::array<std::uint32_t, most> held_index;  // filled up to held_count
+  std::array<WallContactState*, most> held_state;
+  std::size_t held_count = 0;
+  for (std::uint32_t c = 0; c < indices; ++c) {
+    if (WallContactState* s = links.find({id, c})) {
+      held_index[held_count] = c;
+      held_state[held_count++] = s;
+    }
+  }
+  // Each contact continues the link whose normal is nearest to its own, within the angle that
+  // merges a gently curved surface's faces (a contact jumps by less than it from face to face);
+  // the contacts of one evaluation are farther apart than that, so no two take one link.
+  const double continues = mesh_link_continues_[site.wall];
+  std::array<bool, most> taken{};
+  std::uint32_t next_free = 0;
+  for (const MeshContact& local : found) {
+    const WallContactGeometry contact = placed_contact(mesh, local, p.radius[k]);
+    if (contact.gap >= reach) continue;
+    std::size_t best = held_count;
+    double best_alignment = continues;
+    for (std::size_t h = 0; h < held_count; ++h) {
+      if (taken[h]) continue;
+      const Vec3& n = held_state[h]->normal;
+      const bool unknown = n.x == 0.0 && n.y == 0.0 && n.z == 0.0;
+      const double alignment = unknown ? 1.0 : dot(n, contact.normal);
+      if (alignment >= best_alignment) {
+        best = h;
+        best_alignment = alignment;
+      }
+    }
+    if (best < held_count) {
+      taken[best] = true;
+      add_wall_link(site, contact, {id, held_index[best]}, held_state[best], model, law);
+      continue;
+    }
+    // A new link takes the lowest index no link of the particle holds.
+    const auto in_use = [&](std::uint32_t index) {
+      return std::find(held_index.begin(),
+                       held_index.begin() + static_cast<std::ptrdiff_t>(held_count),
+                       index) != held_index.begin() + static_cast<std::ptrdiff_t>(held_count);
+    };
+    while (in_use(next_free)) ++next_free;
+    add_wall_link(site, contact, {id, next_free++}, nullptr, model, law);
+  }
+}
+
+template <class Model, ContactLaw Law>
+void FlowSimulation::add_wall_link(const WallLinkSite& site, const WallContactGeometry& contact,
+                                   const WallLinkKey& key, WallContactState* held,
+                                   const Model& model, const Law& law) {
+  ParticleStore& p = particles_;
+  const std::size_t k = site.particle;
+  const std::size_t w = site.wall;
+  const PairMaterial& m = wall_materials_[w][p.material[k]];
+  // The wall is a sphere of infinite radius and mass (liquid/wall_liquid.hpp).
+  PairGeometry g = wall_pair_geometry(contact.normal, contact.gap, p.radius[k], p.mass[k]);
+  g.relative_velocity = velocity_estimate_[k] - contact.wall_velocity;
+  g.approach_speed = dot(g.relative_velocity, g.normal);
+  g.tangential_velocity = g.relative_velocity - g.normal * g.approach_speed +
+                          cross(angular_velocity_estimate_[k] * p.radius[k], g.normal);
+  // Concurrent lookups only; new links enter the table after the loop.
+  WallContactState fresh;
+  WallContactState& state = held != nullptr ? *held : fresh;
+  const bool touching = g.gap < 0.0;
+  double normal = 0.0;
+  Vec3 tangential;
+  if (touching) {
+    normal = law.normal_force(g, m);
+    if (m.friction > 0.0) {
+      tangential =
+          mindlin_tangential_force(g, m, normal, state.tangential_spring, settings_.time_step);
+    }
+  } else {
+    state.tangential_spring = {};
+  }
+  const PairResponse r =
+      site.wet
+          ? wall_liquid_response(model, g, m, state.liquid, site.liquid, settings_.time_step)
+          : wall_liquid_response(dry_model, g, m, state.liquid, site.liquid, settings_.time_step);
+  if (!touching && r.finished) return;  // nothing acts; an existing link ends
+  state.in_contact = touching;
+  state.last_step = step_count_;
+  state.normal = contact.normal;
+  if (held == nullptr) site.created.push_back({w, key, fresh});
+  tangential += r.tangential;
+  const Vec3 on_particle = tangential - g.normal * (normal + r.viscous + r.capillary);
+  p.force[k] += on_particle;
+  p.torque[k] += cross(g.normal, tangential) * g.lever_arm_i;
+  // The reaction on the wall, at the wall's surface point of the contact.
+  Vec3 on_wall = -on_particle;
+  Vec3 rolling;
+  if (touching && m.rolling_friction > 0.0) {
+    rolling = rolling_resistance_torque(angular_velocity_estimate_[k] - contact.wall_spin, m,
+                                        g.effective_radius, normal);
+    p.torque[k] += rolling;
+  }
+  if (r.impulse != 0.0) {
+    // As the pair rebounds: a jump at impulse_lead_time before the end of the step.
+    const Vec3 dv = g.normal * (-r.impulse * p.inverse_mass(k));
+    site.jump.velocity += dv;
+    site.jump.position += dv * r.impulse_lead_time;
+    site.jump.happened = true;
+    on_wall += g.normal * (r.impulse / settings_.time_step);
+  }
+  const Vec3 surface_point = p.position[k] + g.normal * (p.radius[k] + contact.gap);
+  site.load.force += on_wall;
+  site.load.torque += cross(surface_point - wall_reference_[w], on_wall) - rolling;
 }
 
 void FlowSimulation::update_wall_screens() {
@@ -316,18 +390,19 @@ void FlowSimulation::end_wall_links() {
   // the reach, or sits on a cylinder's axis) gives its liquid back here, in id order.
   std::vector<std::pair<ParticleId, double>> returned;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
-    std::vector<std::pair<ParticleId, const WallLiquidState*>> orphans;
-    for (const auto& [id, st] : wall_states_[w])
+    std::vector<std::pair<WallLinkKey, const WallLiquidState*>> orphans;
+    for (const auto& [key, st] : wall_states_[w])
       if (st.last_step != step_count_ && st.liquid.pair.bridge_formed)
-        orphans.emplace_back(id, &st.liquid);
+        orphans.emplace_back(key, &st.liquid);
     std::sort(orphans.begin(), orphans.end(),
               [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [id, st] : orphans) {
+    for (const auto& [key, st] : orphans) {
       wall_film_taken_[w] -= st->pair.bridge_volume - st->particle_share;
-      returned.emplace_back(id, st->particle_share);
+      returned.emplace_back(key.id, st->particle_share);
     }
-    std::erase_if(wall_states_[w],
-                  [&](const auto& entry) { return entry.second.last_step != step_count_; });
+    wall_states_[w].erase_if([&](const WallLinkKey&, const WallContactState& st) {
+      return st.last_step != step_count_;
+    });
   }
   if (returned.empty()) return;
   std::unordered_map<ParticleId, std::size_t> slot;
@@ -426,8 +501,13 @@ std::size_t FlowSimulation::start_wall_evaluation(std::size_t finished) {
   wall_jumps_.resize(static_cast<std::size_t>(settings_.threads));
   place_walls();
   wall_reference_.resize(walls_.size());
-  for (std::size_t w = 0; w < walls_.size(); ++w)
+  mesh_link_continues_.resize(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
     wall_reference_[w] = load_reference_point(walls_now_[w]);
+    if (const auto* mesh = std::get_if<MeshWall>(&walls_now_[w]))
+      mesh_link_continues_[w] =
+          std::cos(std::max(mesh->flat_angle, TriangleMesh::default_flat_angle));
+  }
   update_wall_screens();
   return finish_blocks;
 }
@@ -437,7 +517,7 @@ void FlowSimulation::finish_wall_evaluation(std::size_t finish_blocks) {
   if (walls_.empty()) return;
   // New contacts enter and ended ones leave the maps outside the parallel loop.
   for (auto& per_thread : created_)
-    for (const CreatedWallContact& c : per_thread) wall_states_[c.wall].emplace(c.id, c.state);
+    for (const CreatedWallContact& c : per_thread) wall_states_[c.wall].insert(c.key, c.state);
   for (std::size_t b = 0; b < finish_blocks; ++b)  // block order: reproducible sums
     for (std::size_t w = 0; w < walls_.size(); ++w) {
       wall_film_taken_[w] += wall_taken_change_[b * walls_.size() + w];
@@ -472,10 +552,10 @@ FlowStatistics FlowSimulation::statistics() const {
   }
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     // In id order, so that a restarted run (maps rebuilt in another order) sums the same bits.
-    std::vector<std::pair<ParticleId, double>> bridges;
-    for (const auto& [id, st] : wall_states_[w]) {
+    std::vector<std::pair<WallLinkKey, double>> bridges;
+    for (const auto& [key, st] : wall_states_[w]) {
       if (st.in_contact) ++s.wall_contacts;
-      if (st.liquid.pair.bridge_formed) bridges.emplace_back(id, st.liquid.pair.bridge_volume);
+      if (st.liquid.pair.bridge_formed) bridges.emplace_back(key, st.liquid.pair.bridge_volume);
     }
     std::sort(bridges.begin(), bridges.end());
     s.wall_bridges += bridges.size();

@@ -20,6 +20,7 @@
 #include "pendular/core/particle_store.hpp"
 #include "pendular/core/process_group.hpp"
 #include "pendular/engine/flow_decomposition.hpp"
+#include "pendular/engine/wall_links.hpp"
 #include "pendular/integrate/verlet_passes_simd.hpp"
 #include "pendular/liquid/pair_model.hpp"
 #include "pendular/liquid/wall_liquid.hpp"
@@ -46,14 +47,6 @@ struct FlowSettings {
   /// compute time per unit of cost (cores of unequal speed, costs the model misjudges); the
   /// cuts then follow timing, so a run does not repeat bit for bit. Otherwise the cost model.
   bool balance_by_time = false;
-};
-
-/// History of one particle's link with one wall: solid contact, bridge or film overlap.
-struct WallContactState {
-  Vec3 tangential_spring;       ///< m
-  std::uint64_t last_step = 0;  ///< step of the last evaluation that kept the link
-  bool in_contact = false;      ///< solids overlapped at the last evaluation
-  WallLiquidState liquid;       ///< the wet model's bridge or film history
 };
 
 /// Global quantities of the current state (the CSV time series).
@@ -203,7 +196,7 @@ class FlowSimulation {
     /// The pair histories only, each under the slots of its particles (lower id first); its
     /// build positions far away, so that the next step rebuilds the list for the candidates.
     VerletList list;
-    std::vector<std::unordered_map<ParticleId, WallContactState>> wall_states;
+    std::vector<WallLinkTable> wall_states;
     std::vector<double> wall_film_taken;
     double retired_wall_film_taken = 0.0;
     double removed_liquid = 0.0;
@@ -212,7 +205,7 @@ class FlowSimulation {
   struct CheckpointContent {
     const ParticleStore& particles;
     const VerletList& list;
-    const std::vector<std::unordered_map<ParticleId, WallContactState>>& wall_states;
+    const std::vector<WallLinkTable>& wall_states;
     const std::vector<double>& wall_film_taken;
     double retired_wall_film_taken = 0.0;
     double removed_liquid = 0.0;
@@ -236,7 +229,7 @@ class FlowSimulation {
   void adopt_whole_state(WholeState whole);
   struct CreatedWallContact {
     std::size_t wall = 0;
-    ParticleId id = 0;
+    WallLinkKey key;
     WallContactState state;
   };
   void rebuild();
@@ -306,6 +299,26 @@ class FlowSimulation {
   WallJump add_wall_forces(std::size_t k, const Model& model, const Law& law,
                            std::vector<CreatedWallContact>& created, std::span<double> taken,
                            std::span<WallLoad> loads);
+  /// Where add_wall_forces is: one particle and one wall, and what its links add to.
+  struct WallLinkSite {
+    std::size_t particle = 0;
+    std::size_t wall = 0;
+    bool wet = true;  ///< the liquid acts on this wall
+    WallLiquid& liquid;
+    std::vector<CreatedWallContact>& created;
+    WallLoad& load;
+    WallJump& jump;
+  };
+  /// Each of the particle's contacts with the mesh, matched to its links by their normals.
+  template <class Model, ContactLaw Law>
+  void add_mesh_links(const WallLinkSite& site, const MeshWall& mesh, double reach,
+                      const Model& model, const Law& law);
+  /// One link's forces on the particle and the wall; `held` is its history, or null for a link
+  /// that forms (it enters the table after the loop, if it acts).
+  template <class Model, ContactLaw Law>
+  void add_wall_link(const WallLinkSite& site, const WallContactGeometry& contact,
+                     const WallLinkKey& key, WallContactState* held, const Model& model,
+                     const Law& law);
   void end_wall_links();
   [[nodiscard]] double compute_reach() const;
   /// Sets wall_screens_ for this step's time (empty where some wall cannot be screened).
@@ -326,7 +339,7 @@ class FlowSimulation {
   /// (walls/wall.hpp shape_at): one profile evaluation per wall and step, not per particle.
   std::vector<WallShape> walls_now_;
   std::vector<std::vector<PairMaterial>> wall_materials_;  ///< [wall][particle material]
-  std::vector<std::unordered_map<ParticleId, WallContactState>> wall_states_;
+  std::vector<WallLinkTable> wall_states_;
   FlowSettings settings_;
   VerletList list_;
   ListLoopScratch scratch_;
@@ -335,6 +348,9 @@ class FlowSimulation {
   std::vector<WallLoad> wall_load_change_;                ///< [finish block][wall], this evaluation
   std::vector<WallLoad> wall_loads_;                      ///< [wall], the last evaluation
   std::vector<Vec3> wall_reference_;  ///< [wall], load_reference_point at this evaluation
+  /// [wall], for a mesh: the cosine of the largest angle by which a contact's normal may turn
+  /// from its link's in one step and continue it (add_mesh_links).
+  std::vector<double> mesh_link_continues_;
   /// Per thread, the particles of the block being finished that rebound off a wall.
   std::vector<std::vector<std::pair<std::size_t, WallJump>>> wall_jumps_;
   std::vector<double> wall_film_taken_;   ///< [wall], m^3

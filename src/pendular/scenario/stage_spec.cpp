@@ -58,11 +58,16 @@ WallMotion read_motion(TomlTableReader& r, const Wall& wall) {
   if (std::holds_alternative<PlaneWall>(wall.shape)) {
     if (r.has("angular_velocity"))
       m.plane_spin = r.vec3("angular_velocity", std::nullopt, "rad/s (a plane's surface spin)");
+  } else if (std::holds_alternative<MeshWall>(wall.shape)) {
+    if (r.has("angular_velocity")) {
+      m.mesh_spin =
+          r.vec3("angular_velocity", std::nullopt, "rad/s (a mesh's rotation about its pivot)");
+    }
   } else if (r.has("angular_velocity")) {
     m.cylinder_spin = r.real("angular_velocity", std::nullopt, {-inf, inf, false, false},
                              "rad/s (about the cylinder's axis)");
   }
-  if (!m.velocity && !m.plane_spin && !m.cylinder_spin)
+  if (!m.velocity && !m.plane_spin && !m.cylinder_spin && !m.mesh_spin)
     r.fail("velocity", "a [[stage.move]] needs velocity or angular_velocity");
   return m;
 }
@@ -157,9 +162,7 @@ void read_stages(const toml::table& root, const std::string& file, const Config&
         wr.fail("name", fmt::format("a wall named '{}' is already there", wall.name),
                 "a name no other wall has");
       }
-      // A wall's motion counts from t = 0: one added later starts where it is given (a
-      // translation profile keeps the run's clock).
-      shift(wall.shape, -displacement_at(wall, since));
+      start_motion_at(wall, since);
       walls.push_back(wall);
       st.added_walls.push_back(wall);
     }

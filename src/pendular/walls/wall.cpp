@@ -120,26 +120,49 @@ std::array<Vec3, 3> rotation_by(const Vec3& w, double t) noexcept {
   return rotation_about(w * (1.0 / rate), rate * t);
 }
 
-std::optional<WallContactGeometry> mesh_contact(const MeshWall& w, const Vec3& x, double r,
-                                                double reach) noexcept {
-  // The particle in the mesh's frame of time 0.
+/// The product of two rotations given as matrix rows.
+std::array<Vec3, 3> times(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) noexcept {
+  std::array<Vec3, 3> out;
+  for (std::size_t i = 0; i < 3; ++i) out[i] = rotate_back(b, a[i]);  // row i of a times b
+  return out;
+}
+
+/// The mesh's rotation at time t: from t = 0 at its angular velocity, or, after a change of
+/// spin, from the pose it had then.
+std::array<Vec3, 3> mesh_rotation_at(const MeshWall& mesh, double t) noexcept {
+  if (!mesh.spin_changed) return rotation_by(mesh.angular_velocity, t);
+  return times(rotation_by(mesh.angular_velocity, t - mesh.spin_since), mesh.spin_start);
+}
+
+/// The contact `c` (in the mesh's frame of time 0) where the mesh is placed.
+WallContactGeometry placed(const MeshWall& w, const MeshContact& c, double r) noexcept {
   const Vec3 pivot_now = w.pivot + w.offset;
-  const Vec3 local = rotate_back(w.rotation, x - pivot_now) + w.pivot;
+  const Vec3 point = rotate(w.rotation, c.point - w.pivot) + pivot_now;
+  WallContactGeometry g;
+  g.gap = c.distance - r;
+  g.normal = -rotate(w.rotation, c.normal);  // from the centre towards the wall
+  g.wall_velocity = w.velocity + cross(w.angular_velocity, point - pivot_now);
+  g.wall_spin = w.angular_velocity;
+  return g;
+}
+
+/// The mesh's contacts with the sphere, in the mesh's frame of time 0, nearest first.
+const std::vector<MeshContact>& local_mesh_contacts(const MeshWall& w, const Vec3& x, double r,
+                                                    double reach) noexcept {
+  const Vec3 local = rotate_back(w.rotation, x - (w.pivot + w.offset)) + w.pivot;
   const double search = r + std::max(reach, 0.0);
   // One working space per thread: the wall loop runs in the engine's threads.
   thread_local MeshContactScratch scratch;
   w.grid->candidates_into(local, search, scratch.candidates);
   w.mesh->contacts_into(local, search, scratch.candidates, w.flat_angle, scratch);
-  const std::vector<MeshContact>& contacts = scratch.contacts;
+  return scratch.contacts;
+}
+
+std::optional<WallContactGeometry> mesh_contact(const MeshWall& w, const Vec3& x, double r,
+                                                double reach) noexcept {
+  const std::vector<MeshContact>& contacts = local_mesh_contacts(w, x, r, reach);
   if (contacts.empty()) return std::nullopt;
-  const MeshContact& nearest = contacts.front();  // sorted by distance
-  const Vec3 point = rotate(w.rotation, nearest.point - w.pivot) + pivot_now;
-  WallContactGeometry g;
-  g.gap = nearest.distance - r;
-  g.normal = -rotate(w.rotation, nearest.normal);  // from the centre towards the wall
-  g.wall_velocity = w.velocity + cross(w.angular_velocity, point - pivot_now);
-  g.wall_spin = w.angular_velocity;
-  return g;
+  return placed(w, contacts.front(), r);  // sorted by distance
 }
 
 }  // namespace
@@ -151,6 +174,17 @@ std::array<Vec3, 3> rotation_about(const Vec3& k, double angle) noexcept {
   return {Vec3{c + k.x * k.x * v, k.x * k.y * v - k.z * s, k.x * k.z * v + k.y * s},
           Vec3{k.y * k.x * v + k.z * s, c + k.y * k.y * v, k.y * k.z * v - k.x * s},
           Vec3{k.z * k.x * v - k.y * s, k.z * k.y * v + k.x * s, c + k.z * k.z * v}};
+}
+
+std::span<const MeshContact> mesh_contacts(const MeshWall& mesh, const Vec3& x, double r,
+                                           double reach) noexcept {
+  const std::vector<MeshContact>& contacts = local_mesh_contacts(mesh, x, r, reach);
+  return {contacts.data(), std::min(contacts.size(), max_mesh_contacts)};
+}
+
+WallContactGeometry placed_contact(const MeshWall& mesh, const MeshContact& contact,
+                                   double r) noexcept {
+  return placed(mesh, contact, r);
 }
 
 MeshWall make_mesh_wall(std::shared_ptr<const TriangleMesh> mesh) {
@@ -201,6 +235,23 @@ void change_motion(Wall& w, const WallMotion& motion, double since) noexcept {
     if (motion.cylinder_spin) cylinder->angular_velocity = *motion.cylinder_spin;
   } else if (auto* mesh = std::get_if<MeshWall>(&w.shape)) {
     if (motion.velocity) mesh->velocity = *motion.velocity;
+    if (motion.mesh_spin) {
+      // The turn continues from the pose at `since`.
+      mesh->spin_start = mesh_rotation_at(*mesh, since);
+      mesh->spin_since = since;
+      mesh->spin_changed = true;
+      mesh->angular_velocity = *motion.mesh_spin;
+    }
+  }
+}
+
+void start_motion_at(Wall& wall, double since) noexcept {
+  shift(wall.shape, -displacement_at(wall, since));
+  auto* mesh = std::get_if<MeshWall>(&wall.shape);
+  if (mesh != nullptr && norm(mesh->angular_velocity) > 0.0) {
+    mesh->spin_start = {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}};
+    mesh->spin_since = since;
+    mesh->spin_changed = true;
   }
 }
 
@@ -230,7 +281,9 @@ WallShape shape_at(const Wall& wall, double t) noexcept {
     } else {
       mesh->offset = mesh->offset + mesh->velocity * t;
     }
-    mesh->rotation = rotation_by(mesh->angular_velocity, t);
+    mesh->rotation = mesh_rotation_at(*mesh, t);
+    mesh->rotated = mesh->spin_changed || mesh->angular_velocity.x != 0.0 ||
+                    mesh->angular_velocity.y != 0.0 || mesh->angular_velocity.z != 0.0;
   }
   return now;
 }

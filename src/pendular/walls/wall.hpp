@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <variant>
 #include <vector>
@@ -46,9 +47,9 @@ struct CylinderWall {
 
 /// A triangulated surface (an STL file, walls/stl_file.hpp) that translates and rotates as a
 /// rigid body. Its mesh and search grid stay in the frame of time 0; a particle is taken into
-/// that frame, so motion never rebuilds them. A particle feels one contact with the mesh: the
-/// nearest of its contacts (walls/triangle_mesh.hpp: one per touched point, one per gently
-/// curved surface).
+/// that frame, so motion never rebuilds them. A particle feels each of its contacts with the
+/// mesh (walls/triangle_mesh.hpp: one per touched point, one per gently curved surface): one on
+/// a floor or a drum's facets, one per face in a sharp internal corner.
 struct MeshWall {
   std::shared_ptr<const TriangleMesh> mesh;  ///< vertices where they are at t = 0
   std::shared_ptr<const TriangleGrid> grid;  ///< of `mesh`
@@ -59,6 +60,14 @@ struct MeshWall {
   /// The pose (shape_at): a mesh point q is at rotation (q − pivot) + pivot + offset.
   Vec3 offset;
   std::array<Vec3, 3> rotation{Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}};
+  /// `rotation` is not the identity (a shape placed at its time, shape_at): the particle is then
+  /// turned into the mesh's frame.
+  bool rotated = false;
+  /// A spin that changed during the run (change_motion) turns on from the pose it had then:
+  /// rotation(t) = R(angular_velocity, t − spin_since) · spin_start.
+  double spin_since = 0.0;  ///< s
+  std::array<Vec3, 3> spin_start{Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}};
+  bool spin_changed = false;
   /// m, the mesh's bounding box in its frame of time 0: the distance to it bounds the distance
   /// to the mesh from below (exactly, for a flat floor), so that most particles of a bed skip
   /// the mesh after one rotation and a box test.
@@ -145,6 +154,7 @@ struct WallMotion {
   std::optional<Vec3> velocity;         ///< m/s, translation (planes and cylinders)
   std::optional<Vec3> plane_spin;       ///< rad/s, a plane's surface spin about its point
   std::optional<double> cylinder_spin;  ///< rad/s, a cylinder's spin about its axis
+  std::optional<Vec3> mesh_spin;        ///< rad/s, a mesh's angular velocity about its pivot
 };
 
 /// How far the wall has moved by time t from its given position (m): its translation profile's
@@ -158,6 +168,10 @@ void shift(WallShape& wall, const Vec3& by) noexcept;
 /// its position is continuous at `since`: x(t) = x(since) + v_new (t - since); a new velocity
 /// ends a translation profile.
 void change_motion(Wall& wall, const WallMotion& motion, double since) noexcept;
+
+/// A wall added at time `since` (a stage's): its motion counts from then, so that it is where
+/// and as it is given at `since` (a translation profile keeps the run's clock).
+void start_motion_at(Wall& wall, double since) noexcept;
 
 /// The wall's shape at time t as a shape to evaluate at time 0: its points where they are at t,
 /// its velocity the one at t. For a wall at constant velocity the points are computed exactly
@@ -177,9 +191,26 @@ struct WallContactGeometry {
 
 /// Distance and contact frame of a sphere (centre x, radius r) and the wall at time t; nullopt
 /// when the centre is on the axis of a cylinder (no defined normal), or, for a mesh, when no
-/// point of it lies within the gap `reach` (the other shapes answer whatever the distance).
+/// point of it lies within the gap `reach` (the other shapes answer whatever the distance). A
+/// mesh answers its nearest contact.
 std::optional<WallContactGeometry> wall_contact(const WallShape& wall, const Vec3& x, double r,
                                                 double t, double reach = 0.0) noexcept;
+
+/// The most contacts one particle has with one mesh: the faces of a sharp internal corner (a
+/// box's corner has three), each at least flat_angle apart from the others. A sphere in a pit
+/// of more faces keeps its nearest ones.
+inline constexpr std::size_t max_mesh_contacts = 6;
+
+/// Every contact of the sphere (centre x, radius r) with the mesh (placed at its time) within
+/// the gap `reach`, nearest first (the first is wall_contact's), at most max_mesh_contacts, in
+/// the mesh's frame of time 0 (placed_contact places one). They live in the calling thread's
+/// working space, valid until its next mesh query.
+std::span<const MeshContact> mesh_contacts(const MeshWall& mesh, const Vec3& x, double r,
+                                           double reach) noexcept;
+
+/// A contact of mesh_contacts where the mesh is placed.
+WallContactGeometry placed_contact(const MeshWall& mesh, const MeshContact& contact,
+                                   double r) noexcept;
 
 /// The plane's point at time t (it translates with `velocity`).
 inline Vec3 plane_point_at(const PlaneWall& plane, double t) noexcept {
@@ -197,9 +228,7 @@ inline Vec3 mesh_box_excess(const MeshWall& mesh, const Vec3& x) noexcept {
   // A mesh that does not turn has the identity for its rotation, whose product is d itself to
   // the bit (1 d + 0 + 0): skipped, the screen of a static floor costs a plane's.
   const Vec3 d = x - (mesh.pivot + mesh.offset);
-  const bool turns = mesh.angular_velocity.x != 0.0 || mesh.angular_velocity.y != 0.0 ||
-                     mesh.angular_velocity.z != 0.0;
-  const Vec3 local = (turns ? rotate_back(mesh.rotation, d) : d) + mesh.pivot;
+  const Vec3 local = (mesh.rotated ? rotate_back(mesh.rotation, d) : d) + mesh.pivot;
   // Nested max, not an initializer list: the screening loop over a block then vectorises.
   return {std::max(std::max(mesh.box_lo.x - local.x, local.x - mesh.box_hi.x), 0.0),
           std::max(std::max(mesh.box_lo.y - local.y, local.y - mesh.box_hi.y), 0.0),
