@@ -72,8 +72,9 @@ BENCHMARK_CAPTURE(BM_FlowStep, washino, std::string{"washino"})
     ->UseRealTime();
 
 /// side x side x layers spheres of the dense lattice on a floor at z = 0 (the bottom layer just
-/// touching it), periodic in x and y: the floor an analytic plane, or (`cells` > 0) a mesh of
-/// cells x cells squares of two triangles each covering the box, the same plane as triangles.
+/// touching it, then pressed into it by gravity), periodic in x and y: the floor an analytic
+/// plane, or (`cells` > 0) a mesh of cells x cells squares of two triangles each covering the
+/// box, the same plane as triangles.
 FlowSimulation bed_on_floor(int side, int layers, int cells) {
   const double spacing = 1.998 * radius;
   ParticleStore p;
@@ -98,6 +99,9 @@ FlowSimulation bed_on_floor(int side, int layers, int cells) {
   s.time_step = 1e-6;
   s.skin = 5e-5;
   s.threads = 1;
+  // The floor carries the bed, as in a run: without gravity its bottom layer would only touch
+  // the floor, and the mesh's screen would pass it by.
+  s.gravity = {0, 0, -9.81};
   Wall floor;
   floor.material = {2500.0, 1e7, 0.3};
   floor.friction = 0.5;

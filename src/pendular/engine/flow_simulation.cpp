@@ -337,7 +337,9 @@ void FlowSimulation::update_wall_screens() {
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const double reach = walls_[w].wettable ? reach_per_radius : 0.0;
     if (const auto* mesh = std::get_if<MeshWall>(&walls_now_[w])) {
-      wall_screens_.push_back({Vec3{}, Vec3{}, reach, mesh});
+      const Vec3 shift = mesh->offset;  // (q - pivot) + pivot + offset, unturned
+      wall_screens_.push_back({Vec3{}, Vec3{}, reach, mesh, !mesh->rotated, mesh->box_lo + shift,
+                               mesh->box_hi + shift});
       continue;
     }
     const auto* plane = std::get_if<PlaneWall>(&walls_now_[w]);
@@ -345,7 +347,8 @@ void FlowSimulation::update_wall_screens() {
       wall_screens_.clear();
       return;
     }
-    wall_screens_.push_back({plane_point_at(*plane, 0.0), plane->normal, reach});
+    wall_screens_.push_back(
+        {plane_point_at(*plane, 0.0), plane->normal, reach, nullptr, false, {}, {}});
   }
 }
 
@@ -356,9 +359,25 @@ bool FlowSimulation::beyond_every_wall(std::size_t first, std::size_t last) cons
     // may_touch_a_wall's test for each particle, without a branch per particle.
     bool all_beyond = true;
     if (w.mesh != nullptr) {
-      for (std::size_t q = first; q < last; ++q) {
-        const double r = p.radius[q];
-        all_beyond &= mesh_beyond(*w.mesh, p.position[q], r, w.reach_per_radius * r);
+      // Most blocks are clearly beyond; only one near the mesh's box takes the exact test.
+      if (w.box_in_place) {
+        for (std::size_t q = first; q < last; ++q) {
+          const double r = p.radius[q];
+          all_beyond &=
+              box_clearly_beyond(w.box_lo, w.box_hi, p.position[q], r, w.reach_per_radius * r);
+        }
+      } else {
+        for (std::size_t q = first; q < last; ++q) {
+          const double r = p.radius[q];
+          all_beyond &= mesh_clearly_beyond(*w.mesh, p.position[q], r, w.reach_per_radius * r);
+        }
+      }
+      if (!all_beyond) {
+        all_beyond = true;
+        for (std::size_t q = first; q < last; ++q) {
+          const double r = p.radius[q];
+          all_beyond &= mesh_beyond(*w.mesh, p.position[q], r, w.reach_per_radius * r);
+        }
       }
     } else {
       for (std::size_t q = first; q < last; ++q) {

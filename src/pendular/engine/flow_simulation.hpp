@@ -367,6 +367,12 @@ class FlowSimulation {
     /// A mesh wall (in walls_now_) is screened by its own lower bound, the distance to its
     /// bounding box: a triangulated floor under a bed as cheaply as a plane.
     const MeshWall* mesh = nullptr;
+    /// m, the box of a mesh that has not turned, where it is: a block of particles clearly
+    /// beyond it needs no turn into the mesh's frame (mesh_clearly_beyond's margin, 1e-9 of the
+    /// squared reach, is far above the rounding of the two frames' coordinates).
+    bool box_in_place = false;
+    Vec3 box_lo;
+    Vec3 box_hi;
   };
   std::vector<WallScreen> wall_screens_;
   std::vector<Vec3> velocity_estimate_;

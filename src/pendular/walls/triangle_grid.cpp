@@ -106,19 +106,25 @@ void TriangleGrid::candidates_into(const Vec3& centre, double reach,
   const std::int64_t i1 = clamped_cell(hi.x, 0);
   const std::int64_t j1 = clamped_cell(hi.y, 1);
   const std::int64_t k1 = clamped_cell(hi.z, 2);
+  // A cell's squared distance, to its box clipped to the mesh's box (a flat floor's cells have
+  // no thickness), is the sum of its per-axis parts: a row of cells whose y and z parts alone
+  // exceed the reach is skipped whole (a floor's query keeps one row of the cube's).
+  const auto axis_part = [&](std::int64_t c, int a) {
+    const double cell_lo = axis_of(origin_, a) + static_cast<double>(c) * cell_;
+    const double clip_lo = std::max(cell_lo, axis_of(bounds_.lo, a));
+    const double clip_hi = std::min(cell_lo + cell_, axis_of(bounds_.hi, a));
+    const double x = axis_of(centre, a);
+    const double d = std::max({clip_lo - x, 0.0, x - clip_hi});
+    return d * d;
+  };
   for (std::int64_t k = k0; k <= k1; ++k) {
+    const double dz2 = axis_part(k, 2);
+    if (dz2 > reach2) continue;
     for (std::int64_t j = j0; j <= j1; ++j) {
+      const double dy2 = axis_part(j, 1);
+      if (dy2 + dz2 > reach2) continue;  // then every cell of the row is beyond
       for (std::int64_t i = i0; i <= i1; ++i) {
-        // The cell, clipped to the mesh's box (a flat floor's cells have no thickness).
-        const Vec3 cell_lo{origin_.x + static_cast<double>(i) * cell_,
-                           origin_.y + static_cast<double>(j) * cell_,
-                           origin_.z + static_cast<double>(k) * cell_};
-        const Vec3 cell_hi = cell_lo + Vec3{cell_, cell_, cell_};
-        const Vec3 clip_lo{std::max(cell_lo.x, bounds_.lo.x), std::max(cell_lo.y, bounds_.lo.y),
-                           std::max(cell_lo.z, bounds_.lo.z)};
-        const Vec3 clip_hi{std::min(cell_hi.x, bounds_.hi.x), std::min(cell_hi.y, bounds_.hi.y),
-                           std::min(cell_hi.z, bounds_.hi.z)};
-        if (distance2(clip_lo, clip_hi) > reach2) continue;
+        if (axis_part(i, 0) + dy2 + dz2 > reach2) continue;
         const auto c = static_cast<std::size_t>(i + n_[0] * (j + n_[1] * k));
         for (std::uint32_t s = start_[c]; s < start_[c + 1]; ++s) {
           const std::uint32_t t = triangles_[s];

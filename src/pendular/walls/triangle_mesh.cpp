@@ -87,6 +87,17 @@ TriangleMesh::TriangleMesh(std::vector<Vec3> vertices,
       edge_triangles_[it->second].push_back(static_cast<std::uint32_t>(t));
     }
   }
+  measure_point_tolerances();
+}
+
+void TriangleMesh::measure_point_tolerances() {
+  point_tolerance_.resize(triangles_.size());
+  for (std::size_t t = 0; t < triangles_.size(); ++t) {
+    const auto& tri = triangles_[t];
+    const double size =
+        norm(vertices_[tri[1]] - vertices_[tri[0]]) + norm(vertices_[tri[2]] - vertices_[tri[0]]);
+    point_tolerance_[t] = 1e-12 * size;
+  }
 }
 
 Vec3 TriangleMesh::normal(std::size_t triangle) const noexcept {
@@ -108,6 +119,7 @@ void TriangleMesh::transform(double scale, const std::array<Vec3, 3>& rotation,
     const Vec3 s = scale * v;
     v = Vec3{dot(rotation[0], s), dot(rotation[1], s), dot(rotation[2], s)} + offset;
   }
+  measure_point_tolerances();
 }
 
 void TriangleMesh::contacts_into(const Vec3& centre, double reach,
@@ -130,10 +142,7 @@ void TriangleMesh::contacts_into(const Vec3& centre, double reach,
   // Coordinates are compared to a tolerance of the triangles' size: two triangles' closest
   // points at one edge or vertex agree to round-off.
   const auto same_point = [&](const Vec3& a, const Vec3& b, std::uint32_t t) {
-    const auto& tri = triangles_[t];
-    const double size =
-        norm(vertices_[tri[1]] - vertices_[tri[0]]) + norm(vertices_[tri[2]] - vertices_[tri[0]]);
-    return norm(a - b) <= 1e-12 * size;
+    return norm(a - b) <= point_tolerance_[t];
   };
   const auto everyone_agrees = [&](const std::vector<std::uint32_t>& around, const Vec3& q) {
     for (const std::uint32_t t : around) {
@@ -179,7 +188,11 @@ void TriangleMesh::contacts_into(const Vec3& centre, double reach,
     out.push_back(contact);
   }
   // One gently curved surface touched at two of its faces: the deepest contact stands for it.
-  const double flat = std::cos(flat_angle);
+  if (scratch.flat_angle != flat_angle) {  // the cosine kept with the caller's working space
+    scratch.flat_angle = flat_angle;
+    scratch.flat_cosine = std::cos(flat_angle);
+  }
+  const double flat = scratch.flat_cosine;
   std::sort(out.begin(), out.end(),
             [](const MeshContact& a, const MeshContact& b) { return a.distance < b.distance; });
   auto& kept = scratch.contacts;

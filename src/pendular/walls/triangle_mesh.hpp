@@ -49,6 +49,8 @@ struct MeshContactScratch {
   std::vector<std::uint32_t> edges_taken;
   std::vector<std::uint32_t> vertices_taken;
   std::vector<MeshContact> contacts;  ///< the result, nearest first
+  double flat_angle = -1.0;           ///< rad, of the last query
+  double flat_cosine = 0.0;           ///< its cosine
 };
 
 class TriangleMesh {
@@ -107,6 +109,10 @@ class TriangleMesh {
   std::vector<std::array<std::uint32_t, 2>> edge_vertices_;
   std::vector<std::vector<std::uint32_t>> edge_triangles_;
   std::vector<std::vector<std::uint32_t>> vertex_triangles_;
+  /// m, per triangle: 1e-12 of its size (two edges' lengths), within which two closest points
+  /// are one point.
+  std::vector<double> point_tolerance_;
+  void measure_point_tolerances();
 };
 
 }  // namespace pendular

@@ -240,14 +240,31 @@ inline double mesh_gap_lower_bound(const MeshWall& mesh, const Vec3& x, double r
   return norm(mesh_box_excess(mesh, x)) - r;
 }
 
+/// The sphere (x, r) is beyond `reach` of the box [lo, hi] by a margin far above the rounding
+/// of mesh_beyond's exact test: no square root, no branch (a screen's block of particles
+/// vectorises).
+inline bool box_clearly_beyond(const Vec3& lo, const Vec3& hi, const Vec3& x, double r,
+                               double reach) noexcept {
+  const Vec3 e{std::max(std::max(lo.x - x.x, x.x - hi.x), 0.0),
+               std::max(std::max(lo.y - x.y, x.y - hi.y), 0.0),
+               std::max(std::max(lo.z - x.z, x.z - hi.z), 0.0)};
+  const double need = r + reach;
+  return dot(e, e) >= need * need * (1.0 + 1e-9);
+}
+
+/// box_clearly_beyond of the mesh's bounding box, taken in its frame.
+inline bool mesh_clearly_beyond(const MeshWall& mesh, const Vec3& x, double r,
+                                double reach) noexcept {
+  const Vec3 e = mesh_box_excess(mesh, x);
+  const double need = r + reach;
+  return dot(e, e) >= need * need * (1.0 + 1e-9);
+}
+
 /// mesh_gap_lower_bound(mesh, x, r) >= reach, to the bit, with the square root taken only for a
 /// particle near the bound (a screen asks it of every particle of a bed in every step).
 inline bool mesh_beyond(const MeshWall& mesh, const Vec3& x, double r, double reach) noexcept {
-  const Vec3 e = mesh_box_excess(mesh, x);
-  const double need = r + reach;
-  // Clearly beyond by a margin far above the rounding of the exact test.
-  if (dot(e, e) >= need * need * (1.0 + 1e-9)) return true;
-  return norm(e) - r >= reach;
+  if (mesh_clearly_beyond(mesh, x, r, reach)) return true;
+  return norm(mesh_box_excess(mesh, x)) - r >= reach;
 }
 
 /// A lower bound of wall_contact(wall, x, r, t)->gap, cheap enough for every particle in every
