@@ -403,6 +403,7 @@ Wall read_wall(TomlTableReader& r, std::size_t index, const ScenarioSpec& s) {
   // The wall's liquid film (docs/scenarios.md "Wet walls"); 0 is a dry wall.
   w.film_thickness = r.real("film_thickness", 0.0, {0.0, 1.0, true, false}, "m");
   w.wettable = r.boolean("wettable", true);
+  r.note("report_load", "boolean", "true for a mesh, else false", "true or false");
   w.report_load = r.boolean("report_load", type == "mesh");
   if (!w.wettable && w.film_thickness > 0.0)
     r.fail("film_thickness", "a wall with wettable = false carries no liquid film", "0 m");

@@ -55,6 +55,9 @@ std::string option_problem(std::string_view message, const std::string& key) {
 WallMotion read_motion(TomlTableReader& r, const Wall& wall) {
   WallMotion m;
   if (r.has("velocity")) m.velocity = r.vec3("velocity", std::nullopt, "m/s");
+  r.note("angular_velocity", "vector", "-",
+         "rad/s: [x, y, z] for a plane's surface spin or a mesh's rotation about its pivot, a "
+         "number for a cylinder's spin about its axis");
   if (std::holds_alternative<PlaneWall>(wall.shape)) {
     if (r.has("angular_velocity"))
       m.plane_spin = r.vec3("angular_velocity", std::nullopt, "rad/s (a plane's surface spin)");
