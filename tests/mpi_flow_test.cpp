@@ -43,6 +43,13 @@ TEST(DecomposedFlowMpi, FollowsTheUndividedEngineDavisPgt) {
 }
 
 // A fixed process and thread count repeats itself bit for bit.
+// Spheres in the corner of one mesh hold a link per face, which migrate with them.
+TEST(DecomposedFlowMpi, FollowsTheUndividedEngineInAMeshCorner) {
+  FlowSimulation undivided = corner_bed(wet("washino", 0.05), 1);
+  FlowSimulation decomposed = corner_bed(wet("washino", 0.05), 1, world());
+  expect_same_run(undivided, decomposed, 3000);
+}
+
 TEST(DecomposedFlowMpi, RepeatsItselfBitForBit) {
   const ModelSelection m = wet("washino", 0.4);
   FlowSimulation first = sheared_bed(m, 1, 1.02, world());

@@ -1,8 +1,11 @@
 #pragma once
-// A wet bed for the engine's liquid and decomposition tests: wet glass spheres, and a sheared
-// packing between two moving walls, periodic in x and y.
+// Wet beds for the engine's liquid and decomposition tests: wet glass spheres, a sheared
+// packing between two moving walls, periodic in x and y, and a packing falling into the corner
+// of one L-shaped mesh.
+#include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "pendular/core/constants.hpp"
 #include "pendular/engine/flow_simulation.hpp"
@@ -87,6 +90,54 @@ inline FlowSimulation sheared_bed(const ModelSelection& m, int threads, double s
   s.processes = processes;
   s.balance_by_time = balance_by_time;
   return {p, frictional(), make_contact_law(m), make_pair_model(m), {floor, ceiling}, s};
+}
+
+/// 1000 wet spheres (a jittered 10 x 10 x 10 lattice of 1.1 d) falling, under gravity tilted
+/// towards +x, into the corner of one mesh shaped as an L: the floor z = 0 and the side wall
+/// x = L in four triangles, periodic in y, closed at x = 0 by a plane. The spheres along the
+/// corner touch both faces of the mesh, each a link of its own. With `processes`, decomposed.
+inline FlowSimulation corner_bed(const ModelSelection& m, int threads,
+                                 const ProcessGroup* processes = nullptr) {
+  const double a = 1.1 * diameter;
+  const int side = 10;
+  const double length = side * a;
+  const double film = 0.01 * sphere_volume(radius);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.02 * diameter, 0.02 * diameter);
+  ParticleStore p;
+  for (int z = 0; z < side; ++z)
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x)
+        p.add(wet_sphere({(x + 0.5) * a + jitter(rng), (y + 0.5) * a + jitter(rng),
+                          radius + 0.05 * diameter + z * a},
+                         film));
+  const double top = side * a + 2 * diameter;
+  // The mesh spans y beyond the periodic box, so that every image of a sphere meets it.
+  const double y0 = -2 * diameter;
+  const double y1 = length + 2 * diameter;
+  std::vector<Vec3> v{{0, y0, 0}, {length, y0, 0},   {length, y1, 0},
+                      {0, y1, 0}, {length, y0, top}, {length, y1, top}};
+  std::vector<std::array<std::uint32_t, 3>> t{{0, 1, 2}, {0, 2, 3}, {1, 4, 5}, {1, 5, 2}};
+  Wall corner;
+  corner.name = "corner";
+  corner.shape = make_mesh_wall(std::make_shared<const TriangleMesh>(v, t));
+  corner.material = glass;
+  corner.friction = 0.5;
+  Wall back = corner;
+  back.name = "back";
+  PlaneWall plane;
+  plane.normal = {1, 0, 0};
+  back.shape = plane;
+  FlowSettings s;
+  s.domain.lo = {-diameter, 0, -diameter};
+  s.domain.hi = {length + diameter, length, top + diameter};
+  s.domain.periodic = {false, true, false};
+  s.gravity = {4.0, 0, -9.81};
+  s.time_step = 5e-6;
+  s.skin = 0.1 * diameter;
+  s.threads = threads;
+  s.processes = processes;
+  return {p, frictional(), make_contact_law(m), make_pair_model(m), {corner, back}, s};
 }
 
 }  // namespace pendular::wet_bed

@@ -52,6 +52,18 @@ TEST(DecomposedFlow, OneProcessFollowsTheUndividedEngineDavisPgt) {
 // A decomposed run's checkpoint holds the whole run in the one-process format: it continues
 // a decomposed run and an undivided one alike, to round-off of the uninterrupted run (the list
 // is rebuilt at the restart, so the pairs' order, and the sums', change).
+// Spheres in the corner of one mesh hold a link per face: they follow the undivided engine.
+TEST(DecomposedFlow, OneProcessFollowsTheUndividedEngineInAMeshCorner) {
+  FlowSimulation undivided = corner_bed(wet("washino", 0.05), 1);
+  FlowSimulation decomposed = corner_bed(wet("washino", 0.05), 1, &ProcessGroup::world());
+  expect_same_run(undivided, decomposed, 3000);
+  // The row along the corner touches both faces: links beside contact 0 with the mesh.
+  std::size_t second_faces = 0;
+  for (const auto& [key, state] : decomposed.wall_links(0))
+    if (key.contact != 0 && state.in_contact) ++second_faces;
+  EXPECT_GE(second_faces, 5U);
+}
+
 TEST(DecomposedFlow, CheckpointContinuesOnEitherEngine) {
   const ModelSelection m = wet("washino", 0.4);
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /

@@ -112,6 +112,8 @@ class FlowSimulation {
   /// about load_reference_point of the wall where it is now; a Davis rebound's impulse as its
   /// mean force over the step). A decomposed run's processes each hold their own particles'.
   [[nodiscard]] const std::vector<WallLoad>& wall_loads() const noexcept { return wall_loads_; }
+  /// This process's links of its own particles with wall `w` (the wall's order in walls()).
+  [[nodiscard]] const WallLinkTable& wall_links(std::size_t w) const { return wall_states_.at(w); }
   /// Each wall where it is at time() (the loads' reference points and velocities).
   [[nodiscard]] const std::vector<WallShape>& walls_now() const noexcept { return walls_now_; }
   [[nodiscard]] const FlowSettings& settings() const noexcept { return settings_; }
