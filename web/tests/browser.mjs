@@ -187,7 +187,9 @@ await second.page.screenshot({ path: join(out, 'explorer-phone.png'), fullPage: 
 await second.page.$eval('#curves', (e) => e.scrollIntoView());
 await second.page.screenshot({ path: join(out, 'explorer-phone-figure.png'), fullPage: false });
 
-// Bad input is a message naming the key and its valid range, not a broken page.
+// Bad input is a message naming the key and its valid range, not a broken page. The desktop
+// page comes to the front again: a background tab's animation frames and timers are throttled.
+await page.bringToFront();
 g = await generation(page);
 await page.$eval('#viscosity-value', (e) => { e.value = '-1'; e.dispatchEvent(new Event('change')); });
 sweep = await nextSweep(page, g);
