@@ -26,10 +26,14 @@ else
 fi
 for model in dry easo washino davis-og davis-pgt; do
   duration=0.02
+  step=4e-6
   force=()
-  # The Davis presets' lubrication needs a far finer step on this bed; a short run checks bits.
+  # The wet presets' tangential lubrication needs a finer step on this bed (the sliding time
+  # scale); the Davis presets' lubrication a far finer one still: a short run checks bits.
+  [[ $model == easo || $model == washino ]] && step=1e-6
   [[ $model == davis-* ]] && duration=0.004 && force=(--force)
   sed -e "s/name = \"dry\"/name = \"$model\"/" \
+    -e "s/^time_step = 4e-6 /time_step = $step /" \
     -e 's/^count = 1200/count = 1200\nliquid_content = 0.01/' \
     -e "s/duration = 0.15 /duration = $duration /" \
     -e 's/checkpoint_interval = 0.05/checkpoint_interval = 0.002/' \
