@@ -24,21 +24,6 @@ using testing::slurp;
 using testing::TempFile;
 namespace fs = std::filesystem;
 
-using Triangle = std::array<std::array<float, 3>, 3>;
-
-void write_binary_stl(const fs::path& file, const std::vector<Triangle>& triangles) {
-  std::string bytes(80, ' ');
-  const auto count = static_cast<std::uint32_t>(triangles.size());
-  bytes.append(reinterpret_cast<const char*>(&count), 4);
-  for (const Triangle& t : triangles) {
-    const float zero[3] = {0, 0, 0};
-    bytes.append(reinterpret_cast<const char*>(zero), 12);
-    for (const auto& v : t) bytes.append(reinterpret_cast<const char*>(v.data()), 12);
-    bytes.append(2, '\0');
-  }
-  std::ofstream(file, std::ios::binary) << bytes;
-}
-
 // Powers of two, so that the float vertices lie exactly on the planes they stand for.
 constexpr float side_x = 0.0078125F;  // m, the side wall's plane x = 2^-7
 constexpr float far_x = -0.015625F;   // m
@@ -51,7 +36,8 @@ void write_corner(const fs::path& file) {
   const std::array<float, 3> f00{far_x, -half_y, 0}, f10{side_x, -half_y, 0},
       f11{side_x, half_y, 0}, f01{far_x, half_y, 0};
   const std::array<float, 3> s0{side_x, -half_y, top_z}, s1{side_x, half_y, top_z};
-  write_binary_stl(file, {{f00, f10, f11}, {f00, f11, f01}, {f10, s0, s1}, {f10, s1, f11}});
+  testing::write_binary_stl(file,
+                            {{f00, f10, f11}, {f00, f11, f01}, {f10, s0, s1}, {f10, s1, f11}});
 }
 
 /// A sphere near the corner, pushed into it by gravity tilted towards the side wall, sliding

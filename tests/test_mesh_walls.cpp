@@ -26,34 +26,20 @@ namespace fs = std::filesystem;
 
 /// A binary STL of the square [−0.012, 0.012]² of z = 0 in n² cells of two triangles.
 void write_floor(const fs::path& file, int n) {
-  std::string bytes(80, ' ');
-  const auto count = static_cast<std::uint32_t>(2 * n * n);
-  bytes.append(reinterpret_cast<const char*>(&count), 4);
+  std::vector<testing::StlTriangle> triangles;
   const double h = 0.024 / n;
-  const auto put = [&](double x, double y) {
-    const float xyz[3] = {static_cast<float>(x), static_cast<float>(y), 0.0F};
-    bytes.append(reinterpret_cast<const char*>(xyz), 12);
+  const auto at = [](double x, double y) {
+    return std::array<float, 3>{static_cast<float>(x), static_cast<float>(y), 0.0F};
   };
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       const double x0 = -0.012 + i * h;
       const double y0 = -0.012 + j * h;
-      for (int t = 0; t < 2; ++t) {
-        const float zero[3] = {0, 0, 0};
-        bytes.append(reinterpret_cast<const char*>(zero), 12);
-        put(x0, y0);
-        if (t == 0) {
-          put(x0 + h, y0);
-          put(x0 + h, y0 + h);
-        } else {
-          put(x0 + h, y0 + h);
-          put(x0, y0 + h);
-        }
-        bytes.append(2, '\0');
-      }
+      triangles.push_back({at(x0, y0), at(x0 + h, y0), at(x0 + h, y0 + h)});
+      triangles.push_back({at(x0, y0), at(x0 + h, y0 + h), at(x0, y0 + h)});
     }
   }
-  std::ofstream(file, std::ios::binary) << bytes;
+  testing::write_binary_stl(file, triangles);
 }
 
 /// One sphere at (x, y) dropped from 3 mm onto the floor: `floor` is the [[wall]] table.
@@ -289,16 +275,13 @@ endsolid paddle
 )";
 }
 
-// A paddle spinning about z strikes a sphere (no gravity, no friction, undamped Hertz contact):
-// the work its drive delivers, the integral of the reported power, is the sphere's kinetic
-// energy afterwards, and while they touch the torque is (contact point) x (force). This checks
-// the series' mesh force, torque about the pivot and power together.
-TEST(MeshWall, ASpinningPaddlesDriveWorkIsTheEnergyItGivesTheSphere) {
-  TempFile scenario("paddle.toml", "");
-  const fs::path dir = scenario.dir();
-  write_paddle(dir / "paddle.stl");
-  std::ofstream(dir / "sphere.csv") << "x,y,z,radius\n0.006,0.0015,0,0.001\n";
-  std::ofstream(scenario.path()) << R"(
+/// The paddle (write_paddle) and a sphere at rest at (6, 1.5, 0) mm ahead of it, no gravity, an
+/// undamped Hertz contact, series every step and frames every 10 ms: `scenario` with the run's
+/// first `duration` (s) and `tail` (its walls, stages, analysis).
+void write_paddle_scenario(const fs::path& scenario, double duration, const std::string& tail) {
+  write_paddle(scenario.parent_path() / "paddle.stl");
+  std::ofstream(scenario.parent_path() / "sphere.csv") << "x,y,z,radius\n0.006,0.0015,0,0.001\n";
+  std::ofstream(scenario) << fmt::format(R"(
 [domain]
 lo = [-0.03, -0.03, -0.01]
 hi = [0.03, 0.03, 0.01]
@@ -309,13 +292,27 @@ poisson_ratio = 0.3
 restitution = 1.0
 [simulation]
 time_step = 1e-6
-duration = 0.03
+duration = {}
 gravity = [0.0, 0.0, 0.0]
 [output]
 series_interval = 1e-6
+vtk_interval = 0.01
 [[insert]]
 method = "file"
 file = "sphere.csv"
+)",
+                                         duration) +
+                                 tail;
+}
+
+// A paddle spinning about z strikes a sphere (no gravity, no friction, undamped Hertz contact):
+// the work its drive delivers, the integral of the reported power, is the sphere's kinetic
+// energy afterwards, and while they touch the torque is (contact point) x (force). This checks
+// the series' mesh force, torque about the pivot and power together.
+TEST(MeshWall, ASpinningPaddlesDriveWorkIsTheEnergyItGivesTheSphere) {
+  TempFile scenario("paddle.toml", "");
+  const fs::path dir = scenario.dir();
+  write_paddle_scenario(scenario.path(), 0.03, R"(
 [[wall]]
 name = "paddle"
 type = "mesh"
@@ -325,7 +322,7 @@ angular_velocity = [0.0, 0.0, 20.0]
 kind = "wall_load"
 interval = 1e-6
 average_from = 0.0
-)";
+)");
   const auto r = run_pendular(fmt::format("run {} --quiet --set 'output.directory=\"{}\"'",
                                           scenario.path().string(), (dir / "out").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -372,28 +369,7 @@ average_from = 0.0
 void expect_staged_paddle(const std::string& walls, double angle) {
   TempFile scenario("paddle.toml", "");
   const fs::path dir = scenario.dir();
-  write_paddle(dir / "paddle.stl");
-  std::ofstream(dir / "sphere.csv") << "x,y,z,radius\n0.006,0.0015,0,0.001\n";
-  std::ofstream(scenario.path()) << R"(
-[domain]
-lo = [-0.03, -0.03, -0.01]
-hi = [0.03, 0.03, 0.01]
-[particles]
-density = 2500.0
-youngs_modulus = 1e7
-poisson_ratio = 0.3
-restitution = 1.0
-[simulation]
-time_step = 1e-6
-duration = 0.005
-gravity = [0.0, 0.0, 0.0]
-[output]
-series_interval = 1e-6
-vtk_interval = 0.01
-[[insert]]
-method = "file"
-file = "sphere.csv"
-)" + walls;
+  write_paddle_scenario(scenario.path(), 0.005, walls);
   const auto r = run_pendular(fmt::format("run {} --quiet --set 'output.directory=\"{}\"'",
                                           scenario.path().string(), (dir / "out").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;

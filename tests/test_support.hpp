@@ -2,11 +2,13 @@
 // Helpers shared by tests: temporary files and running the pendular binary.
 #include <sys/wait.h>
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace pendular::testing {
 
@@ -34,6 +36,25 @@ class TempFile {
 };
 
 /// The whole file, bytes as they are (empty if it cannot be read).
+/// A triangle of a binary STL: three vertices as the format's floats.
+using StlTriangle = std::array<std::array<float, 3>, 3>;
+
+/// Writes `triangles` as a binary STL (80-byte header, count, then per triangle a zero normal,
+/// the vertices and a zero attribute).
+inline void write_binary_stl(const std::filesystem::path& file,
+                             const std::vector<StlTriangle>& triangles) {
+  std::string bytes(80, ' ');
+  const auto count = static_cast<std::uint32_t>(triangles.size());
+  bytes.append(reinterpret_cast<const char*>(&count), 4);
+  for (const StlTriangle& t : triangles) {
+    const float zero[3] = {0, 0, 0};
+    bytes.append(reinterpret_cast<const char*>(zero), 12);
+    for (const auto& v : t) bytes.append(reinterpret_cast<const char*>(v.data()), 12);
+    bytes.append(2, '\0');
+  }
+  std::ofstream(file, std::ios::binary) << bytes;
+}
+
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream s;

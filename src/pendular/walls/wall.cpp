@@ -134,8 +134,9 @@ std::array<Vec3, 3> mesh_rotation_at(const MeshWall& mesh, double t) noexcept {
   return times(rotation_by(mesh.angular_velocity, t - mesh.spin_since), mesh.spin_start);
 }
 
-/// The contact `c` (in the mesh's frame of time 0) where the mesh is placed.
-WallContactGeometry placed(const MeshWall& w, const MeshContact& c, double r) noexcept {
+}  // namespace
+
+WallContactGeometry placed_contact(const MeshWall& w, const MeshContact& c, double r) noexcept {
   const Vec3 pivot_now = w.pivot + w.offset;
   const Vec3 point = rotate(w.rotation, c.point - w.pivot) + pivot_now;
   WallContactGeometry g;
@@ -145,6 +146,8 @@ WallContactGeometry placed(const MeshWall& w, const MeshContact& c, double r) no
   g.wall_spin = w.angular_velocity;
   return g;
 }
+
+namespace {
 
 /// The mesh's contacts with the sphere, in the mesh's frame of time 0, nearest first.
 const std::vector<MeshContact>& local_mesh_contacts(const MeshWall& w, const Vec3& x, double r,
@@ -162,7 +165,7 @@ std::optional<WallContactGeometry> mesh_contact(const MeshWall& w, const Vec3& x
                                                 double reach) noexcept {
   const std::vector<MeshContact>& contacts = local_mesh_contacts(w, x, r, reach);
   if (contacts.empty()) return std::nullopt;
-  return placed(w, contacts.front(), r);  // sorted by distance
+  return placed_contact(w, contacts.front(), r);  // sorted by distance
 }
 
 }  // namespace
@@ -180,11 +183,6 @@ std::span<const MeshContact> mesh_contacts(const MeshWall& mesh, const Vec3& x, 
                                            double reach) noexcept {
   const std::vector<MeshContact>& contacts = local_mesh_contacts(mesh, x, r, reach);
   return {contacts.data(), std::min(contacts.size(), max_mesh_contacts)};
-}
-
-WallContactGeometry placed_contact(const MeshWall& mesh, const MeshContact& contact,
-                                   double r) noexcept {
-  return placed(mesh, contact, r);
 }
 
 MeshWall make_mesh_wall(std::shared_ptr<const TriangleMesh> mesh) {

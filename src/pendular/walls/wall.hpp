@@ -222,6 +222,14 @@ inline double plane_height(const Vec3& point, const Vec3& normal, const Vec3& x)
   return dot(x - point, normal);
 }
 
+/// How far x lies outside the box [lo, hi], per axis: zero inside.
+inline Vec3 box_excess(const Vec3& lo, const Vec3& hi, const Vec3& x) noexcept {
+  // Nested max, not an initializer list: the screening loop over a block then vectorises.
+  return {std::max(std::max(lo.x - x.x, x.x - hi.x), 0.0),
+          std::max(std::max(lo.y - x.y, x.y - hi.y), 0.0),
+          std::max(std::max(lo.z - x.z, x.z - hi.z), 0.0)};
+}
+
 /// How far x lies outside a mesh's bounding box (placed at its time, shape_at), per axis, taken in
 /// the mesh's frame of time 0: zero inside.
 inline Vec3 mesh_box_excess(const MeshWall& mesh, const Vec3& x) noexcept {
@@ -229,10 +237,7 @@ inline Vec3 mesh_box_excess(const MeshWall& mesh, const Vec3& x) noexcept {
   // the bit (1 d + 0 + 0): skipped, the screen of a static floor costs a plane's.
   const Vec3 d = x - (mesh.pivot + mesh.offset);
   const Vec3 local = (mesh.rotated ? rotate_back(mesh.rotation, d) : d) + mesh.pivot;
-  // Nested max, not an initializer list: the screening loop over a block then vectorises.
-  return {std::max(std::max(mesh.box_lo.x - local.x, local.x - mesh.box_hi.x), 0.0),
-          std::max(std::max(mesh.box_lo.y - local.y, local.y - mesh.box_hi.y), 0.0),
-          std::max(std::max(mesh.box_lo.z - local.z, local.z - mesh.box_hi.z), 0.0)};
+  return box_excess(mesh.box_lo, mesh.box_hi, local);
 }
 
 /// wall_gap_lower_bound of a mesh placed at its time: the distance to its bounding box.
@@ -240,31 +245,31 @@ inline double mesh_gap_lower_bound(const MeshWall& mesh, const Vec3& x, double r
   return norm(mesh_box_excess(mesh, x)) - r;
 }
 
-/// The sphere (x, r) is beyond `reach` of the box [lo, hi] by a margin far above the rounding
-/// of mesh_beyond's exact test: no square root, no branch (a screen's block of particles
-/// vectorises).
-inline bool box_clearly_beyond(const Vec3& lo, const Vec3& hi, const Vec3& x, double r,
-                               double reach) noexcept {
-  const Vec3 e{std::max(std::max(lo.x - x.x, x.x - hi.x), 0.0),
-               std::max(std::max(lo.y - x.y, x.y - hi.y), 0.0),
-               std::max(std::max(lo.z - x.z, x.z - hi.z), 0.0)};
+/// A sphere of radius r whose centre lies `excess` outside a box (box_excess) is beyond `reach`
+/// of it by a margin far above the rounding of mesh_beyond's exact test: no square root, no
+/// branch (a screen's block of particles vectorises).
+inline bool clearly_beyond(const Vec3& excess, double r, double reach) noexcept {
   const double need = r + reach;
-  return dot(e, e) >= need * need * (1.0 + 1e-9);
+  return dot(excess, excess) >= need * need * (1.0 + 1e-9);
 }
 
-/// box_clearly_beyond of the mesh's bounding box, taken in its frame.
+/// clearly_beyond the box [lo, hi] for the sphere (x, r).
+inline bool box_clearly_beyond(const Vec3& lo, const Vec3& hi, const Vec3& x, double r,
+                               double reach) noexcept {
+  return clearly_beyond(box_excess(lo, hi, x), r, reach);
+}
+
+/// clearly_beyond the mesh's bounding box, taken in its frame.
 inline bool mesh_clearly_beyond(const MeshWall& mesh, const Vec3& x, double r,
                                 double reach) noexcept {
-  const Vec3 e = mesh_box_excess(mesh, x);
-  const double need = r + reach;
-  return dot(e, e) >= need * need * (1.0 + 1e-9);
+  return clearly_beyond(mesh_box_excess(mesh, x), r, reach);
 }
 
 /// mesh_gap_lower_bound(mesh, x, r) >= reach, to the bit, with the square root taken only for a
 /// particle near the bound (a screen asks it of every particle of a bed in every step).
 inline bool mesh_beyond(const MeshWall& mesh, const Vec3& x, double r, double reach) noexcept {
-  if (mesh_clearly_beyond(mesh, x, r, reach)) return true;
-  return norm(mesh_box_excess(mesh, x)) - r >= reach;
+  const Vec3 e = mesh_box_excess(mesh, x);
+  return clearly_beyond(e, r, reach) || norm(e) - r >= reach;
 }
 
 /// A lower bound of wall_contact(wall, x, r, t)->gap, cheap enough for every particle in every
