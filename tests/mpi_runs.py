@@ -336,18 +336,25 @@ try:
     check(bool(liquid) and max(abs(v - liquid[0]) for v in liquid) <= 1e-12 * liquid[0],
           "the restarted run keeps the liquid to 1e-12")
 
-    # A staged run (gravity changed, particles deleted and inserted at the stage's start) and
-    # a run that pours: each change made on the whole run, then dealt out again; the series
-    # within 1e-9 of one process's, the same particles inserted.
+    # A staged run (a wall removed, gravity changed, particles deleted and inserted at the
+    # stage's start) and a run that pours: each change made on the whole run, then dealt out
+    # again; the series within 1e-9 of one process's, the same particles inserted.
     staged = os.path.join(work, "staged-bed.toml")
     with open(os.path.join(source, "examples", "scenarios", "settling-bed.toml")) as f:
         text = f.read()
     with open(staged, "w") as f:
         f.write(text + """
+[[wall]]
+name = "lid"
+type = "plane"
+point = [0.0, 0.0, 0.0299]
+normal = [0.0, 0.0, -1.0]
+
 [[stage]]
 name = "lighter"
 duration = 0.004
 gravity = [0.0, 0.0, -5.0]
+remove_walls = ["lid"]
 [[stage.delete]]
 region = "box"
 lo = [0.0, 0.0, 0.01]

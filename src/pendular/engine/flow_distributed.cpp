@@ -461,9 +461,11 @@ FlowSimulation::WholeState FlowSimulation::gather_whole_state() const {
 
 std::optional<FlowSimulation> FlowSimulation::whole_view() const {
   WholeState whole = gather_whole_state();
-  // The walls' loads: each process holds its own particles' share.
-  std::vector<double> loads(6 * walls_.size(), 0.0);
-  for (std::size_t w = 0; w < wall_loads_.size(); ++w) {
+  // The walls' loads: each process holds its own particles' share. None between a change of
+  // the walls and the next evaluation (every process alike): then the view has none either.
+  const bool loaded = wall_loads_.size() == walls_.size();
+  std::vector<double> loads(loaded ? 6 * walls_.size() : 0, 0.0);
+  for (std::size_t w = 0; loaded && w < walls_.size(); ++w) {
     const WallLoad& l = wall_loads_[w];
     const std::array<double, 6> v = {l.force.x,  l.force.y,  l.force.z,
                                      l.torque.x, l.torque.y, l.torque.z};
@@ -471,15 +473,8 @@ std::optional<FlowSimulation> FlowSimulation::whole_view() const {
   }
   decomposition_->group->sum_in_place(std::span<double>(loads));
   if (!decomposition_->group->is_root()) return std::nullopt;
-  FlowSettings undivided = settings_;
-  undivided.processes = nullptr;
-  std::optional<FlowSimulation> view;
-  view.emplace(whole.particles, materials_, law_, model_, walls_, undivided);
-  view->time_ = time_;
-  view->step_count_ = step_count_;
-  view->adopt_whole_state(std::move(whole));
-  view->reach_ = reach_;
-  if (wall_loads_.size() == walls_.size()) {
+  std::optional<FlowSimulation> view(FlowSimulation(WholeViewOf{}, *this, std::move(whole)));
+  if (loaded) {
     view->wall_loads_.resize(walls_.size());
     for (std::size_t w = 0; w < walls_.size(); ++w) {
       view->wall_loads_[w] = {{loads[6 * w], loads[6 * w + 1], loads[6 * w + 2]},
@@ -487,6 +482,23 @@ std::optional<FlowSimulation> FlowSimulation::whole_view() const {
     }
   }
   return view;
+}
+
+FlowSimulation::FlowSimulation(WholeViewOf, const FlowSimulation& divided, WholeState whole)
+    : materials_(divided.materials_),
+      law_(divided.law_),
+      model_(divided.model_),
+      walls_(divided.walls_),
+      wall_materials_(divided.wall_materials_),
+      wall_states_(walls_.size()),
+      settings_(divided.settings_),
+      wall_film_taken_(walls_.size(), 0.0),
+      reach_(divided.reach_),
+      wet_(divided.wet_),
+      time_(divided.time_),
+      step_count_(divided.step_count_) {
+  settings_.processes = nullptr;
+  adopt_whole_state(std::move(whole));
 }
 
 void FlowSimulation::adopt_whole_state(WholeState whole) {

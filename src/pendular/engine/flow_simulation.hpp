@@ -243,6 +243,12 @@ class FlowSimulation {
   void take_share(const std::string& share);
   /// Takes the whole state as this undivided engine's (whole_view).
   void adopt_whole_state(WholeState whole);
+  /// The root's undivided view of the decomposed engine `divided` holding `whole` (whole_view):
+  /// its settings, model and walls with the gathered state. The view is read (frames, samples,
+  /// checks) or changed and dealt out again, never stepped, so it skips the neighbour build and
+  /// the force evaluation that a new run starts with; a change that needs the list rebuilds it.
+  struct WholeViewOf {};
+  FlowSimulation(WholeViewOf, const FlowSimulation& divided, WholeState whole);
   struct CreatedWallContact {
     std::size_t wall = 0;
     WallLinkKey key;
