@@ -227,13 +227,17 @@ set_tests_properties(FaultInjection.KillsFlippedBytesAndAFullDiskLoseNothing PRO
 
 # The program on 1, 2 and 4 processes under the MPI launcher against one process without it
 # (docs/cli.md, "Several processes"): more processes than cores, and as root where CI runs.
+# Every test under the launcher runs alone (RUN_SERIAL): its waiting processes yield their
+# core (mpi_yield_when_idle), and Linux's scheduler since 6.6 (EEVDF) then runs them only when
+# no other process wants the core, so a CPU-bound test beside them stalls them for as long as
+# it runs (measured: 0.8 % of a core each beside two busy loops).
 if(MPI_CXX_FOUND)
   foreach(processes 1 2 4)
     add_test(NAME MPI.SharedWorkEqualsOneProcessOn${processes}Processes
       COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/mpi_runs.py
         ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:pendular> ${processes} --oversubscribe)
     set_tests_properties(MPI.SharedWorkEqualsOneProcessOn${processes}Processes PROPERTIES
-      LABELS "mpi;cli;slow" TIMEOUT 600)
+      LABELS "mpi;cli;slow" TIMEOUT 600 RUN_SERIAL TRUE)
   endforeach()
 endif()
 
@@ -249,7 +253,7 @@ function(pendular_mpi_test program name labels timeout library)
       COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${processes} --oversubscribe
         ${MPIEXEC_PREFLAGS} $<TARGET_FILE:${program}> ${MPIEXEC_POSTFLAGS})
     set_tests_properties(MPI.${name}On${processes}Processes PROPERTIES
-      LABELS "${labels}" TIMEOUT ${timeout}
+      LABELS "${labels}" TIMEOUT ${timeout} RUN_SERIAL TRUE
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_mpi_yield_when_idle=1;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endforeach()
 endfunction()

@@ -58,9 +58,11 @@ double largest(std::span<const double> values) {
   return most;
 }
 
-// Tags of exchange()'s two rounds; nothing else in the program sends point to point.
+// Tags of exchange()'s two rounds and of gather()'s messages; nothing else in the program
+// sends point to point.
 constexpr int exchange_size_tag = 1;
 constexpr int exchange_bytes_tag = 2;
+constexpr int gather_bytes_tag = 3;
 
 /// True where an MPI launcher started this process: OpenMPI's mpirun, or a PMI/PMIx launch
 /// (srun --mpi=pmix, MPICH's hydra). A plain start leaves MPI alone.
@@ -199,11 +201,26 @@ std::vector<std::string> ProcessGroup::gather(const std::string& text) const {
   const int mine = checked_count(text.size());
   std::vector<int> sizes(is_root() ? static_cast<std::size_t>(size_) : 0);
   MPI_Gather(&mine, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  const std::vector<int> offsets = offsets_of(sizes);
-  std::string all(static_cast<std::size_t>(offsets.back()), '\0');
-  MPI_Gatherv(text.data(), mine, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, 0,
-              MPI_COMM_WORLD);
-  return is_root() ? split(all, offsets) : std::vector<std::string>{};
+  // Each message straight into a string of its own, not into one buffer of them all that
+  // would then be copied apart (MPI_Gatherv): the root holds the messages once, not twice,
+  // and their sum may pass 2 GiB.
+  if (!is_root()) {
+    if (mine > 0) MPI_Send(text.data(), mine, MPI_CHAR, 0, gather_bytes_tag, MPI_COMM_WORLD);
+    return {};
+  }
+  std::vector<std::string> parts(static_cast<std::size_t>(size_));
+  std::vector<MPI_Request> requests;
+  requests.reserve(parts.size());
+  for (std::size_t r = 1; r < parts.size(); ++r) {
+    parts[r].resize(static_cast<std::size_t>(sizes[r]));
+    if (sizes[r] > 0) {
+      MPI_Irecv(parts[r].data(), sizes[r], MPI_CHAR, static_cast<int>(r), gather_bytes_tag,
+                MPI_COMM_WORLD, &requests.emplace_back());
+    }
+  }
+  parts.front() = text;
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  return parts;
 }
 
 std::string ProcessGroup::scatter(const std::vector<std::string>& parts) const {
